@@ -1,0 +1,3 @@
+# Benchmarks: Google Benchmark binaries; results recorded in perf/RESULTS.md.
+add_executable(geometry_bench geometry_bench.cpp)
+target_link_libraries(geometry_bench PRIVATE vfreg::geometry benchmark::benchmark vfreg::warnings)

@@ -1,0 +1,17 @@
+include(GoogleTest)
+
+# vfreg_add_test(name SOURCES ... LIBS ...): one GoogleTest executable, its cases registered in ctest.
+function(vfreg_add_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock vfreg::warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+# Test-only helpers: allocation counting (replaces global new) and shared fixtures.
+add_library(vfreg_test_support STATIC support/allocation_counter.cpp)
+target_include_directories(vfreg_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(vfreg_test_support PRIVATE vfreg::warnings)
+
+add_subdirectory(geometry)
+add_subdirectory(proto)
