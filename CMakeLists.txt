@@ -34,6 +34,7 @@ find_package(spdlog REQUIRED CONFIG)
 
 add_subdirectory(geometry)
 add_subdirectory(proto)
+add_subdirectory(server/registration)
 
 if(VFREG_TESTS)
   find_package(GTest REQUIRED CONFIG)

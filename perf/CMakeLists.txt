@@ -1,3 +1,6 @@
 # Benchmarks: Google Benchmark binaries; results recorded in perf/RESULTS.md.
 add_executable(geometry_bench geometry_bench.cpp)
 target_link_libraries(geometry_bench PRIVATE vfreg::geometry benchmark::benchmark vfreg::warnings)
+
+add_executable(estep_bench estep_bench.cpp)
+target_link_libraries(estep_bench PRIVATE vfreg::registration TBB::tbb benchmark::benchmark vfreg::warnings)

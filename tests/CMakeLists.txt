@@ -15,3 +15,4 @@ target_link_libraries(vfreg_test_support PRIVATE vfreg::warnings)
 
 add_subdirectory(geometry)
 add_subdirectory(proto)
+add_subdirectory(server/registration)

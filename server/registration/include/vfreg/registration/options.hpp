@@ -1,0 +1,66 @@
+#pragma once
+// Options of the CPD registrations (Myronenko & Song, TPAMI 2010). Distances are in the caller's
+// units (millimetres for vfreg) unless a field says "normalized": with `normalize` on, both sets
+// are moved and scaled by one shared similarity so that their union has zero mean and unit RMS
+// radius, and normalized lengths are fractions of that radius.
+
+#include <functional>
+
+namespace vfreg::registration {
+
+// How the E-step sums run. Results agree to rounding.
+enum class Backend {
+  serial,  // one thread, fixed summation order
+  tbb,     // TBB parallel_for over tiles of X, per-thread accumulators
+};
+
+// What a progress callback sees each iteration. Return false to cancel.
+struct IterationInfo {
+  int iteration = 0;
+  double sigma2 = 0.0;     // σ², caller's units squared
+  double objective = 0.0;  // negative log-likelihood (plus the nonrigid regularizer)
+  double change = 0.0;     // relative change of the objective since the previous iteration
+};
+using ProgressCallback = std::function<bool(const IterationInfo&)>;
+
+struct CommonOptions {
+  double w = 0.1;             // outlier weight in [0, 1): share of the uniform component
+  int max_iterations = 150;   // EM iterations at most
+  double tolerance = 1e-6;    // stop when the objective changes by less than this, relative
+  double sigma2 = 0.0;        // initial σ² (caller's units²); 0: from the data
+  double min_sigma2 = 1e-10;  // stop when σ² falls below this (normalized units²)
+  bool normalize = true;      // work in the shared normalized frame (undone in every output)
+  Backend backend = Backend::tbb;
+  // Truncated E-step: pairs whose kernel exp(−d²/2σ²) is below this are skipped once their radius
+  // σ·sqrt(2·ln(1/ε)) is under `truncate_below` of the data's extent. 0 keeps every pair.
+  double truncation = 1e-9;
+  double truncate_below = 0.25;  // fraction of the bounding-box diagonal of both sets
+  ProgressCallback progress;     // called after each iteration; may be empty
+};
+
+struct RigidOptions : CommonOptions {
+  bool scale = false;  // also estimate an isotropic scale s
+};
+
+struct AffineOptions : CommonOptions {};
+
+enum class NonrigidSolver {
+  automatic,  // dense for small M, low rank above (the choice is reported in the stats)
+  dense,      // Cholesky of the M×M system; O(M²) memory, O(M³) time per iteration
+  lowrank,    // G ≈ QΛQᵀ (Nyström) with the Woodbury identity; O(M·K) per iteration
+  sparse,     // compactly supported Wendland kernel, CHOLMOD; G stored sparse
+};
+
+struct NonrigidOptions : CommonOptions {
+  double beta = 2.0;    // kernel width β (normalized units when `normalize`, else caller's units)
+  double lambda = 2.0;  // smoothness weight λ of the motion field
+  NonrigidSolver solver = NonrigidSolver::automatic;
+  int rank = 0;                    // low rank K; 0: chosen by `eigen_tolerance`, at most max_rank
+  int max_rank = 200;              // cap on K when chosen automatically
+  double eigen_tolerance = 1e-6;   // keep eigenvalues above this fraction of the largest
+  int dense_max_points = 1500;     // `automatic` uses dense up to this M
+  double wendland_support = 0.0;   // sparse solver's support radius (same units as β); 0: 3·β
+  unsigned seed = 1;               // Nyström landmark choice
+};
+
+}  // namespace vfreg::registration

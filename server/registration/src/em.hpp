@@ -1,0 +1,39 @@
+#pragma once
+// Internal: the EM loop shared by rigid, affine and nonrigid CPD, and the input checks.
+
+#include <functional>
+
+#include "vfreg/geometry/transform.hpp"
+#include "vfreg/registration/options.hpp"
+#include "vfreg/registration/result.hpp"
+
+namespace vfreg::registration::detail {
+
+// Both sets in the shared normalized frame (or as given when normalization is off).
+struct Frame {
+  geometry::Normalization normalization;  // identity (center 0, scale 1) when off
+  Points X, Y;
+};
+
+// Throws RegistrationError for bad sets or options; `who` names the caller in messages.
+void validate(const Points& X, const Points& Y, const CommonOptions& options, const char* who);
+Frame make_frame(const Points& X, const Points& Y, bool normalize);
+// σ² = Σ_mn |x_n − y_m|² / (3·M·N), in O(M + N).
+double initial_sigma2(const Points& X, const Points& Y);
+
+// One M-step: from the E-step, update TY and return the new σ². `regularizer` receives the motion
+// field's penalty term of the objective (0 for rigid and affine).
+using MStep = std::function<double(const EStepResult& e, Points& TY, double& regularizer)>;
+
+// Runs EM from TY with the given σ² (normalized units); fills iterations, timings, termination,
+// σ² (caller's units), pairs. Returns the final σ² (normalized).
+double run_em(const Frame& frame, double sigma2, const CommonOptions& options, const MStep& mstep, Points& TY,
+              RegistrationStats& stats);
+
+// L_corr with the final TY and σ² (truncated like the E-step when σ is small).
+Correspondences final_correspondences(const Frame& frame, const Points& TY, double sigma2, const CommonOptions& options);
+
+double seconds_since(long long start_ns);
+long long now_ns();
+
+}  // namespace vfreg::registration::detail

@@ -1,0 +1,72 @@
+// Nonrigid CPD (Myronenko & Song 2010, Fig. 4): T(Y) = Y + G·W with a Gaussian (or Wendland)
+// motion field regularized by λ.
+
+#include <cmath>
+
+#include "em.hpp"
+#include "motion_field.hpp"
+#include "vfreg/registration/cpd.hpp"
+#include "vfreg/registration/errors.hpp"
+
+namespace vfreg::registration {
+namespace detail {
+
+std::unique_ptr<MotionField> make_motion_field(const Points& Y, const NonrigidOptions& o) {
+  const Kernel gaussian{KernelKind::gaussian, o.beta};
+  switch (o.solver) {
+    case NonrigidSolver::dense: return make_dense(Y, gaussian, o.backend);
+    case NonrigidSolver::lowrank: return make_lowrank(Y, gaussian, o);
+    case NonrigidSolver::sparse:
+      return make_sparse(Y, {KernelKind::wendland, o.wendland_support > 0.0 ? o.wendland_support : 3.0 * o.beta}, o.backend);
+    case NonrigidSolver::automatic: break;
+  }
+  if (Y.rows() <= o.dense_max_points) return make_dense(Y, gaussian, o.backend);
+  return make_lowrank(Y, gaussian, o);
+}
+}  // namespace detail
+
+RegistrationResult register_nonrigid(const Points& X, const Points& Y, const NonrigidOptions& o) {
+  const long long t0 = detail::now_ns();
+  detail::validate(X, Y, o, "register_nonrigid");
+  auto bad = [](const std::string& what) { throw RegistrationError(RegistrationError::Kind::invalid_input, what); };
+  if (!(o.beta > 0.0) || !std::isfinite(o.beta)) bad("register_nonrigid: beta must be > 0");
+  if (!(o.lambda > 0.0) || !std::isfinite(o.lambda)) bad("register_nonrigid: lambda must be > 0");
+  if (o.rank < 0 || o.max_rank < 1) bad("register_nonrigid: rank must be >= 0 and max_rank >= 1");
+  if (o.rank > Y.rows()) {
+    bad("register_nonrigid: rank " + std::to_string(o.rank) + " is larger than the " + std::to_string(Y.rows()) +
+        " points of the moving set");
+  }
+  if (!(o.eigen_tolerance > 0.0 && o.eigen_tolerance < 1.0)) bad("register_nonrigid: eigen_tolerance must be in (0, 1)");
+  if (o.wendland_support < 0.0) bad("register_nonrigid: wendland_support must be >= 0");
+
+  const detail::Frame frame = detail::make_frame(X, Y, o.normalize);
+  const double scale2 = frame.normalization.scale * frame.normalization.scale;
+  RegistrationStats stats;
+  const std::unique_ptr<detail::MotionField> field = detail::make_motion_field(frame.Y, o);
+  stats.solver = field->name();
+  stats.rank = field->rank();
+  Points TY = frame.Y;
+  const double sigma2_0 = o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
+  stats.seconds_setup = detail::seconds_since(t0);
+  const detail::MStep mstep = [&](const EStepResult& e, Points& T, double& regularizer) {
+    // Fig. 4: W from the solver at this σ², T = Y + G·W, then σ² from the weighted residuals.
+    field->solve(e, frame.Y, e.sigma2, o.lambda);
+    T = frame.Y + field->displacement();
+    regularizer = 0.5 * o.lambda * field->penalty();
+    const double xPx = (frame.X.rowwise().squaredNorm().transpose() * e.Pt1)(0);
+    const double cross = (e.PX.array() * T.array()).sum();
+    const double tPt = (T.rowwise().squaredNorm().transpose() * e.P1)(0);
+    return (xPx - 2.0 * cross + tPt) / (e.Np * 3.0);
+  };
+  const double sigma2 = detail::run_em(frame, sigma2_0, o, mstep, TY, stats);
+
+  RegistrationResult r;
+  r.transform = Transform({field->stage(frame.normalization)});
+  r.moved = frame.normalization.undo(TY);
+  r.correspondences = detail::final_correspondences(frame, TY, sigma2, o);
+  r.stats = std::move(stats);
+  r.stats.seconds_total = detail::seconds_since(t0);
+  return r;
+}
+
+}  // namespace vfreg::registration
