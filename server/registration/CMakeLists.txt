@@ -5,6 +5,7 @@ add_library(vfreg_registration
   src/estep_kernel_generic.cpp
   src/estep_kernel_avx2.cpp
   src/estep_kernel_avx512.cpp
+  src/names.cpp
   src/kernel.cpp
   src/transform.cpp
   src/em.cpp

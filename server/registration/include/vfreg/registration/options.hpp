@@ -5,6 +5,7 @@
 // radius, and normalized lengths are fractions of that radius.
 
 #include <functional>
+#include <string>
 
 namespace vfreg::registration {
 
@@ -58,9 +59,17 @@ struct NonrigidOptions : CommonOptions {
   int rank = 0;                    // low rank K; 0: chosen by `eigen_tolerance`, at most max_rank
   int max_rank = 200;              // cap on K when chosen automatically
   double eigen_tolerance = 1e-6;   // keep eigenvalues above this fraction of the largest
-  int dense_max_points = 1500;     // `automatic` uses dense up to this M
+  int dense_max_points = 800;      // `automatic` uses dense up to this M
   double wendland_support = 0.0;   // sparse solver's support radius (same units as β); 0: 3·β
   unsigned seed = 1;               // Nyström landmark choice
 };
+
+}  // namespace vfreg::registration
+
+namespace vfreg::registration {
+
+// "automatic", "dense", "lowrank", "sparse"; parse_solver throws std::invalid_argument otherwise.
+const char* to_string(NonrigidSolver solver);
+NonrigidSolver parse_solver(const std::string& name);
 
 }  // namespace vfreg::registration
