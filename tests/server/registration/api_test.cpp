@@ -77,8 +77,10 @@ TEST(Transform, AppliesToOtherPointsInTheCallersUnits) {
   // A point of Y moves as Y's row does; a point between rows moves smoothly.
   const Vec3 y0 = p.Y.row(0).transpose();
   EXPECT_LT((r.transform.apply(y0) - r.moved.row(0).transpose()).norm(), 1e-9);
-  Eigen::Index near = 1;
-  ((p.Y.rowwise() - p.Y.row(0)).rowwise().squaredNorm().array() + (Eigen::ArrayXd::Unit(p.Y.rows(), 0) * 1e9)).minCoeff(&near);
+  Eigen::VectorXd d2 = (p.Y.rowwise() - p.Y.row(0)).rowwise().squaredNorm();
+  d2[0] = 1e300;
+  Eigen::Index near = 0;
+  d2.minCoeff(&near);
   const Vec3 mid = 0.5 * (p.Y.row(0) + p.Y.row(near)).transpose();
   const Vec3 moved_mid = r.transform.apply(mid);
   EXPECT_LT((moved_mid - 0.5 * (r.moved.row(0) + r.moved.row(near)).transpose()).norm(), 0.1);
