@@ -4,3 +4,6 @@ target_link_libraries(geometry_bench PRIVATE vfreg::geometry benchmark::benchmar
 
 add_executable(estep_bench estep_bench.cpp)
 target_link_libraries(estep_bench PRIVATE vfreg::registration TBB::tbb benchmark::benchmark vfreg::warnings)
+
+add_executable(cpd_scenarios cpd_scenarios.cpp)
+target_link_libraries(cpd_scenarios PRIVATE vfreg::registration TBB::tbb vfreg::warnings)

@@ -3,8 +3,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 #include <string>
 
+#include "vfreg/geometry/kdtree.hpp"
 #include "vfreg/registration/errors.hpp"
 
 namespace vfreg::registration::detail {
@@ -79,7 +82,8 @@ double initial_sigma2(const Points& X, const Points& Y) {
 }
 
 double run_em(const Frame& frame, double sigma2, const CommonOptions& o, const MStep& mstep, Points& TY,
-              RegistrationStats& stats) {
+              RegistrationStats& stats, double stop_sigma2) {
+  const int base = stats.iterations;
   const double N = static_cast<double>(frame.X.rows());
   const double extent = diagonal(frame.X, frame.Y);
   const double scale2 = frame.normalization.scale * frame.normalization.scale;
@@ -90,7 +94,7 @@ double run_em(const Frame& frame, double sigma2, const CommonOptions& o, const M
     long long t0 = now_ns();
     if (use_truncation(o, sigma2, extent)) {
       estep_truncated(frame.X, TY, sigma2, o.w, o.truncation, o.backend, e);
-      ++stats.truncated_iterations;
+      stats.truncated_iterations += e.truncated ? 1 : 0;
     } else {
       estep_exact(frame.X, TY, sigma2, o.w, o.backend, e);
     }
@@ -98,35 +102,93 @@ double run_em(const Frame& frame, double sigma2, const CommonOptions& o, const M
     stats.pairs += e.pairs;
     if (!(e.Np > 1e-300) || !std::isfinite(e.Np)) {
       throw RegistrationError(RegistrationError::Kind::numerical,
-                              "registration: no point of X is explained by Y at iteration " + std::to_string(it) +
+                              "registration: no point of X is explained by Y at iteration " + std::to_string(base + it) +
                                   " (σ² " + std::to_string(sigma2 * scale2) + "); the sets do not overlap or w is too large");
     }
     // Negative log-likelihood at this E-step (up to constants), plus the motion-field penalty.
     const double objective = -e.log_denominators + 1.5 * N * std::log(sigma2) + regularizer;
     t0 = now_ns();
-    const double next = mstep(e, TY, regularizer);
+    const double next = mstep(frame.X, e, TY, regularizer);
     stats.seconds_mstep += seconds_since(t0);
-    stats.iterations = it;
+    stats.iterations = base + it;
     stats.objective = objective;
     const double change = it == 1 ? std::numeric_limits<double>::infinity()
                                   : std::abs(objective - previous) / std::max(std::abs(objective), 1e-300);
     previous = objective;
     if (!std::isfinite(next)) {
-      throw RegistrationError(RegistrationError::Kind::numerical, "registration: σ² became NaN at iteration " + std::to_string(it));
+      throw RegistrationError(RegistrationError::Kind::numerical,
+                              "registration: σ² became NaN at iteration " + std::to_string(base + it));
     }
     const bool floor = next <= o.min_sigma2;
     sigma2 = floor ? o.min_sigma2 : next;
-    if (o.progress && !o.progress({it, sigma2 * scale2, objective, change})) {
+    if (o.progress && !o.progress({base + it, sigma2 * scale2, objective, change})) {
       stats.termination = Termination::cancelled;
       break;
     }
-    if (floor || change < o.tolerance) {
+    if (floor || change < o.tolerance || sigma2 <= stop_sigma2) {
       stats.termination = Termination::converged;
       break;
     }
   }
   stats.sigma2 = sigma2 * scale2;
   return sigma2;
+}
+
+namespace {
+
+// A deterministic random subset of at most `count` rows.
+Points subsample(const Points& P, Eigen::Index count, unsigned seed) {
+  if (P.rows() <= count) return P;
+  std::vector<Eigen::Index> idx(static_cast<size_t>(P.rows()));
+  for (Eigen::Index i = 0; i < P.rows(); ++i) idx[i] = i;
+  std::mt19937_64 rng(seed);
+  for (Eigen::Index i = 0; i < count; ++i) {
+    const auto j = i + static_cast<Eigen::Index>(rng() % static_cast<std::uint64_t>(P.rows() - i));
+    std::swap(idx[i], idx[j]);
+  }
+  Points out(count, 3);
+  for (Eigen::Index i = 0; i < count; ++i) out.row(i) = P.row(idx[i]);
+  return out;
+}
+
+}  // namespace
+
+// Mean distance from each point to its nearest neighbour: the sampling spacing.
+double spacing(const Points& P) {
+  if (P.rows() < 2) return 0.0;
+  const geometry::KdTree tree(P);
+  const Eigen::Index step = std::max<Eigen::Index>(1, P.rows() / 500);
+  double sum = 0.0;
+  int count = 0;
+  for (Eigen::Index i = 0; i < P.rows(); i += step, ++count) sum += std::sqrt(tree.knn(P.row(i).transpose(), 2)[1].distance2);
+  return sum / count;
+}
+
+double run_coarse_to_fine(const Frame& frame, double sigma2, const CommonOptions& o, const PhaseFactory& factory,
+                          Points& TY, RegistrationStats& stats) {
+  // Levels of 4× more points each, up to the full sets; a level hands over once σ is down to twice
+  // its own sampling spacing, below which its subsample no longer describes the surface.
+  std::vector<Eigen::Index> sizes;
+  const Eigen::Index smaller = std::min(frame.X.rows(), frame.Y.rows());
+  for (Eigen::Index n = o.coarse_points; o.coarse_points > 0 && 4 * n <= smaller; n *= 4) sizes.push_back(n);
+  unsigned seed = 11;
+  std::function<Points(const Points&)> carry;  // the previous level's T, valid until the next factory call
+  for (const Eigen::Index n : sizes) {
+    Frame sub{frame.normalization, subsample(frame.X, n, seed), subsample(frame.Y, n, seed + 1)};
+    seed += 2;
+    const double gap = 2.0 * spacing(sub.Y);
+    Points TYs = carry ? carry(sub.Y) : sub.Y;
+    const Phase phase = factory(sub.Y, true);
+    sigma2 = run_em(sub, sigma2, o, phase.mstep, TYs, stats, gap * gap);
+    carry = phase.carry;
+    if (stats.termination == Termination::cancelled) {
+      TY = carry(frame.Y);
+      return sigma2;
+    }
+  }
+  if (carry) TY = carry(frame.Y);
+  const Phase phase = factory(frame.Y, false);
+  return run_em(frame, sigma2, o, phase.mstep, TY, stats);
 }
 
 Correspondences final_correspondences(const Frame& frame, const Points& TY, double sigma2, const CommonOptions& o) {

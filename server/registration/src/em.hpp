@@ -21,14 +21,29 @@ Frame make_frame(const Points& X, const Points& Y, bool normalize);
 // σ² = Σ_mn |x_n − y_m|² / (3·M·N), in O(M + N).
 double initial_sigma2(const Points& X, const Points& Y);
 
-// One M-step: from the E-step, update TY and return the new σ². `regularizer` receives the motion
-// field's penalty term of the objective (0 for rigid and affine).
-using MStep = std::function<double(const EStepResult& e, Points& TY, double& regularizer)>;
+// One M-step: from the E-step of data X, update TY and return the new σ². `regularizer` receives
+// the motion field's penalty term of the objective (0 for rigid and affine).
+using MStep = std::function<double(const Points& X, const EStepResult& e, Points& TY, double& regularizer)>;
 
-// Runs EM from TY with the given σ² (normalized units); fills iterations, timings, termination,
-// σ² (caller's units), pairs. Returns the final σ² (normalized).
+// Runs EM from TY with the given σ² (normalized units) until convergence, max_iterations, or σ²
+// below stop_sigma2; adds to the iterations, timings and pairs already in stats and sets the
+// termination and σ² (caller's units). Returns the final σ² (normalized).
 double run_em(const Frame& frame, double sigma2, const CommonOptions& options, const MStep& mstep, Points& TY,
-              RegistrationStats& stats);
+              RegistrationStats& stats, double stop_sigma2 = 0.0);
+
+// A model's M-step bound to one moving set, and how to carry its current state to another set.
+struct Phase {
+  MStep mstep;
+  std::function<Points(const Points& Y)> carry;  // T(Y) from the parameters learned so far
+};
+using PhaseFactory = std::function<Phase(const Points& Y, bool coarse)>;
+
+// Coarse to fine: while σ is large the mixture is smooth, so EM first runs on random subsets
+// (options.coarse_points, then 4× as many, ...), each until σ is down to twice its spacing, and
+// carries the result to the next; it finishes on the full sets. Small problems go straight to
+// the full sets. TY ends as the last phase's T(Y).
+double run_coarse_to_fine(const Frame& frame, double sigma2, const CommonOptions& options, const PhaseFactory& factory,
+                          Points& TY, RegistrationStats& stats);
 
 // L_corr with the final TY and σ² (truncated like the E-step when σ is small).
 Correspondences final_correspondences(const Frame& frame, const Points& TY, double sigma2, const CommonOptions& options);

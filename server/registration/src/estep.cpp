@@ -10,7 +10,6 @@
 #include <vector>
 
 #include "estep_kernels.hpp"
-#include "vfreg/geometry/kdtree.hpp"
 
 namespace vfreg::registration {
 namespace {
@@ -20,6 +19,7 @@ using detail::kTileRows;
 using Index = Eigen::Index;
 
 constexpr double kFar = 1e100;  // padding centroids: their kernel value is exactly 0
+constexpr double kGatherWorthIt = 0.6;  // truncate only when it keeps under this share of the pairs
 
 // T(Y) by coordinate, padded to a multiple of the widest vector.
 struct SoA {
@@ -102,55 +102,150 @@ void run_exact(const Points& X, const Points& TY, double sigma2, double w, Backe
   combine(parts, M, out, corr);
   out.pairs = static_cast<long long>(M) * N;
   out.sigma2 = sigma2;
+  out.truncated = false;
 }
+
+// Uniform grid of cell side ≥ r over X and T(Y): every centroid within r of an x lies in the 27
+// cells around the x's cell. Each cell's x's run through the same vectorized tile kernel against
+// the centroids gathered from those cells, so a truncated pair costs what an exact one does.
+struct Grid {
+  geometry::Vec3 lo;
+  double h = 1.0;
+  std::int64_t dims[3] = {1, 1, 1};
+
+  Grid(const Points& A, const Points& B, double radius) {
+    const Eigen::RowVector3d mn = A.colwise().minCoeff().cwiseMin(B.colwise().minCoeff());
+    const Eigen::RowVector3d mx = A.colwise().maxCoeff().cwiseMax(B.colwise().maxCoeff());
+    lo = mn.transpose();
+    h = std::max(radius, (mx - mn).maxCoeff() / 1e6);
+    for (int d = 0; d < 3; ++d) dims[d] = static_cast<std::int64_t>((mx[d] - mn[d]) / h) + 1;
+  }
+  std::int64_t coord(double v, int d) const {
+    return std::clamp<std::int64_t>(static_cast<std::int64_t>((v - lo[d]) / h), 0, dims[d] - 1);
+  }
+  std::int64_t key(std::int64_t i, std::int64_t j, std::int64_t k) const { return (i * dims[1] + j) * dims[2] + k; }
+  std::int64_t key_of(const double* p) const { return key(coord(p[0], 0), coord(p[1], 1), coord(p[2], 2)); }
+};
+
+// Points sorted by cell: cells[c] = {key, first, end} into order.
+struct Buckets {
+  std::vector<Index> order;
+  std::vector<std::int64_t> keys;
+  std::vector<Index> start;  // keys.size() + 1 offsets into order
+
+  Buckets(const Points& P, const Grid& g) {
+    std::vector<std::pair<std::int64_t, Index>> kv(static_cast<size_t>(P.rows()));
+    for (Index i = 0; i < P.rows(); ++i) kv[i] = {g.key_of(P.data() + 3 * i), i};
+    std::sort(kv.begin(), kv.end());
+    order.resize(kv.size());
+    for (size_t i = 0; i < kv.size(); ++i) {
+      order[i] = kv[i].second;
+      if (i == 0 || kv[i].first != kv[i - 1].first) keys.push_back(kv[i].first), start.push_back(static_cast<Index>(i));
+    }
+    start.push_back(static_cast<Index>(kv.size()));
+  }
+  // Range of `order` holding the points of the cells with keys in [k0, k1].
+  std::pair<Index, Index> range(std::int64_t k0, std::int64_t k1) const {
+    const auto first = std::lower_bound(keys.begin(), keys.end(), k0) - keys.begin();
+    const auto end = std::upper_bound(keys.begin(), keys.end(), k1) - keys.begin();
+    return {start[first], start[end]};
+  }
+};
 
 void run_truncated(const Points& X, const Points& TY, double sigma2, double w, double epsilon, Backend backend,
                    EStepResult& out, Correspondences* corr) {
   const Index M = TY.rows(), N = X.rows();
-  const double c = outlier_constant(sigma2, w, M, N);
   const double radius = std::sqrt(2.0 * sigma2 * std::log(1.0 / epsilon));
-  const geometry::KdTree tree(TY);
+  const Grid grid(X, TY, radius);
+  const Buckets ys(TY, grid), xs(X, grid);
+  // The 3 × 3 runs of `order` (z-neighbours are consecutive keys) holding the centroids near a cell.
+  auto neighbour_runs = [&](std::int64_t key, auto&& visit) {
+    const std::int64_t iz = key % grid.dims[2], iy = (key / grid.dims[2]) % grid.dims[1], ix = key / (grid.dims[2] * grid.dims[1]);
+    for (std::int64_t a = std::max<std::int64_t>(ix - 1, 0); a <= std::min(ix + 1, grid.dims[0] - 1); ++a) {
+      for (std::int64_t b = std::max<std::int64_t>(iy - 1, 0); b <= std::min(iy + 1, grid.dims[1] - 1); ++b) {
+        const auto [first, end] = ys.range(grid.key(a, b, std::max<std::int64_t>(iz - 1, 0)),
+                                           grid.key(a, b, std::min(iz + 1, grid.dims[2] - 1)));
+        visit(first, end);
+      }
+    }
+  };
+  // Where the cells are too coarse to skip much, the dense tiles are faster than gathering.
+  double planned = 0.0;
+  for (size_t cell = 0; cell < xs.keys.size(); ++cell) {
+    Index gathered = 0;
+    neighbour_runs(xs.keys[cell], [&](Index first, Index end) { gathered += end - first; });
+    planned += static_cast<double>(gathered) * static_cast<double>(xs.start[cell + 1] - xs.start[cell]);
+  }
+  if (planned > kGatherWorthIt * static_cast<double>(M) * static_cast<double>(N)) {
+    run_exact(X, TY, sigma2, w, backend, out, corr);
+    return;
+  }
+  out.truncated = true;
+  const detail::KernelSet& k = detail::kernels();
   const bool tracking = corr != nullptr;
   out.Pt1.resize(N);
   if (corr) corr->reverse.setConstant(N, -1);
   struct Local {
-    Accum sums;
-    std::vector<Index> hits;
-    std::vector<double> arg, kv;
+    Accum sums;  // over all M
+    std::vector<Index> gathered;
+    std::vector<double> yx, yy, yz, p1, pxx, pxy, pxz, buf, best_p, xbuf, pt1;
+    std::vector<std::int32_t> best_n, reverse;
     long long pairs = 0;
   };
-  tbb::enumerable_thread_specific<Local> locals([&] { return Local{Accum(M, tracking, false), {}, {}, {}, 0}; });
-  const double neg_half_inv_s2 = -0.5 / sigma2;
-  const detail::ExpFn exp_fn = detail::kernels().exp;
-  for_each_chunk(backend, N, 256, [&](Index n0, Index n1) {
+  tbb::enumerable_thread_specific<Local> locals([&] { return Local{Accum(M, tracking, false), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, 0}; });
+  const double c = outlier_constant(sigma2, w, M, N);
+  const Index cells = static_cast<Index>(xs.keys.size());
+  for_each_chunk(backend, cells, 8, [&](Index c0, Index c1) {
     Local& l = locals.local();
-    for (Index n = n0; n < n1; ++n) {
-      const geometry::Vec3 x = X.row(n).transpose();
-      l.hits.clear(), l.arg.clear();
-      tree.for_each_within(x, radius, [&](Index m, double d2) {
-        l.hits.push_back(m);
-        l.arg.push_back(d2 * neg_half_inv_s2);
+    for (Index cell = c0; cell < c1; ++cell) {
+      l.gathered.clear();
+      neighbour_runs(xs.keys[cell], [&](Index first, Index end) {
+        for (Index i = first; i < end; ++i) l.gathered.push_back(ys.order[i]);
       });
-      const auto k = static_cast<std::int64_t>(l.hits.size());
-      l.kv.resize(l.hits.size());
-      exp_fn(l.arg.data(), l.kv.data(), k);  // the same vectorized exp as the exact kernel
-      double den = 0.0, best = -1.0;
-      Index best_m = -1;
-      for (std::int64_t i = 0; i < k; ++i) {
-        den += l.kv[i];
-        if (l.kv[i] > best) best = l.kv[i], best_m = l.hits[i];
+      const Index G = static_cast<Index>(l.gathered.size());
+      const Index x0 = xs.start[cell], nx = xs.start[cell + 1] - x0;
+      if (G == 0) {  // only outliers here
+        for (Index j = 0; j < nx; ++j) {
+          out.Pt1[xs.order[x0 + j]] = 0.0;
+          l.sums.log_sum += std::log(c > 0.0 ? c : 1e-300);
+        }
+        continue;
       }
-      l.pairs += k;
-      const double d = den + c, inv = d > 0.0 ? 1.0 / d : 0.0;
-      out.Pt1[n] = den * inv;
-      l.sums.log_sum += std::log(d);
-      if (tracking) corr->reverse[n] = static_cast<int>(best_m);
-      for (std::int64_t i = 0; i < k; ++i) {
-        const Index m = l.hits[i];
-        const double p = l.kv[i] * inv;
-        l.sums.p1[m] += p;
-        l.sums.pxx[m] += p * x.x(), l.sums.pxy[m] += p * x.y(), l.sums.pxz[m] += p * x.z();
-        if (tracking && p > l.sums.best_p[m]) l.sums.best_p[m] = p, l.sums.best_n[m] = static_cast<std::int32_t>(n);
+      const Index Gp = (G + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
+      l.yx.assign(Gp, kFar), l.yy.assign(Gp, kFar), l.yz.assign(Gp, kFar);
+      for (Index i = 0; i < G; ++i) {
+        const Index m = l.gathered[i];
+        l.yx[i] = TY(m, 0), l.yy[i] = TY(m, 1), l.yz[i] = TY(m, 2);
+      }
+      l.p1.assign(Gp, 0.0), l.pxx.assign(Gp, 0.0), l.pxy.assign(Gp, 0.0), l.pxz.assign(Gp, 0.0);
+      l.buf.resize(kTileRows * Gp);
+      if (tracking) l.best_p.assign(Gp, -1.0), l.best_n.assign(Gp, -1), l.reverse.resize(nx);
+      l.xbuf.resize(3 * nx), l.pt1.resize(nx);
+      for (Index j = 0; j < nx; ++j) {
+        const Index n = xs.order[x0 + j];
+        l.xbuf[3 * j] = X(n, 0), l.xbuf[3 * j + 1] = X(n, 1), l.xbuf[3 * j + 2] = X(n, 2);
+      }
+      const detail::TileInput in{l.yx.data(), l.yy.data(), l.yz.data(), Gp, -0.5 / sigma2, c};
+      for (Index t = 0; t < nx; t += kTileRows) {
+        const Index count = std::min<Index>(kTileRows, nx - t);
+        const detail::TileAccum acc{l.p1.data(), l.pxx.data(), l.pxy.data(), l.pxz.data(),
+                                    tracking ? l.best_p.data() : nullptr, tracking ? l.best_n.data() : nullptr, t};
+        (tracking ? k.tile_tracking : k.tile)(in, l.xbuf.data() + 3 * t, count, l.buf.data(), acc, l.pt1.data() + t,
+                                              &l.sums.log_sum, tracking ? l.reverse.data() + t : nullptr);
+      }
+      l.pairs += static_cast<long long>(G) * nx;
+      for (Index i = 0; i < G; ++i) {
+        const Index m = l.gathered[i];
+        l.sums.p1[m] += l.p1[i];
+        l.sums.pxx[m] += l.pxx[i], l.sums.pxy[m] += l.pxy[i], l.sums.pxz[m] += l.pxz[i];
+        if (tracking && l.best_p[i] > l.sums.best_p[m]) {
+          l.sums.best_p[m] = l.best_p[i], l.sums.best_n[m] = static_cast<std::int32_t>(xs.order[x0 + l.best_n[i]]);
+        }
+      }
+      for (Index j = 0; j < nx; ++j) {
+        const Index n = xs.order[x0 + j];
+        out.Pt1[n] = l.pt1[j];
+        if (tracking) corr->reverse[n] = static_cast<int>(l.gathered[l.reverse[j]]);
       }
     }
   });

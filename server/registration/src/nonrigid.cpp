@@ -42,23 +42,34 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
   const detail::Frame frame = detail::make_frame(X, Y, o.normalize);
   const double scale2 = frame.normalization.scale * frame.normalization.scale;
   RegistrationStats stats;
-  const std::unique_ptr<detail::MotionField> field = detail::make_motion_field(frame.Y, o);
-  stats.solver = field->name();
-  stats.rank = field->rank();
+  std::unique_ptr<detail::MotionField> field;
   Points TY = frame.Y;
   const double sigma2_0 = o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
-  stats.seconds_setup = detail::seconds_since(t0);
-  const detail::MStep mstep = [&](const EStepResult& e, Points& T, double& regularizer) {
-    // Fig. 4: W from the solver at this σ², T = Y + G·W, then σ² from the weighted residuals.
-    field->solve(e, frame.Y, e.sigma2, o.lambda);
-    T = frame.Y + field->displacement();
-    regularizer = 0.5 * o.lambda * field->penalty();
-    const double xPx = (frame.X.rowwise().squaredNorm().transpose() * e.Pt1)(0);
-    const double cross = (e.PX.array() * T.array()).sum();
-    const double tPt = (T.rowwise().squaredNorm().transpose() * e.P1)(0);
-    return (xPx - 2.0 * cross + tPt) / (e.Np * 3.0);
+  const detail::PhaseFactory factory = [&](const Points& Yp, bool coarse) {
+    NonrigidOptions po = o;
+    if (coarse) po.solver = NonrigidSolver::lowrank;  // a coarse field is smooth at large σ anyway
+    field = detail::make_motion_field(Yp, po);
+    stats.solver = field->name();
+    stats.rank = field->rank();
+    detail::Phase phase;
+    phase.mstep = [&, Yp](const Points& X, const EStepResult& e, Points& T, double& regularizer) {
+      // Fig. 4: W from the solver at this σ², T = Y + G·W, then σ² from the weighted residuals.
+      field->solve(e, Yp, e.sigma2, o.lambda);
+      T = Yp + field->displacement();
+      regularizer = 0.5 * o.lambda * field->penalty();
+      const double xPx = (X.rowwise().squaredNorm().transpose() * e.Pt1)(0);
+      const double cross = (e.PX.array() * T.array()).sum();
+      const double tPt = (T.rowwise().squaredNorm().transpose() * e.P1)(0);
+      return (xPx - 2.0 * cross + tPt) / (e.Np * 3.0);
+    };
+    phase.carry = [&](const Points& Yall) {
+      const NonrigidStage s = field->stage(geometry::Normalization{});
+      return Points(Yall + kernel_apply(Yall, s.centers, s.coefficients, s.kernel, o.backend));
+    };
+    return phase;
   };
-  const double sigma2 = detail::run_em(frame, sigma2_0, o, mstep, TY, stats);
+  stats.seconds_setup = detail::seconds_since(t0);
+  const double sigma2 = detail::run_coarse_to_fine(frame, sigma2_0, o, factory, TY, stats);
 
   RegistrationResult r;
   r.transform = Transform({field->stage(frame.normalization)});

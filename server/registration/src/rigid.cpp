@@ -63,20 +63,25 @@ RegistrationResult register_rigid(const Points& X, const Points& Y, const RigidO
   Points TY = frame.Y;
   const double sigma2_0 = o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
   stats.seconds_setup = detail::seconds_since(t0);
-  const detail::MStep mstep = [&](const EStepResult& e, Points& T, double&) {
-    const Moments m = moments(frame.X, frame.Y, e);
-    // Fig. 2: R = U·diag(1, 1, det(UVᵀ))·Vᵀ from the SVD of A.
-    const Eigen::JacobiSVD<Mat3> svd(m.A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Mat3 C = Mat3::Identity();
-    C(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
-    S.R = svd.matrixU() * C * svd.matrixV().transpose();
-    const double trAR = (m.A.transpose() * S.R).trace(), yPy = m.YPY.trace();
-    S.s = o.scale && yPy > 0.0 ? trAR / yPy : 1.0;
-    S.t = m.mu_x - S.s * (S.R * m.mu_y);
-    T = S.apply(frame.Y);
-    return (m.xPx - 2.0 * S.s * trAR + S.s * S.s * yPy) / (e.Np * 3.0);
+  const detail::PhaseFactory factory = [&](const Points& Yp, bool) {
+    detail::Phase phase;
+    phase.mstep = [&, Yp](const Points& X, const EStepResult& e, Points& T, double&) {
+      const Moments m = moments(X, Yp, e);
+      // Fig. 2: R = U·diag(1, 1, det(UVᵀ))·Vᵀ from the SVD of A.
+      const Eigen::JacobiSVD<Mat3> svd(m.A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+      Mat3 C = Mat3::Identity();
+      C(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
+      S.R = svd.matrixU() * C * svd.matrixV().transpose();
+      const double trAR = (m.A.transpose() * S.R).trace(), yPy = m.YPY.trace();
+      S.s = o.scale && yPy > 0.0 ? trAR / yPy : 1.0;
+      S.t = m.mu_x - S.s * (S.R * m.mu_y);
+      T = S.apply(Yp);
+      return (m.xPx - 2.0 * S.s * trAR + S.s * S.s * yPy) / (e.Np * 3.0);
+    };
+    phase.carry = [&](const Points& Yall) { return S.apply(Yall); };
+    return phase;
   };
-  const double sigma2 = detail::run_em(frame, sigma2_0, o, mstep, TY, stats);
+  const double sigma2 = detail::run_coarse_to_fine(frame, sigma2_0, o, factory, TY, stats);
   return finish(frame, Y, o, sigma2, TY, RigidStage{denormalize(S, frame.normalization)}, std::move(stats), t0);
 }
 
@@ -95,22 +100,31 @@ RegistrationResult register_affine(const Points& X, const Points& Y, const Affin
   Points TY = frame.Y;
   const double sigma2_0 = o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
   stats.seconds_setup = detail::seconds_since(t0);
-  const detail::MStep mstep = [&](const EStepResult& e, Points& T, double&) {
-    const Moments m = moments(frame.X, frame.Y, e);
-    // Fig. 3: B = (X̂ᵀPᵀŶ)(Ŷᵀd(P1)Ŷ)⁻¹.
-    const Eigen::SelfAdjointEigenSolver<Mat3> eig(m.YPY);
-    if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(2))) {
-      throw RegistrationError(RegistrationError::Kind::numerical,
-                              "register_affine: the weighted moving set is planar or degenerate; an affine map is undetermined "
-                              "(use rigid or nonrigid)");
-    }
-    B = m.A * m.YPY.inverse();
-    t = m.mu_x - B * m.mu_y;
-    T = frame.Y * B.transpose();
-    T.rowwise() += t.transpose();
-    return (m.xPx - (m.A * B.transpose()).trace()) / (e.Np * 3.0);
+  const detail::PhaseFactory factory = [&](const Points& Yp, bool) {
+    detail::Phase phase;
+    phase.mstep = [&, Yp](const Points& X, const EStepResult& e, Points& T, double&) {
+      const Moments m = moments(X, Yp, e);
+      // Fig. 3: B = (X̂ᵀPᵀŶ)(Ŷᵀd(P1)Ŷ)⁻¹.
+      const Eigen::SelfAdjointEigenSolver<Mat3> eig(m.YPY);
+      if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(2))) {
+        throw RegistrationError(RegistrationError::Kind::numerical,
+                                "register_affine: the weighted moving set is planar or degenerate; an affine map is "
+                                "undetermined (use rigid or nonrigid)");
+      }
+      B = m.A * m.YPY.inverse();
+      t = m.mu_x - B * m.mu_y;
+      T = Yp * B.transpose();
+      T.rowwise() += t.transpose();
+      return (m.xPx - (m.A * B.transpose()).trace()) / (e.Np * 3.0);
+    };
+    phase.carry = [&](const Points& Yall) {
+      Points T = Yall * B.transpose();
+      T.rowwise() += t.transpose();
+      return T;
+    };
+    return phase;
   };
-  const double sigma2 = detail::run_em(frame, sigma2_0, o, mstep, TY, stats);
+  const double sigma2 = detail::run_coarse_to_fine(frame, sigma2_0, o, factory, TY, stats);
   // Caller's frame: x = s·(B·(y − c)/s + t) + c = B·y + s·t + c − B·c.
   const geometry::Normalization& n = frame.normalization;
   AffineStage stage{B, n.scale * t + n.center - B * n.center};

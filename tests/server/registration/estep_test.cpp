@@ -65,7 +65,7 @@ TEST(ExactEStep, SerialTbbAndThreadCountsAgree) {
 TEST(TruncatedEStep, StaysWithinItsStatedBound) {
   const Points X = random_cloud(800, 5), Y = random_cloud(700, 6);
   for (double eps : {1e-6, 1e-9, 1e-12}) {
-    const double sigma2 = 1.0, w = 0.1;
+    const double sigma2 = 0.25, w = 0.1;
     EStepResult exact, trunc;
     estep_exact(X, Y, sigma2, w, Backend::tbb, exact);
     estep_truncated(X, Y, sigma2, w, eps, Backend::tbb, trunc);

@@ -21,6 +21,8 @@ struct EStepResult {
   double log_denominators = 0.0;   // Σ_n log(Σ_m k_mn + c): the data term of the likelihood
   long long pairs = 0;             // kernel values evaluated
   double sigma2 = 0.0;             // the σ² these posteriors were computed with
+  bool truncated = false;          // pairs were skipped (estep_truncated falls back to every pair
+                                   // when its grid would keep most of them)
 };
 
 // P_mn = k_mn / (Σ_k k_kn + c), k_mn = exp(−|x_n − y_m|² / 2σ²), c = (2πσ²)^{3/2}·w/(1−w)·M/N.
@@ -30,7 +32,9 @@ double outlier_constant(double sigma2, double w, Eigen::Index M, Eigen::Index N)
 void estep_exact(const Points& X, const Points& TY, double sigma2, double w, Backend backend,
                  EStepResult& out);
 
-// Only pairs within r = σ·sqrt(2·ln(1/ε)) (kd-tree over TY): each skipped kernel value is < ε, so
+// Only pairs near each other: a uniform grid of cell side r = σ·sqrt(2·ln(1/ε)), rebuilt per call,
+// pairs each x with the centroids of the 27 cells around it (a superset of those within r), and the
+// tiles run through the same vectorized kernel as the exact E-step. Each skipped kernel value is < ε, so
 // every denominator is low by at most (M − kept)·ε and each P1, Pt1, PX entry is off by at most
 // N·M·ε / c relative to the exact E-step (c is the outlier constant above).
 void estep_truncated(const Points& X, const Points& TY, double sigma2, double w, double epsilon,

@@ -4,6 +4,7 @@
 // are moved and scaled by one shared similarity so that their union has zero mean and unit RMS
 // radius, and normalized lengths are fractions of that radius.
 
+#include <Eigen/Core>
 #include <functional>
 #include <string>
 
@@ -26,7 +27,7 @@ using ProgressCallback = std::function<bool(const IterationInfo&)>;
 
 struct CommonOptions {
   double w = 0.1;             // outlier weight in [0, 1): share of the uniform component
-  int max_iterations = 150;   // EM iterations at most
+  int max_iterations = 150;   // EM iterations at most (per level of the coarse-to-fine pyramid)
   double tolerance = 1e-6;    // stop when the objective changes by less than this, relative
   double sigma2 = 0.0;        // initial σ² (caller's units²); 0: from the data
   double min_sigma2 = 1e-10;  // stop when σ² falls below this (normalized units²)
@@ -35,7 +36,12 @@ struct CommonOptions {
   // Truncated E-step: pairs whose kernel exp(−d²/2σ²) is below this are skipped once their radius
   // σ·sqrt(2·ln(1/ε)) is under `truncate_below` of the data's extent. 0 keeps every pair.
   double truncation = 1e-9;
-  double truncate_below = 0.25;  // fraction of the bounding-box diagonal of both sets
+  double truncate_below = 0.5;   // fraction of the bounding-box diagonal of both sets (the E-step
+                                 // still runs every pair where its grid would keep most of them)
+  // Coarse to fine: while σ is large, EM runs on random subsets of this many points of each set,
+  // then of 4× as many, and so on (while both sets are at least 4× larger), handing over when σ
+  // falls to twice the subset's spacing; it finishes on all points. 0: always all points.
+  Eigen::Index coarse_points = 2000;
   ProgressCallback progress;     // called after each iteration; may be empty
 };
 
