@@ -21,3 +21,4 @@ target_include_directories(vfreg_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(vfreg_geometry
   PUBLIC Eigen3::Eigen nanoflann::nanoflann
   PRIVATE nlohmann_json::nlohmann_json vfreg::warnings)
+add_subdirectory(phantom)

@@ -7,3 +7,6 @@ target_link_libraries(estep_bench PRIVATE vfreg::registration TBB::tbb benchmark
 
 add_executable(cpd_scenarios cpd_scenarios.cpp)
 target_link_libraries(cpd_scenarios PRIVATE vfreg::registration TBB::tbb vfreg::warnings)
+
+add_executable(phantom_accuracy phantom_accuracy.cpp)
+target_link_libraries(phantom_accuracy PRIVATE vfreg::registration vfreg::phantom vfreg::warnings)

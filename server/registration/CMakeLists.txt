@@ -9,8 +9,10 @@ add_library(vfreg_registration
   src/kernel.cpp
   src/transform.cpp
   src/em.cpp
+  src/procrustes.cpp
   src/rigid.cpp
   src/nonrigid.cpp
+  src/deformable.cpp
   src/motion_field_dense.cpp
   src/motion_field_lowrank.cpp
   src/motion_field_sparse.cpp)

@@ -1,5 +1,6 @@
 #include "em.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -14,6 +15,7 @@ namespace vfreg::registration::detail {
 namespace {
 
 constexpr Eigen::Index kMaxPoints = 50'000'000;
+constexpr double kWeightFloor = 1e-3;  // least mixing weight a_m (mean 1) when they adapt
 
 [[noreturn]] void bad(const std::string& what) { throw RegistrationError(RegistrationError::Kind::invalid_input, what); }
 
@@ -81,57 +83,134 @@ double initial_sigma2(const Points& X, const Points& Y) {
   return (M * sx + N * sy - 2.0 * mx.dot(my)) / (3.0 * M * N);
 }
 
-double run_em(const Frame& frame, double sigma2, const CommonOptions& o, const MStep& mstep, Points& TY,
-              RegistrationStats& stats, double stop_sigma2) {
+void run_em(const Frame& frame, const CommonOptions& o, const MStep& mstep, EmState& state, RegistrationStats& stats,
+            double stop_sigma2) {
   const int base = stats.iterations;
   const double N = static_cast<double>(frame.X.rows());
   const double extent = diagonal(frame.X, frame.Y);
   const double scale2 = frame.normalization.scale * frame.normalization.scale;
-  double previous = std::numeric_limits<double>::quiet_NaN(), regularizer = 0.0;
+  const double floor = o.sigma2_floor / scale2;
+  double regularizer = 0.0;
   EStepResult e;
-  stats.termination = Termination::max_iterations;
-  for (int it = 1; it <= o.max_iterations; ++it) {
+  const Eigen::Index M = state.TY.rows();
+  if (state.weights.size() != M) {
+    state.weights = o.centroid_weights.size() == M ? Eigen::VectorXd(o.centroid_weights.cwiseMax(0.0))
+                                                    : Eigen::VectorXd::Ones(M);
+    if (!(state.weights.sum() > 0.0)) state.weights.setOnes();
+    state.weights *= static_cast<double>(M) / state.weights.sum();
+  }
+  const bool weighted = o.adapt_weights || o.centroid_weights.size() == M;
+  const Eigen::VectorXd* weights = weighted ? &state.weights : nullptr;
+
+  // One EM map (TY, σ²) → (TY', σ²'): returns the objective at the input (negative log-likelihood
+  // up to constants, plus the motion-field penalty of the output), or false where the input
+  // explains no data point (possible for an extrapolated state).
+  struct Step {
+    double objective = 0.0, sigma2 = 0.0;
+    bool ok = false;
+  };
+  auto em_map = [&](const Points& TY_in, double s2, Points& TY_out) {
+    Step step;
     long long t0 = now_ns();
-    if (use_truncation(o, sigma2, extent)) {
-      estep_truncated(frame.X, TY, sigma2, o.w, o.truncation, o.backend, e);
+    if (use_truncation(o, s2, extent)) {
+      estep_truncated(frame.X, TY_in, s2, o.w, o.truncation, o.backend, e, weights);
       stats.truncated_iterations += e.truncated ? 1 : 0;
     } else {
-      estep_exact(frame.X, TY, sigma2, o.w, o.backend, e);
+      estep_exact(frame.X, TY_in, s2, o.w, o.backend, e, weights);
     }
     stats.seconds_estep += seconds_since(t0);
     stats.pairs += e.pairs;
-    if (!(e.Np > 1e-300) || !std::isfinite(e.Np)) {
-      throw RegistrationError(RegistrationError::Kind::numerical,
-                              "registration: no point of X is explained by Y at iteration " + std::to_string(base + it) +
-                                  " (σ² " + std::to_string(sigma2 * scale2) + "); the sets do not overlap or w is too large");
+    if (!(e.Np > 1e-300) || !std::isfinite(e.Np)) return step;
+    if (o.adapt_weights) {
+      // The GMM's M-step for its mixing proportions, α_m = P1_m / Np (as a_m = M·α_m), with a
+      // floor so that a centroid far from the data keeps a little say.
+      state.weights = (e.P1 * (static_cast<double>(M) / e.Np)).cwiseMax(kWeightFloor);
+      state.weights *= static_cast<double>(M) / state.weights.sum();
     }
-    // Negative log-likelihood at this E-step (up to constants), plus the motion-field penalty.
-    const double objective = -e.log_denominators + 1.5 * N * std::log(sigma2) + regularizer;
     t0 = now_ns();
-    const double next = mstep(frame.X, e, TY, regularizer);
+    const double next = mstep(frame.X, e, TY_out, regularizer);
     stats.seconds_mstep += seconds_since(t0);
-    stats.iterations = base + it;
-    stats.objective = objective;
-    const double change = it == 1 ? std::numeric_limits<double>::infinity()
-                                  : std::abs(objective - previous) / std::max(std::abs(objective), 1e-300);
-    previous = objective;
-    if (!std::isfinite(next)) {
-      throw RegistrationError(RegistrationError::Kind::numerical,
-                              "registration: σ² became NaN at iteration " + std::to_string(base + it));
-    }
-    const bool floor = next <= o.min_sigma2;
-    sigma2 = floor ? o.min_sigma2 : next;
-    if (o.progress && !o.progress({base + it, sigma2 * scale2, objective, change})) {
+    step.objective = -e.log_denominators + 1.5 * N * std::log(s2) + regularizer;
+    step.sigma2 = std::isfinite(next) ? std::max({next, o.min_sigma2, floor}) : next;
+    step.ok = std::isfinite(next) && std::isfinite(step.objective);
+    return step;
+  };
+  auto fail = [&](int at, double s2) {
+    throw RegistrationError(RegistrationError::Kind::numerical,
+                            "registration: no point of X is explained by Y at iteration " + std::to_string(at) + " (σ² " +
+                                std::to_string(s2 * scale2) + "); the sets do not overlap or w is too large");
+  };
+
+  int it = 0;
+  double previous = std::numeric_limits<double>::quiet_NaN();
+  bool done = false;
+  // Books an accepted step; decides whether EM goes on.
+  auto account = [&](const Step& step) {
+    stats.iterations = base + ++it;
+    stats.objective = step.objective;
+    const double change = std::isnan(previous) ? std::numeric_limits<double>::infinity()
+                                               : std::abs(step.objective - previous) / std::max(std::abs(step.objective), 1e-300);
+    previous = step.objective;
+    if (o.progress && !o.progress({base + it, step.sigma2 * scale2, step.objective, change})) {
       stats.termination = Termination::cancelled;
+      return done = true;
+    }
+    if ((step.sigma2 <= o.min_sigma2 && floor < o.min_sigma2) || change < o.tolerance || step.sigma2 <= stop_sigma2) {
+      stats.termination = Termination::converged;
+      return done = true;
+    }
+    if (it >= o.max_iterations) {
+      stats.termination = Termination::max_iterations;
+      return done = true;
+    }
+    return false;
+  };
+
+  Points T0 = std::move(state.TY), T1, T2, Tx, T3;
+  double s0 = state.sigma2;
+  while (!done) {
+    // A plain step, and with acceleration a second one and a SQUAREM extrapolation through them
+    // (Varadhan & Roland 2008), on the state (T(Y), log σ²) the E-step depends on.
+    T1 = T0;
+    const Step a = em_map(T0, s0, T1);
+    if (!a.ok) fail(base + it + 1, s0);
+    if (account(a) || !o.accelerate) {
+      T0.swap(T1), s0 = a.sigma2;
+      continue;
+    }
+    T2 = T1;
+    const Step b = em_map(T1, a.sigma2, T2);
+    if (!b.ok) fail(base + it + 1, a.sigma2);
+    if (account(b)) {
+      T0.swap(T2), s0 = b.sigma2;
       break;
     }
-    if (floor || change < o.tolerance || sigma2 <= stop_sigma2) {
-      stats.termination = Termination::converged;
-      break;
+    const double l0 = std::log(s0), l1 = std::log(a.sigma2), l2 = std::log(b.sigma2);
+    const double rr = (T1 - T0).squaredNorm() + (l1 - l0) * (l1 - l0);
+    const double vv = (T2 - 2.0 * T1 + T0).squaredNorm() + (l2 - 2.0 * l1 + l0) * (l2 - 2.0 * l1 + l0);
+    const double alpha = vv > 0.0 ? std::min(-1.0, -std::sqrt(rr / vv)) : -1.0;
+    if (alpha == -1.0) {  // no curvature to exploit: s' would be the second step's result
+      T0.swap(T2), s0 = b.sigma2;
+      continue;
+    }
+    Tx = T0 - 2.0 * alpha * (T1 - T0) + alpha * alpha * (T2 - 2.0 * T1 + T0);
+    const double sx = std::exp(l0 - 2.0 * alpha * (l1 - l0) + alpha * alpha * (l2 - 2.0 * l1 + l0));
+    T3 = Tx;
+    const Step c = em_map(Tx, std::max({sx, o.min_sigma2, floor}), T3);
+    if (c.ok && c.objective <= b.objective) {
+      if (account(c)) {
+        T0.swap(T3), s0 = c.sigma2;
+        break;
+      }
+      T0.swap(T3), s0 = c.sigma2;
+    } else {
+      stats.iterations = base + ++it;  // the extrapolation did not pay: go on from the second step
+      T0.swap(T2), s0 = b.sigma2;
     }
   }
-  stats.sigma2 = sigma2 * scale2;
-  return sigma2;
+  state.TY = std::move(T0);
+  state.sigma2 = s0;
+  stats.sigma2 = s0 * scale2;
 }
 
 namespace {
@@ -164,8 +243,8 @@ double spacing(const Points& P) {
   return sum / count;
 }
 
-double run_coarse_to_fine(const Frame& frame, double sigma2, const CommonOptions& o, const PhaseFactory& factory,
-                          Points& TY, RegistrationStats& stats) {
+void run_coarse_to_fine(const Frame& frame, const CommonOptions& o, const PhaseFactory& factory, EmState& state,
+                        RegistrationStats& stats) {
   // Levels of 4× more points each, up to the full sets; a level hands over once σ is down to twice
   // its own sampling spacing, below which its subsample no longer describes the surface.
   std::vector<Eigen::Index> sizes;
@@ -177,23 +256,26 @@ double run_coarse_to_fine(const Frame& frame, double sigma2, const CommonOptions
     Frame sub{frame.normalization, subsample(frame.X, n, seed), subsample(frame.Y, n, seed + 1)};
     seed += 2;
     const double gap = 2.0 * spacing(sub.Y);
-    Points TYs = carry ? carry(sub.Y) : sub.Y;
+    EmState level{carry ? carry(sub.Y) : sub.Y, state.sigma2, {}};
     const Phase phase = factory(sub.Y, true);
-    sigma2 = run_em(sub, sigma2, o, phase.mstep, TYs, stats, gap * gap);
+    run_em(sub, o, phase.mstep, level, stats, gap * gap);
+    state.sigma2 = level.sigma2;
     carry = phase.carry;
     if (stats.termination == Termination::cancelled) {
-      TY = carry(frame.Y);
-      return sigma2;
+      state.TY = carry(frame.Y);
+      return;
     }
   }
-  if (carry) TY = carry(frame.Y);
+  if (carry) state.TY = carry(frame.Y);
   const Phase phase = factory(frame.Y, false);
-  return run_em(frame, sigma2, o, phase.mstep, TY, stats);
+  run_em(frame, o, phase.mstep, state, stats);
 }
 
-Correspondences final_correspondences(const Frame& frame, const Points& TY, double sigma2, const CommonOptions& o) {
+Correspondences final_correspondences(const Frame& frame, const EmState& state, const CommonOptions& o) {
   const double extent = diagonal(frame.X, frame.Y);
-  return correspondences(frame.X, TY, sigma2, o.w, o.backend, use_truncation(o, sigma2, extent) ? o.truncation : 0.0);
+  return correspondences(frame.X, state.TY, state.sigma2, o.w, o.backend,
+                         use_truncation(o, state.sigma2, extent) ? o.truncation : 0.0,
+                         state.weights.size() == state.TY.rows() ? &state.weights : nullptr);
 }
 
 }  // namespace vfreg::registration::detail

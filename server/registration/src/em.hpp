@@ -25,11 +25,17 @@ double initial_sigma2(const Points& X, const Points& Y);
 // the motion field's penalty term of the objective (0 for rigid and affine).
 using MStep = std::function<double(const Points& X, const EStepResult& e, Points& TY, double& regularizer)>;
 
-// Runs EM from TY with the given σ² (normalized units) until convergence, max_iterations, or σ²
-// below stop_sigma2; adds to the iterations, timings and pairs already in stats and sets the
-// termination and σ² (caller's units). Returns the final σ² (normalized).
-double run_em(const Frame& frame, double sigma2, const CommonOptions& options, const MStep& mstep, Points& TY,
-              RegistrationStats& stats, double stop_sigma2 = 0.0);
+// What EM carries from step to step (normalized frame).
+struct EmState {
+  Points TY;                // T(Y)
+  double sigma2 = 1.0;      // σ²
+  Eigen::VectorXd weights;  // per-centroid mixing weights a_m (mean 1); empty: uniform
+};
+
+// Runs EM from `state` until convergence, max_iterations, or σ² below stop_sigma2; adds to the
+// iterations, timings and pairs already in stats and sets the termination and σ² (caller's units).
+void run_em(const Frame& frame, const CommonOptions& options, const MStep& mstep, EmState& state,
+            RegistrationStats& stats, double stop_sigma2 = 0.0);
 
 // A model's M-step bound to one moving set, and how to carry its current state to another set.
 struct Phase {
@@ -42,11 +48,11 @@ using PhaseFactory = std::function<Phase(const Points& Y, bool coarse)>;
 // (options.coarse_points, then 4× as many, ...), each until σ is down to twice its spacing, and
 // carries the result to the next; it finishes on the full sets. Small problems go straight to
 // the full sets. TY ends as the last phase's T(Y).
-double run_coarse_to_fine(const Frame& frame, double sigma2, const CommonOptions& options, const PhaseFactory& factory,
-                          Points& TY, RegistrationStats& stats);
+void run_coarse_to_fine(const Frame& frame, const CommonOptions& options, const PhaseFactory& factory, EmState& state,
+                        RegistrationStats& stats);
 
 // L_corr with the final TY and σ² (truncated like the E-step when σ is small).
-Correspondences final_correspondences(const Frame& frame, const Points& TY, double sigma2, const CommonOptions& options);
+Correspondences final_correspondences(const Frame& frame, const EmState& state, const CommonOptions& options);
 
 double seconds_since(long long start_ns);
 long long now_ns();

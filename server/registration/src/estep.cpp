@@ -23,11 +23,12 @@ constexpr double kGatherWorthIt = 0.6;  // truncate only when it keeps under thi
 
 // T(Y) by coordinate, padded to a multiple of the widest vector.
 struct SoA {
-  std::vector<double> x, y, z;
+  std::vector<double> x, y, z, a;
   Index M = 0, Mp = 0;
-  explicit SoA(const Points& TY) : M(TY.rows()), Mp((TY.rows() + kMaxLanes - 1) / kMaxLanes * kMaxLanes) {
-    x.assign(Mp, kFar), y.assign(Mp, kFar), z.assign(Mp, kFar);
-    for (Index m = 0; m < M; ++m) x[m] = TY(m, 0), y[m] = TY(m, 1), z[m] = TY(m, 2);
+  SoA(const Points& TY, const Eigen::VectorXd* weights)
+      : M(TY.rows()), Mp((TY.rows() + kMaxLanes - 1) / kMaxLanes * kMaxLanes) {
+    x.assign(Mp, kFar), y.assign(Mp, kFar), z.assign(Mp, kFar), a.assign(Mp, 0.0);
+    for (Index m = 0; m < M; ++m) x[m] = TY(m, 0), y[m] = TY(m, 1), z[m] = TY(m, 2), a[m] = weights ? (*weights)[m] : 1.0;
   }
 };
 
@@ -73,11 +74,11 @@ void combine(const std::vector<const Accum*>& parts, Index M, EStepResult& out, 
 }
 
 void run_exact(const Points& X, const Points& TY, double sigma2, double w, Backend backend, EStepResult& out,
-               Correspondences* corr) {
+               Correspondences* corr, const Eigen::VectorXd* weights) {
   const Index M = TY.rows(), N = X.rows();
-  const SoA soa(TY);
+  const SoA soa(TY, weights);
   const detail::KernelSet& k = detail::kernels();
-  const detail::TileInput in{soa.x.data(), soa.y.data(), soa.z.data(), soa.Mp, -0.5 / sigma2,
+  const detail::TileInput in{soa.x.data(), soa.y.data(), soa.z.data(), soa.a.data(), soa.Mp, -0.5 / sigma2,
                              outlier_constant(sigma2, w, M, N)};
   out.Pt1.resize(N);
   if (corr) corr->reverse.resize(N);
@@ -153,7 +154,7 @@ struct Buckets {
 };
 
 void run_truncated(const Points& X, const Points& TY, double sigma2, double w, double epsilon, Backend backend,
-                   EStepResult& out, Correspondences* corr) {
+                   EStepResult& out, Correspondences* corr, const Eigen::VectorXd* weights) {
   const Index M = TY.rows(), N = X.rows();
   const double radius = std::sqrt(2.0 * sigma2 * std::log(1.0 / epsilon));
   const Grid grid(X, TY, radius);
@@ -177,7 +178,7 @@ void run_truncated(const Points& X, const Points& TY, double sigma2, double w, d
     planned += static_cast<double>(gathered) * static_cast<double>(xs.start[cell + 1] - xs.start[cell]);
   }
   if (planned > kGatherWorthIt * static_cast<double>(M) * static_cast<double>(N)) {
-    run_exact(X, TY, sigma2, w, backend, out, corr);
+    run_exact(X, TY, sigma2, w, backend, out, corr, weights);
     return;
   }
   out.truncated = true;
@@ -188,11 +189,11 @@ void run_truncated(const Points& X, const Points& TY, double sigma2, double w, d
   struct Local {
     Accum sums;  // over all M
     std::vector<Index> gathered;
-    std::vector<double> yx, yy, yz, p1, pxx, pxy, pxz, buf, best_p, xbuf, pt1;
+    std::vector<double> yx, yy, yz, ya, p1, pxx, pxy, pxz, buf, best_p, xbuf, pt1;
     std::vector<std::int32_t> best_n, reverse;
     long long pairs = 0;
   };
-  tbb::enumerable_thread_specific<Local> locals([&] { return Local{Accum(M, tracking, false), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, 0}; });
+  tbb::enumerable_thread_specific<Local> locals([&] { return Local{Accum(M, tracking, false), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, 0}; });
   const double c = outlier_constant(sigma2, w, M, N);
   const Index cells = static_cast<Index>(xs.keys.size());
   for_each_chunk(backend, cells, 8, [&](Index c0, Index c1) {
@@ -212,10 +213,10 @@ void run_truncated(const Points& X, const Points& TY, double sigma2, double w, d
         continue;
       }
       const Index Gp = (G + kMaxLanes - 1) / kMaxLanes * kMaxLanes;
-      l.yx.assign(Gp, kFar), l.yy.assign(Gp, kFar), l.yz.assign(Gp, kFar);
+      l.yx.assign(Gp, kFar), l.yy.assign(Gp, kFar), l.yz.assign(Gp, kFar), l.ya.assign(Gp, 0.0);
       for (Index i = 0; i < G; ++i) {
         const Index m = l.gathered[i];
-        l.yx[i] = TY(m, 0), l.yy[i] = TY(m, 1), l.yz[i] = TY(m, 2);
+        l.yx[i] = TY(m, 0), l.yy[i] = TY(m, 1), l.yz[i] = TY(m, 2), l.ya[i] = weights ? (*weights)[m] : 1.0;
       }
       l.p1.assign(Gp, 0.0), l.pxx.assign(Gp, 0.0), l.pxy.assign(Gp, 0.0), l.pxz.assign(Gp, 0.0);
       l.buf.resize(kTileRows * Gp);
@@ -225,7 +226,7 @@ void run_truncated(const Points& X, const Points& TY, double sigma2, double w, d
         const Index n = xs.order[x0 + j];
         l.xbuf[3 * j] = X(n, 0), l.xbuf[3 * j + 1] = X(n, 1), l.xbuf[3 * j + 2] = X(n, 2);
       }
-      const detail::TileInput in{l.yx.data(), l.yy.data(), l.yz.data(), Gp, -0.5 / sigma2, c};
+      const detail::TileInput in{l.yx.data(), l.yy.data(), l.yz.data(), l.ya.data(), Gp, -0.5 / sigma2, c};
       for (Index t = 0; t < nx; t += kTileRows) {
         const Index count = std::min<Index>(kTileRows, nx - t);
         const detail::TileAccum acc{l.p1.data(), l.pxx.data(), l.pxy.data(), l.pxz.data(),
@@ -265,21 +266,22 @@ double outlier_constant(double sigma2, double w, Eigen::Index M, Eigen::Index N)
          static_cast<double>(N);
 }
 
-void estep_exact(const Points& X, const Points& TY, double sigma2, double w, Backend backend, EStepResult& out) {
-  run_exact(X, TY, sigma2, w, backend, out, nullptr);
+void estep_exact(const Points& X, const Points& TY, double sigma2, double w, Backend backend, EStepResult& out,
+                 const Eigen::VectorXd* weights) {
+  run_exact(X, TY, sigma2, w, backend, out, nullptr, weights);
 }
 
 void estep_truncated(const Points& X, const Points& TY, double sigma2, double w, double epsilon, Backend backend,
-                     EStepResult& out) {
-  run_truncated(X, TY, sigma2, w, epsilon, backend, out, nullptr);
+                     EStepResult& out, const Eigen::VectorXd* weights) {
+  run_truncated(X, TY, sigma2, w, epsilon, backend, out, nullptr, weights);
 }
 
 Correspondences correspondences(const Points& X, const Points& TY, double sigma2, double w, Backend backend,
-                                double epsilon) {
+                                double epsilon, const Eigen::VectorXd* weights) {
   Correspondences corr;
   EStepResult scratch;
-  if (epsilon > 0.0) run_truncated(X, TY, sigma2, w, epsilon, backend, scratch, &corr);
-  else run_exact(X, TY, sigma2, w, backend, scratch, &corr);
+  if (epsilon > 0.0) run_truncated(X, TY, sigma2, w, epsilon, backend, scratch, &corr, weights);
+  else run_exact(X, TY, sigma2, w, backend, scratch, &corr, weights);
   return corr;
 }
 

@@ -68,10 +68,10 @@ void tile(const TileInput& in, const double* x, std::int64_t count, double* buf,
   std::int64_t best_m[B] = {};
   double best_k[B] = {};
   for (std::int64_t i = 0; i < Mp; i += W) {
-    const vd yx = load(in.yx + i), yy = load(in.yy + i), yz = load(in.yz + i);
+    const vd yx = load(in.yx + i), yy = load(in.yy + i), yz = load(in.yz + i), a = load(in.a + i);
     for (int j = 0; j < B; ++j) {
       const vd dx = yx - xs[j][0], dy = yy - xs[j][1], dz = yz - xs[j][2];
-      const vd k = exp_neg((dx * dx + dy * dy + dz * dz) * in.neg_half_inv_s2);
+      const vd k = a * exp_neg((dx * dx + dy * dy + dz * dz) * in.neg_half_inv_s2);
       store(buf + j * Mp + i, k);
       dsum[j] += k;
       if constexpr (Track) {

@@ -10,6 +10,7 @@ constexpr int kMaxLanes = 8;  // Mp (padded M) is a multiple of this
 
 struct TileInput {
   const double *yx, *yy, *yz;  // T(Y) by coordinate, padded to Mp with far-away points
+  const double* a;             // per-centroid weight (mixing proportion × M), padded with 0
   std::int64_t Mp;
   double neg_half_inv_s2;  // −1 / (2σ²)
   double c;                // outlier constant

@@ -1,10 +1,12 @@
 // Nonrigid CPD (Myronenko & Song 2010, Fig. 4): T(Y) = Y + G·W with a Gaussian (or Wendland)
 // motion field regularized by λ.
 
+#include <algorithm>
 #include <cmath>
 
 #include "em.hpp"
 #include "motion_field.hpp"
+#include "procrustes.hpp"
 #include "vfreg/registration/cpd.hpp"
 #include "vfreg/registration/errors.hpp"
 
@@ -43,6 +45,9 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
   const double scale2 = frame.normalization.scale * frame.normalization.scale;
   RegistrationStats stats;
   std::unique_ptr<detail::MotionField> field;
+  geometry::Similarity S;  // the free similarity part, T(y) = S(y + v(y)), when asked for
+  const double reg_floor = o.regularization_sigma2 / scale2;
+  const bool with_similarity = o.rigid_part != RigidPart::none;
   Points TY = frame.Y;
   const double sigma2_0 = o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
   const detail::PhaseFactory factory = [&](const Points& Yp, bool coarse) {
@@ -53,9 +58,20 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
     stats.rank = field->rank();
     detail::Phase phase;
     phase.mstep = [&, Yp](const Points& X, const EStepResult& e, Points& T, double& regularizer) {
-      // Fig. 4: W from the solver at this σ², T = Y + G·W, then σ² from the weighted residuals.
-      field->solve(e, Yp, e.sigma2, o.lambda);
-      T = Yp + field->displacement();
+      if (!with_similarity) {
+        // Fig. 4: W from the solver at this σ², T = Y + G·W, then σ² from the weighted residuals.
+        field->solve(e, Yp, std::max(e.sigma2, reg_floor), o.lambda);
+        T = Yp + field->displacement();
+      } else {
+        // T(y) = S(y + v(y)) with only v penalized: the similarity by Procrustes against Y + v,
+        // then v from the data taken back through S⁻¹ (where σ² is σ²/s²).
+        const Points U = Yp + field->displacement();
+        S = detail::procrustes(detail::moments(X, U, e), o.rigid_part == RigidPart::similarity).S;
+        EStepResult back = e;
+        back.PX = ((e.PX - e.P1 * S.t.transpose()) * S.R) / S.s;
+        field->solve(back, Yp, std::max(e.sigma2, reg_floor) / (S.s * S.s), o.lambda);
+        T = S.apply(Points(Yp + field->displacement()));
+      }
       regularizer = 0.5 * o.lambda * field->penalty();
       const double xPx = (X.rowwise().squaredNorm().transpose() * e.Pt1)(0);
       const double cross = (e.PX.array() * T.array()).sum();
@@ -64,17 +80,20 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
     };
     phase.carry = [&](const Points& Yall) {
       const NonrigidStage s = field->stage(geometry::Normalization{});
-      return Points(Yall + kernel_apply(Yall, s.centers, s.coefficients, s.kernel, o.backend));
+      const Points moved = Yall + kernel_apply(Yall, s.centers, s.coefficients, s.kernel, o.backend);
+      return with_similarity ? S.apply(moved) : moved;
     };
     return phase;
   };
   stats.seconds_setup = detail::seconds_since(t0);
-  const double sigma2 = detail::run_coarse_to_fine(frame, sigma2_0, o, factory, TY, stats);
+  detail::EmState state{std::move(TY), sigma2_0, {}};
+  detail::run_coarse_to_fine(frame, o, factory, state, stats);
 
   RegistrationResult r;
   r.transform = Transform({field->stage(frame.normalization)});
-  r.moved = frame.normalization.undo(TY);
-  r.correspondences = detail::final_correspondences(frame, TY, sigma2, o);
+  if (with_similarity) r.transform.append(RigidStage{detail::denormalize(S, frame.normalization)});
+  r.moved = frame.normalization.undo(state.TY);
+  r.correspondences = detail::final_correspondences(frame, state, o);
   r.stats = std::move(stats);
   r.stats.seconds_total = detail::seconds_since(t0);
   return r;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "em.hpp"
+#include "procrustes.hpp"
 #include "vfreg/registration/cpd.hpp"
 #include "vfreg/registration/errors.hpp"
 
@@ -11,43 +12,18 @@ namespace vfreg::registration {
 namespace {
 
 using geometry::Mat3;
+using detail::moments;
+using detail::Moments;
 
-// Weighted means and the cross-covariance X̂ᵀPᵀŶ, computed from P1, Pt1 and PX alone.
-struct Moments {
-  Vec3 mu_x, mu_y;
-  Mat3 A;        // X̂ᵀ·Pᵀ·Ŷ
-  double xPx;    // tr(X̂ᵀ d(Pᵀ1) X̂)
-  Mat3 YPY;      // Ŷᵀ d(P1) Ŷ
-};
-
-Moments moments(const Points& X, const Points& Y, const EStepResult& e) {
-  Moments m;
-  m.mu_x = (X.transpose() * e.Pt1) / e.Np;
-  m.mu_y = (Y.transpose() * e.P1) / e.Np;
-  m.A = e.PX.transpose() * Y - e.Np * m.mu_x * m.mu_y.transpose();
-  m.xPx = (X.rowwise().squaredNorm().transpose() * e.Pt1)(0) - e.Np * m.mu_x.squaredNorm();
-  m.YPY = Y.transpose() * e.P1.asDiagonal() * Y - e.Np * m.mu_y * m.mu_y.transpose();
-  return m;
-}
-
-RegistrationResult finish(const detail::Frame& frame, const Points& Y, const CommonOptions& o, double sigma2,
-                          const Points& TY, Stage stage, RegistrationStats stats, long long t0) {
+RegistrationResult finish(const detail::Frame& frame, const Points& Y, const CommonOptions& o,
+                          const detail::EmState& state, Stage stage, RegistrationStats stats, long long t0) {
   RegistrationResult r;
   r.transform = Transform({std::move(stage)});
   r.moved = r.transform.apply(Y);
-  r.correspondences = detail::final_correspondences(frame, TY, sigma2, o);
+  r.correspondences = detail::final_correspondences(frame, state, o);
   r.stats = std::move(stats);
   r.stats.seconds_total = detail::seconds_since(t0);
   return r;
-}
-
-// Similarity in the caller's frame from one in the normalized frame: N⁻¹ ∘ S ∘ N.
-geometry::Similarity denormalize(const geometry::Similarity& s, const geometry::Normalization& n) {
-  geometry::Similarity out;
-  out.R = s.R;
-  out.s = s.s;
-  out.t = n.scale * s.t + n.center - s.s * (s.R * n.center);
-  return out;
 }
 
 }  // namespace
@@ -67,22 +43,17 @@ RegistrationResult register_rigid(const Points& X, const Points& Y, const RigidO
     detail::Phase phase;
     phase.mstep = [&, Yp](const Points& X, const EStepResult& e, Points& T, double&) {
       const Moments m = moments(X, Yp, e);
-      // Fig. 2: R = U·diag(1, 1, det(UVᵀ))·Vᵀ from the SVD of A.
-      const Eigen::JacobiSVD<Mat3> svd(m.A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-      Mat3 C = Mat3::Identity();
-      C(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0.0 ? -1.0 : 1.0;
-      S.R = svd.matrixU() * C * svd.matrixV().transpose();
-      const double trAR = (m.A.transpose() * S.R).trace(), yPy = m.YPY.trace();
-      S.s = o.scale && yPy > 0.0 ? trAR / yPy : 1.0;
-      S.t = m.mu_x - S.s * (S.R * m.mu_y);
+      const detail::Procrustes p = detail::procrustes(m, o.scale);  // Fig. 2
+      S = p.S;
       T = S.apply(Yp);
-      return (m.xPx - 2.0 * S.s * trAR + S.s * S.s * yPy) / (e.Np * 3.0);
+      return (m.xPx - 2.0 * S.s * p.trAR + S.s * S.s * p.yPy) / (e.Np * 3.0);
     };
     phase.carry = [&](const Points& Yall) { return S.apply(Yall); };
     return phase;
   };
-  const double sigma2 = detail::run_coarse_to_fine(frame, sigma2_0, o, factory, TY, stats);
-  return finish(frame, Y, o, sigma2, TY, RigidStage{denormalize(S, frame.normalization)}, std::move(stats), t0);
+  detail::EmState state{std::move(TY), sigma2_0, {}};
+  detail::run_coarse_to_fine(frame, o, factory, state, stats);
+  return finish(frame, Y, o, state, RigidStage{detail::denormalize(S, frame.normalization)}, std::move(stats), t0);
 }
 
 RegistrationResult register_affine(const Points& X, const Points& Y, const AffineOptions& o) {
@@ -124,11 +95,12 @@ RegistrationResult register_affine(const Points& X, const Points& Y, const Affin
     };
     return phase;
   };
-  const double sigma2 = detail::run_coarse_to_fine(frame, sigma2_0, o, factory, TY, stats);
+  detail::EmState state{std::move(TY), sigma2_0, {}};
+  detail::run_coarse_to_fine(frame, o, factory, state, stats);
   // Caller's frame: x = s·(B·(y − c)/s + t) + c = B·y + s·t + c − B·c.
   const geometry::Normalization& n = frame.normalization;
   AffineStage stage{B, n.scale * t + n.center - B * n.center};
-  return finish(frame, Y, o, sigma2, TY, stage, std::move(stats), t0);
+  return finish(frame, Y, o, state, stage, std::move(stats), t0);
 }
 
 }  // namespace vfreg::registration

@@ -19,6 +19,7 @@ O fixed_run(O o) {
   o.max_iterations = kIterations;
   o.tolerance = 0.0;
   o.truncation = 0.0;
+  o.accelerate = false;  // the reference is plain EM
   return o;
 }
 

@@ -25,12 +25,13 @@ struct EStepResult {
                                    // when its grid would keep most of them)
 };
 
-// P_mn = k_mn / (Σ_k k_kn + c), k_mn = exp(−|x_n − y_m|² / 2σ²), c = (2πσ²)^{3/2}·w/(1−w)·M/N.
+// P_mn = k_mn / (Σ_k k_kn + c), k_mn = a_m·exp(−|x_n − y_m|² / 2σ²), c = (2πσ²)^{3/2}·w/(1−w)·M/N.
+// a_m = M·α_m are optional per-centroid mixing weights (mean 1; all 1 when `weights` is null).
 double outlier_constant(double sigma2, double w, Eigen::Index M, Eigen::Index N);
 
 // Every pair, one fused tiled pass (vectorized exp, AVX-512/AVX2 where the CPU has them).
 void estep_exact(const Points& X, const Points& TY, double sigma2, double w, Backend backend,
-                 EStepResult& out);
+                 EStepResult& out, const Eigen::VectorXd* weights = nullptr);
 
 // Only pairs near each other: a uniform grid of cell side r = σ·sqrt(2·ln(1/ε)), rebuilt per call,
 // pairs each x with the centroids of the 27 cells around it (a superset of those within r), and the
@@ -38,7 +39,7 @@ void estep_exact(const Points& X, const Points& TY, double sigma2, double w, Bac
 // every denominator is low by at most (M − kept)·ε and each P1, Pt1, PX entry is off by at most
 // N·M·ε / c relative to the exact E-step (c is the outlier constant above).
 void estep_truncated(const Points& X, const Points& TY, double sigma2, double w, double epsilon,
-                     Backend backend, EStepResult& out);
+                     Backend backend, EStepResult& out, const Eigen::VectorXd* weights = nullptr);
 
 struct Correspondences {
   Eigen::VectorXi index;      // for each y_m: the n of largest P_mn (−1 if none)
@@ -47,7 +48,7 @@ struct Correspondences {
 };
 // epsilon > 0: only pairs within the truncation radius, as estep_truncated.
 Correspondences correspondences(const Points& X, const Points& TY, double sigma2, double w, Backend backend,
-                                double epsilon = 0.0);
+                                double epsilon = 0.0, const Eigen::VectorXd* weights = nullptr);
 
 // exp(x) for x ≤ 0 as the E-step computes it (vectorized polynomial; 0 below −708). Exposed so
 // its error against std::exp can be tested.

@@ -31,7 +31,17 @@ struct CommonOptions {
   double tolerance = 1e-6;    // stop when the objective changes by less than this, relative
   double sigma2 = 0.0;        // initial σ² (caller's units²); 0: from the data
   double min_sigma2 = 1e-10;  // stop when σ² falls below this (normalized units²)
+  // σ² never falls below this (caller's units²); EM goes on at it. A floor near the data's
+  // sampling gap keeps centroids from snapping onto sparse scan lines.
+  double sigma2_floor = 0.0;
   bool normalize = true;      // work in the shared normalized frame (undone in every output)
+  bool accelerate = true;     // SQUAREM extrapolation of the EM steps (Varadhan & Roland 2008)
+  // Learn each centroid's mixing proportion (α_m = P1_m / Np) instead of 1/M, so that model points
+  // where the data has no coverage stop competing for the data at its edge (partial scans).
+  bool adapt_weights = false;
+  // Per-centroid mixing weights to start from (M values ≥ 0, rescaled to mean 1); empty: uniform.
+  // Without adapt_weights they stay fixed (e.g. 0 for model points known to be unexplored).
+  Eigen::VectorXd centroid_weights;
   Backend backend = Backend::tbb;
   // Truncated E-step: pairs whose kernel exp(−d²/2σ²) is below this are skipped once their radius
   // σ·sqrt(2·ln(1/ε)) is under `truncate_below` of the data's extent. 0 keeps every pair.
@@ -58,6 +68,10 @@ enum class NonrigidSolver {
   sparse,     // compactly supported Wendland kernel, CHOLMOD; G stored sparse
 };
 
+// A free rigid or similarity part of the nonrigid model, T(y) = s·R·(y + v(y)) + t, with only the
+// displacement v penalized (as BCPD does, Hirose 2021); `none` is the CPD paper's T(y) = y + v(y).
+enum class RigidPart { none, rigid, similarity };
+
 struct NonrigidOptions : CommonOptions {
   double beta = 2.0;    // kernel width β (normalized units when `normalize`, else caller's units)
   double lambda = 2.0;  // smoothness weight λ of the motion field
@@ -68,6 +82,10 @@ struct NonrigidOptions : CommonOptions {
   int dense_max_points = 800;      // `automatic` uses dense up to this M
   double wendland_support = 0.0;   // sparse solver's support radius (same units as β); 0: 3·β
   unsigned seed = 1;               // Nyström landmark choice
+  RigidPart rigid_part = RigidPart::none;
+  // The M-step regularizes with λ·max(σ², this) (caller's units²). CPD's λσ² fades as σ shrinks to
+  // the noise and lets the field chase noise and scan lines; a floor keeps it stiff. 0: textbook.
+  double regularization_sigma2 = 0.0;
 };
 
 }  // namespace vfreg::registration
