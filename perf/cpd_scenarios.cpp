@@ -1,6 +1,7 @@
 // Whole-run CPD scenarios on an organ-like blob bent by a known field: time, iterations, solver,
 // accuracy against the truth, peak memory. One scenario per process so the peak RSS is its own.
-// Usage: cpd_scenarios MODE M [threads [tolerance]]   (MODE: rigid | affine | nonrigid; N = M + 10 % outliers)
+// Usage: cpd_scenarios MODE M [threads [tolerance]]   (MODE: rigid | affine | nonrigid; N = M + 10
+// % outliers)
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
@@ -22,7 +23,8 @@ geometry::TriangleMesh organ() {
   geometry::TriangleMesh m = geometry::make_icosphere(1.0, 6);
   for (Eigen::Index i = 0; i < m.vertex_count(); ++i) {
     const geometry::Vec3 v = m.vertices.row(i).transpose();
-    m.vertices.row(i) << 40.0 * v.x(), 28.0 * v.y() * (1.0 + 0.2 * v.x()), 15.0 * v.z() + 4.0 * v.x() * v.x();
+    m.vertices.row(i) << 40.0 * v.x(), 28.0 * v.y() * (1.0 + 0.2 * v.x()),
+        15.0 * v.z() + 4.0 * v.x() * v.x();
   }
   geometry::compute_normals(m);
   return m;
@@ -48,16 +50,21 @@ int main(int argc, char** argv) {
   const std::string mode = argv[1];
   const Eigen::Index M = std::atol(argv[2]);
   const int threads = argc > 3 ? std::atoi(argv[3]) : 2;
-  tbb::global_control limit(tbb::global_control::max_allowed_parallelism, static_cast<size_t>(threads));
+  tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                            static_cast<size_t>(threads));
   const geometry::TriangleMesh mesh = organ();
-  const Points Y = geometry::sample_surface(mesh, {.count = M, .seed = 1, .method = geometry::SamplingMethod::random}).points;
-  const geometry::Similarity motion{geometry::rotation_about({0.2, 0.3, 1.0}, 0.25), {6.0, -4.0, 3.0}, 1.0};
+  const Points Y = geometry::sample_surface(
+                       mesh, {.count = M, .seed = 1, .method = geometry::SamplingMethod::random})
+                       .points;
+  const geometry::Similarity motion{
+      geometry::rotation_about({0.2, 0.3, 1.0}, 0.25), {6.0, -4.0, 3.0}, 1.0};
   const Points truth = mode == "nonrigid" ? bend(Y) : motion.apply(Y);
   std::mt19937 rng(2);
   std::normal_distribution<double> noise(0.0, 0.3);
   std::uniform_real_distribution<double> u(-50.0, 50.0);
   Points X(M + M / 10, 3);
-  for (Eigen::Index i = 0; i < M; ++i) X.row(i) = truth.row(i) + Eigen::RowVector3d(noise(rng), noise(rng), noise(rng));
+  for (Eigen::Index i = 0; i < M; ++i)
+    X.row(i) = truth.row(i) + Eigen::RowVector3d(noise(rng), noise(rng), noise(rng));
   for (Eigen::Index i = M; i < X.rows(); ++i) X.row(i) << u(rng), 0.7 * u(rng), 0.4 * u(rng);
 
   registration::RegistrationResult r;
@@ -73,16 +80,23 @@ int main(int argc, char** argv) {
   static_cast<registration::CommonOptions&>(ro) = o;
   registration::AffineOptions ao;
   static_cast<registration::CommonOptions&>(ao) = o;
-  if (mode == "rigid") r = registration::register_rigid(X, Y, ro);
-  else if (mode == "affine") r = registration::register_affine(X, Y, ao);
-  else r = registration::register_nonrigid(X, Y, o);
+  if (mode == "rigid")
+    r = registration::register_rigid(X, Y, ro);
+  else if (mode == "affine")
+    r = registration::register_affine(X, Y, ao);
+  else
+    r = registration::register_nonrigid(X, Y, o);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
   const double err = std::sqrt((r.moved - truth).rowwise().squaredNorm().mean());
-  std::printf("%-9s M=%-7ld N=%-7ld threads=%d solver=%-8s K=%-4d iters=%-4d total_s=%.3f setup_s=%.3f estep_s=%.3f mstep_s=%.3f "
-              "truncated=%d pairs=%.3g rms_mm=%.3f peak_MiB=%.0f\n",
-              mode.c_str(), static_cast<long>(M), static_cast<long>(X.rows()), threads, r.stats.solver.c_str(), r.stats.rank,
-              r.stats.iterations, r.stats.seconds_total, r.stats.seconds_setup, r.stats.seconds_estep, r.stats.seconds_mstep,
-              r.stats.truncated_iterations, static_cast<double>(r.stats.pairs), err, static_cast<double>(ru.ru_maxrss) / 1024.0);
+  std::printf(
+      "%-9s M=%-7ld N=%-7ld threads=%d solver=%-8s K=%-4d iters=%-4d total_s=%.3f setup_s=%.3f "
+      "estep_s=%.3f mstep_s=%.3f "
+      "truncated=%d pairs=%.3g rms_mm=%.3f peak_MiB=%.0f\n",
+      mode.c_str(), static_cast<long>(M), static_cast<long>(X.rows()), threads,
+      r.stats.solver.c_str(), r.stats.rank, r.stats.iterations, r.stats.seconds_total,
+      r.stats.seconds_setup, r.stats.seconds_estep, r.stats.seconds_mstep,
+      r.stats.truncated_iterations, static_cast<double>(r.stats.pairs), err,
+      static_cast<double>(ru.ru_maxrss) / 1024.0);
   return 0;
 }

@@ -28,15 +28,19 @@ int main(int argc, char** argv) {
   for (Eigen::Index m = 0; m < truth.rows(); ++m) {
     if (explored.nearest(truth.row(m).transpose()).distance2 >= 4.0) continue;
     region.push_back(m);
-    if (std::abs(Pa.points(m, 0)) < 0.5 * po.explore_x_mm - 7 && std::abs(Pa.points(m, 1)) < 0.5 * po.explore_y_mm - 7) {
+    if (std::abs(Pa.points(m, 0)) < 0.5 * po.explore_x_mm - 7 &&
+        std::abs(Pa.points(m, 1)) < 0.5 * po.explore_y_mm - 7) {
       inner.push_back(m);
     }
   }
-  std::printf("phantom seed %llu, bend %.1f mm: model %ld points, exploration %ld (+%ld outliers), %zu model points "
-              "in the explored region (%zu inner)\n",
-              static_cast<unsigned long long>(po.seed), po.bend_mm, static_cast<long>(Pa.size()),
-              static_cast<long>(ph.exploration_inliers), static_cast<long>(ph.exploration.size() - ph.exploration_inliers),
-              region.size(), inner.size());
+  std::printf(
+      "phantom seed %llu, bend %.1f mm: model %ld points, exploration %ld (+%ld outliers), %zu "
+      "model points "
+      "in the explored region (%zu inner)\n",
+      static_cast<unsigned long long>(po.seed), po.bend_mm, static_cast<long>(Pa.size()),
+      static_cast<long>(ph.exploration_inliers),
+      static_cast<long>(ph.exploration.size() - ph.exploration_inliers), region.size(),
+      inner.size());
   auto rms_over = [&](const Points& moved, const std::vector<Eigen::Index>& rows) {
     double s = 0;
     for (Eigen::Index m : rows) s += (moved.row(m) - truth.row(m)).squaredNorm();
@@ -49,15 +53,18 @@ int main(int argc, char** argv) {
     int count = 0;
     for (Eigen::Index i = 0; i < c.rows(); i += 10) {
       if (explored.nearest(ph.curve_deformed.row(i).transpose()).distance2 > 4.0) continue;
-      e += std::pow(geometry::closest_point_on_polyline(ph.curve_deformed, c.row(i).transpose()).distance, 2);
+      e += std::pow(
+          geometry::closest_point_on_polyline(ph.curve_deformed, c.row(i).transpose()).distance, 2);
       ++count;
     }
-    std::printf("  %-26s region RMS %.3f mm  inner %.3f mm  curve eps_o %.3f mm  iterations %3d  %.2f s\n", name,
-                rms_over(moved, region), rms_over(moved, inner), std::sqrt(e / std::max(count, 1)), r.stats.iterations,
-                r.stats.seconds_total);
+    std::printf(
+        "  %-26s region RMS %.3f mm  inner %.3f mm  curve eps_o %.3f mm  iterations %3d  %.2f s\n",
+        name, rms_over(moved, region), rms_over(moved, inner), std::sqrt(e / std::max(count, 1)),
+        r.stats.iterations, r.stats.seconds_total);
   };
   report("rigid CPD", registration::register_rigid(ph.exploration.points, Pa.points, {}));
-  report("nonrigid CPD (textbook)", registration::register_nonrigid(ph.exploration.points, Pa.points, {}));
+  report("nonrigid CPD (textbook)",
+         registration::register_nonrigid(ph.exploration.points, Pa.points, {}));
   report("deformable (vfreg DReg)", registration::register_deformable(ph.exploration, Pa, {}));
   return 0;
 }

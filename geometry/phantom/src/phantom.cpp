@@ -40,31 +40,39 @@ geometry::Similarity motion(const PhantomOptions& o) {
 Points gaussian_noise(Points p, double sigma, std::mt19937_64& rng) {
   std::normal_distribution<double> g(0.0, sigma);
   if (sigma > 0.0) {
-    for (Eigen::Index i = 0; i < p.rows(); ++i) p.row(i) += Eigen::RowVector3d(g(rng), g(rng), g(rng));
+    for (Eigen::Index i = 0; i < p.rows(); ++i)
+      p.row(i) += Eigen::RowVector3d(g(rng), g(rng), g(rng));
   }
   return p;
 }
 
 }  // namespace
 
-double Phantom::height(double x, double y) const { return organ_height(x, y); }
+double Phantom::height(double x, double y) const {
+  return organ_height(x, y);
+}
 
-Vec3 Phantom::deform(const Vec3& p) const { return motion(options).apply(bend(p, options.bend_mm)); }
+Vec3 Phantom::deform(const Vec3& p) const {
+  return motion(options).apply(bend(p, options.bend_mm));
+}
 
 Points Phantom::deform(const Points& p) const {
   Points out(p.rows(), 3);
-  for (Eigen::Index i = 0; i < p.rows(); ++i) out.row(i) = deform(Vec3(p.row(i).transpose())).transpose();
+  for (Eigen::Index i = 0; i < p.rows(); ++i)
+    out.row(i) = deform(Vec3(p.row(i).transpose())).transpose();
   return out;
 }
 
 Phantom make_phantom(const PhantomOptions& o) {
-  if (!(o.size_x_mm > 0 && o.size_y_mm > 0 && o.cell_mm > 0 && o.line_spacing_mm > 0 && o.sample_spacing_mm > 0 &&
-        o.digitized_spacing_mm > 0)) {
+  if (!(o.size_x_mm > 0 && o.size_y_mm > 0 && o.cell_mm > 0 && o.line_spacing_mm > 0 &&
+        o.sample_spacing_mm > 0 && o.digitized_spacing_mm > 0)) {
     throw std::invalid_argument("make_phantom: sizes and spacings must be > 0");
   }
-  if (o.laser_noise_mm < 0 || o.digitizer_noise_mm < 0 || o.exploration_noise_mm < 0 || o.normal_noise_deg < 0 ||
-      o.outlier_fraction < 0 || o.outlier_fraction > 1 || o.laser_points < 1) {
-    throw std::invalid_argument("make_phantom: noise levels must be >= 0, outlier_fraction in [0, 1]");
+  if (o.laser_noise_mm < 0 || o.digitizer_noise_mm < 0 || o.exploration_noise_mm < 0 ||
+      o.normal_noise_deg < 0 || o.outlier_fraction < 0 || o.outlier_fraction > 1 ||
+      o.laser_points < 1) {
+    throw std::invalid_argument(
+        "make_phantom: noise levels must be >= 0, outlier_fraction in [0, 1]");
   }
   if (o.explore_x_mm > o.size_x_mm || o.explore_y_mm > o.size_y_mm) {
     throw std::invalid_argument("make_phantom: the explored region is larger than the phantom");
@@ -73,31 +81,39 @@ Phantom make_phantom(const PhantomOptions& o) {
   ph.options = o;
   std::mt19937_64 rng(o.seed);
 
-  ph.model = geometry::make_height_field(organ_height, {.size_x = o.size_x_mm, .size_y = o.size_y_mm,
-                                                         .cells_x = static_cast<int>(std::round(o.size_x_mm / o.cell_mm)),
-                                                         .cells_y = static_cast<int>(std::round(o.size_y_mm / o.cell_mm))});
+  ph.model = geometry::make_height_field(
+      organ_height, {.size_x = o.size_x_mm,
+                     .size_y = o.size_y_mm,
+                     .cells_x = static_cast<int>(std::round(o.size_x_mm / o.cell_mm)),
+                     .cells_y = static_cast<int>(std::round(o.size_y_mm / o.cell_mm))});
 
   // The planned curve: an S across the dome, dense in x.
   const double half_x = 0.4 * o.size_x_mm, amp = 0.17 * o.size_y_mm;
   auto curve_at = [&](double t) {
-    const double x = -half_x + 2.0 * half_x * t, y = amp * std::sin(1.5 * std::numbers::pi * t) - 0.05 * o.size_y_mm;
+    const double x = -half_x + 2.0 * half_x * t,
+                 y = amp * std::sin(1.5 * std::numbers::pi * t) - 0.05 * o.size_y_mm;
     return Vec3(x, y, organ_height(x, y));
   };
   const int dense = static_cast<int>(std::ceil(2.0 * half_x / 0.1));
   ph.curve_model.resize(dense + 1, 3);
-  for (int i = 0; i <= dense; ++i) ph.curve_model.row(i) = curve_at(static_cast<double>(i) / dense).transpose();
+  for (int i = 0; i <= dense; ++i)
+    ph.curve_model.row(i) = curve_at(static_cast<double>(i) / dense).transpose();
   ph.curve_deformed = ph.deform(ph.curve_model);
 
   // Digitizer frame: a few degrees and centimetres away from the model's.
   ph.laser_from_model.R = geometry::rotation_about({1.0, 0.4, -0.3}, 0.09);
   ph.laser_from_model.t = Vec3(20.0, 10.0, -5.0);
-  PointSet laser = geometry::sample_surface(ph.model, {.count = o.laser_points, .seed = o.seed + 1,
-                                                       .method = geometry::SamplingMethod::random});
-  ph.laser_scan.points = gaussian_noise(ph.laser_from_model.apply(laser.points), o.laser_noise_mm, rng);
+  PointSet laser = geometry::sample_surface(
+      ph.model,
+      {.count = o.laser_points, .seed = o.seed + 1, .method = geometry::SamplingMethod::random});
+  ph.laser_scan.points =
+      gaussian_noise(ph.laser_from_model.apply(laser.points), o.laser_noise_mm, rng);
   ph.laser_scan.normals = ph.laser_from_model.apply_to_normals(laser.normals);
-  const int digitized = std::max(2, static_cast<int>(std::round(2.0 * half_x / o.digitized_spacing_mm)));
+  const int digitized =
+      std::max(2, static_cast<int>(std::round(2.0 * half_x / o.digitized_spacing_mm)));
   Points dig(digitized + 1, 3);
-  for (int i = 0; i <= digitized; ++i) dig.row(i) = curve_at(static_cast<double>(i) / digitized).transpose();
+  for (int i = 0; i <= digitized; ++i)
+    dig.row(i) = curve_at(static_cast<double>(i) / digitized).transpose();
   ph.curve_digitized = gaussian_noise(ph.laser_from_model.apply(dig), o.digitizer_noise_mm, rng);
 
   // Exploration: raster lines over the central region, a strip of lines skipped, on the deformed
@@ -113,8 +129,10 @@ Phantom make_phantom(const PhantomOptions& o) {
     for (int s = 0; s < samples; ++s) {
       const double x = -0.5 * o.explore_x_mm + s * o.sample_spacing_mm, h = 1e-4;
       const Vec3 p = ph.deform(Vec3(x, y, organ_height(x, y)));
-      const Vec3 tx = ph.deform(Vec3(x + h, y, organ_height(x + h, y))) - ph.deform(Vec3(x - h, y, organ_height(x - h, y)));
-      const Vec3 ty = ph.deform(Vec3(x, y + h, organ_height(x, y + h))) - ph.deform(Vec3(x, y - h, organ_height(x, y - h)));
+      const Vec3 tx = ph.deform(Vec3(x + h, y, organ_height(x + h, y))) -
+                      ph.deform(Vec3(x - h, y, organ_height(x - h, y)));
+      const Vec3 ty = ph.deform(Vec3(x, y + h, organ_height(x, y + h))) -
+                      ph.deform(Vec3(x, y - h, organ_height(x, y - h)));
       Vec3 n = tx.cross(ty).normalized();
       const Vec3 axis = n.cross(Vec3(tilt(rng), tilt(rng), tilt(rng))).normalized();
       n = geometry::rotation_about(axis, std::abs(tilt(rng))) * n;
@@ -126,12 +144,15 @@ Phantom make_phantom(const PhantomOptions& o) {
   Points inliers(ph.exploration_inliers, 3);
   for (Eigen::Index i = 0; i < ph.exploration_inliers; ++i) inliers.row(i) = pts[i].transpose();
   inliers = gaussian_noise(inliers, o.exploration_noise_mm, rng);
-  const auto outliers = static_cast<Eigen::Index>(std::round(o.outlier_fraction * static_cast<double>(pts.size())));
+  const auto outliers =
+      static_cast<Eigen::Index>(std::round(o.outlier_fraction * static_cast<double>(pts.size())));
   ph.exploration.points.resize(ph.exploration_inliers + outliers, 3);
   ph.exploration.normals.resize(ph.exploration_inliers + outliers, 3);
   ph.exploration.points.topRows(ph.exploration_inliers) = inliers;
-  for (Eigen::Index i = 0; i < ph.exploration_inliers; ++i) ph.exploration.normals.row(i) = nrm[i].transpose();
-  const Eigen::RowVector3d lo = inliers.colwise().minCoeff().array() - 5.0, hi = inliers.colwise().maxCoeff().array() + 5.0;
+  for (Eigen::Index i = 0; i < ph.exploration_inliers; ++i)
+    ph.exploration.normals.row(i) = nrm[i].transpose();
+  const Eigen::RowVector3d lo = inliers.colwise().minCoeff().array() - 5.0,
+                           hi = inliers.colwise().maxCoeff().array() + 5.0;
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::normal_distribution<double> g(0.0, 1.0);
   for (Eigen::Index i = ph.exploration_inliers; i < ph.exploration.points.rows(); ++i) {

@@ -6,33 +6,70 @@
 #include "vfreg/registration/errors.hpp"
 
 namespace vfreg::registration {
+namespace {
 
-RegistrationResult register_deformable(const PointSet& X, const PointSet& Y, const DeformableOptions& o) {
+// Adds an earlier stage's work to a later stage's stats.
+void accumulate(RegistrationStats& into, const RegistrationStats& from) {
+  into.iterations += from.iterations;
+  into.truncated_iterations += from.truncated_iterations;
+  into.seconds_setup += from.seconds_setup;
+  into.seconds_estep += from.seconds_estep;
+  into.seconds_mstep += from.seconds_mstep;
+  into.pairs += from.pairs;
+}
+
+// Model points with data within `radius` of where the alignment put them weigh 1, others `low`.
+Eigen::VectorXd coverage(const Points& X, const Points& moved, double radius, double low) {
+  const geometry::KdTree data(X);
+  Eigen::VectorXd w = Eigen::VectorXd::Constant(moved.rows(), low);
+  for (Eigen::Index m = 0; m < moved.rows(); ++m) {
+    if (data.nearest(moved.row(m).transpose()).distance2 < radius * radius) w[m] = 1.0;
+  }
+  return w;
+}
+
+}  // namespace
+
+RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
+                                       const DeformableOptions& o) {
   const long long t0 = detail::now_ns();
-  if (!(o.beta_mm > 0.0)) throw RegistrationError(RegistrationError::Kind::invalid_input, "register_deformable: beta_mm must be > 0");
+  if (!(o.beta_mm > 0.0))
+    throw RegistrationError(RegistrationError::Kind::invalid_input,
+                            "register_deformable: beta_mm must be > 0");
+  if (!(o.coverage_mm >= 0.0) || !(o.unexplored_weight >= 0.0)) {
+    throw RegistrationError(RegistrationError::Kind::invalid_input,
+                            "register_deformable: coverage_mm and unexplored_weight must be >= 0");
+  }
+  RegistrationStats done;  // the stages before the current one
+  // Progress of every stage, numbered on from the stages before.
+  auto relay = [&](ProgressCallback& target) {
+    if (!o.progress) return;
+    target = [&](const IterationInfo& i) {
+      IterationInfo shifted = i;
+      shifted.iteration += done.iterations;
+      return o.progress(shifted);
+    };
+  };
+
   RigidOptions ro = o.rigid;
   ro.backend = o.backend;
-  int offset = 0;
-  if (o.progress) ro.progress = [&](const IterationInfo& i) { return o.progress(i); };
+  relay(ro.progress);
   RegistrationResult rigid = register_rigid(X.points, Y.points, ro);
-  offset = rigid.stats.iterations;
-  if (rigid.stats.termination == Termination::cancelled) return rigid;
   Eigen::VectorXd cover;
-  if (o.coverage_mm > 0.0) {
-    // Which model points the data reaches, after the first alignment; then align again with them.
-    const geometry::KdTree data(X.points);
-    cover.setConstant(Y.size(), o.unexplored_weight);
-    for (Eigen::Index m = 0; m < Y.size(); ++m) {
-      if (data.nearest(rigid.moved.row(m).transpose()).distance2 < o.coverage_mm * o.coverage_mm) cover[m] = 1.0;
-    }
+  if (o.coverage_mm > 0.0 && rigid.stats.termination != Termination::cancelled) {
+    // Which model points the data reach after a first alignment; then align again without the rest.
+    cover = coverage(X.points, rigid.moved, o.coverage_mm, o.unexplored_weight);
     ro.centroid_weights = cover;
-    RegistrationResult again = register_rigid(X.points, Y.points, ro);
-    again.stats.iterations += rigid.stats.iterations;
-    rigid = std::move(again);
-    offset = rigid.stats.iterations;
-    if (rigid.stats.termination == Termination::cancelled) return rigid;
+    accumulate(done, rigid.stats);
+    rigid = register_rigid(X.points, Y.points, ro);
   }
+  if (rigid.stats.termination == Termination::cancelled) {
+    accumulate(rigid.stats, done);
+    return rigid;
+  }
+  accumulate(done, rigid.stats);
 
+  // The nonrigid stage from the rigid alignment and its σ², in the caller's units.
   const detail::Frame frame = detail::make_frame(X.points, rigid.moved, true);
   NonrigidOptions no;
   no.backend = o.backend;
@@ -44,26 +81,15 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y, con
   no.lambda = o.lambda;
   no.sigma2 = o.start_sigma2_factor * rigid.stats.sigma2;
   no.sigma2_floor = o.sigma_floor_mm * o.sigma_floor_mm;
-  no.adapt_weights = o.adapt_weights;
   no.centroid_weights = cover;
   no.rigid_part = o.rigid_part;
   no.regularization_sigma2 = o.regularization_sigma_mm * o.regularization_sigma_mm;
-  if (o.progress) {
-    no.progress = [&](const IterationInfo& i) {
-      IterationInfo shifted = i;
-      shifted.iteration += offset;
-      return o.progress(shifted);
-    };
-  }
+  relay(no.progress);
   RegistrationResult r = register_nonrigid(X.points, rigid.moved, no);
   std::vector<Stage> stages = rigid.transform.stages();
   stages.insert(stages.end(), r.transform.stages().begin(), r.transform.stages().end());
   r.transform = Transform(std::move(stages));
-  r.stats.iterations += rigid.stats.iterations;
-  r.stats.seconds_estep += rigid.stats.seconds_estep;
-  r.stats.seconds_mstep += rigid.stats.seconds_mstep;
-  r.stats.seconds_setup += rigid.stats.seconds_setup;
-  r.stats.pairs += rigid.stats.pairs;
+  accumulate(r.stats, done);
   r.stats.solver = "rigid+" + r.stats.solver;
   r.stats.seconds_total = detail::seconds_since(t0);
   return r;

@@ -5,8 +5,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "vfreg/geometry/kdtree.hpp"
 #include "vfreg/registration/errors.hpp"
@@ -15,15 +15,20 @@ namespace vfreg::registration::detail {
 namespace {
 
 constexpr Eigen::Index kMaxPoints = 50'000'000;
-constexpr double kWeightFloor = 1e-3;  // least mixing weight a_m (mean 1) when they adapt
 
-[[noreturn]] void bad(const std::string& what) { throw RegistrationError(RegistrationError::Kind::invalid_input, what); }
+[[noreturn]] void bad(const std::string& what) {
+  throw RegistrationError(RegistrationError::Kind::invalid_input, what);
+}
 
 void check_set(const Points& P, const char* who, const char* name) {
   if (P.rows() == 0) bad(std::string(who) + ": the " + name + " set is empty");
-  if (P.rows() > kMaxPoints) bad(std::string(who) + ": the " + name + " set has " + std::to_string(P.rows()) + " points (at most 50 million)");
+  if (P.rows() > kMaxPoints)
+    bad(std::string(who) + ": the " + name + " set has " + std::to_string(P.rows()) +
+        " points (at most 50 million)");
   for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    if (!P.row(i).allFinite()) bad(std::string(who) + ": the " + name + " set has a NaN or infinite coordinate at row " + std::to_string(i));
+    if (!P.row(i).allFinite())
+      bad(std::string(who) + ": the " + name + " set has a NaN or infinite coordinate at row " +
+          std::to_string(i));
   }
 }
 
@@ -41,9 +46,13 @@ bool use_truncation(const CommonOptions& o, double sigma2, double extent) {
 }  // namespace
 
 long long now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
 }
-double seconds_since(long long start_ns) { return static_cast<double>(now_ns() - start_ns) * 1e-9; }
+double seconds_since(long long start_ns) {
+  return static_cast<double>(now_ns() - start_ns) * 1e-9;
+}
 
 void validate(const Points& X, const Points& Y, const CommonOptions& o, const char* who) {
   check_set(X, who, "fixed (X)");
@@ -52,7 +61,8 @@ void validate(const Points& X, const Points& Y, const CommonOptions& o, const ch
   if (!(o.w >= 0.0 && o.w < 1.0)) bad(w + ": w must be in [0, 1), got " + std::to_string(o.w));
   if (o.max_iterations < 1) bad(w + ": max_iterations must be >= 1");
   if (!(o.tolerance >= 0.0) || !std::isfinite(o.tolerance)) bad(w + ": tolerance must be >= 0");
-  if (!(o.sigma2 >= 0.0) || !std::isfinite(o.sigma2)) bad(w + ": sigma2 must be >= 0 (0: from the data)");
+  if (!(o.sigma2 >= 0.0) || !std::isfinite(o.sigma2))
+    bad(w + ": sigma2 must be >= 0 (0: from the data)");
   if (!(o.min_sigma2 > 0.0)) bad(w + ": min_sigma2 must be > 0");
   if (!(o.truncation >= 0.0 && o.truncation < 1.0)) bad(w + ": truncation must be in [0, 1)");
 }
@@ -83,8 +93,8 @@ double initial_sigma2(const Points& X, const Points& Y) {
   return (M * sx + N * sy - 2.0 * mx.dot(my)) / (3.0 * M * N);
 }
 
-void run_em(const Frame& frame, const CommonOptions& o, const MStep& mstep, EmState& state, RegistrationStats& stats,
-            double stop_sigma2) {
+void run_em(const Frame& frame, const CommonOptions& o, const MStep& mstep, EmState& state,
+            RegistrationStats& stats, double stop_sigma2) {
   const int base = stats.iterations;
   const double N = static_cast<double>(frame.X.rows());
   const double extent = diagonal(frame.X, frame.Y);
@@ -94,13 +104,13 @@ void run_em(const Frame& frame, const CommonOptions& o, const MStep& mstep, EmSt
   EStepResult e;
   const Eigen::Index M = state.TY.rows();
   if (state.weights.size() != M) {
-    state.weights = o.centroid_weights.size() == M ? Eigen::VectorXd(o.centroid_weights.cwiseMax(0.0))
-                                                    : Eigen::VectorXd::Ones(M);
+    state.weights = o.centroid_weights.size() == M
+                        ? Eigen::VectorXd(o.centroid_weights.cwiseMax(0.0))
+                        : Eigen::VectorXd::Ones(M);
     if (!(state.weights.sum() > 0.0)) state.weights.setOnes();
     state.weights *= static_cast<double>(M) / state.weights.sum();
   }
-  const bool weighted = o.adapt_weights || o.centroid_weights.size() == M;
-  const Eigen::VectorXd* weights = weighted ? &state.weights : nullptr;
+  const Eigen::VectorXd* weights = o.centroid_weights.size() == M ? &state.weights : nullptr;
 
   // One EM map (TY, σ²) → (TY', σ²'): returns the objective at the input (negative log-likelihood
   // up to constants, plus the motion-field penalty of the output), or false where the input
@@ -121,12 +131,6 @@ void run_em(const Frame& frame, const CommonOptions& o, const MStep& mstep, EmSt
     stats.seconds_estep += seconds_since(t0);
     stats.pairs += e.pairs;
     if (!(e.Np > 1e-300) || !std::isfinite(e.Np)) return step;
-    if (o.adapt_weights) {
-      // The GMM's M-step for its mixing proportions, α_m = P1_m / Np (as a_m = M·α_m), with a
-      // floor so that a centroid far from the data keeps a little say.
-      state.weights = (e.P1 * (static_cast<double>(M) / e.Np)).cwiseMax(kWeightFloor);
-      state.weights *= static_cast<double>(M) / state.weights.sum();
-    }
     t0 = now_ns();
     const double next = mstep(frame.X, e, TY_out, regularizer);
     stats.seconds_mstep += seconds_since(t0);
@@ -137,8 +141,9 @@ void run_em(const Frame& frame, const CommonOptions& o, const MStep& mstep, EmSt
   };
   auto fail = [&](int at, double s2) {
     throw RegistrationError(RegistrationError::Kind::numerical,
-                            "registration: no point of X is explained by Y at iteration " + std::to_string(at) + " (σ² " +
-                                std::to_string(s2 * scale2) + "); the sets do not overlap or w is too large");
+                            "registration: no point of X is explained by Y at iteration " +
+                                std::to_string(at) + " (σ² " + std::to_string(s2 * scale2) +
+                                "); the sets do not overlap or w is too large");
   };
 
   int it = 0;
@@ -149,13 +154,15 @@ void run_em(const Frame& frame, const CommonOptions& o, const MStep& mstep, EmSt
     stats.iterations = base + ++it;
     stats.objective = step.objective;
     const double change = std::isnan(previous) ? std::numeric_limits<double>::infinity()
-                                               : std::abs(step.objective - previous) / std::max(std::abs(step.objective), 1e-300);
+                                               : std::abs(step.objective - previous) /
+                                                     std::max(std::abs(step.objective), 1e-300);
     previous = step.objective;
     if (o.progress && !o.progress({base + it, step.sigma2 * scale2, step.objective, change})) {
       stats.termination = Termination::cancelled;
       return done = true;
     }
-    if ((step.sigma2 <= o.min_sigma2 && floor < o.min_sigma2) || change < o.tolerance || step.sigma2 <= stop_sigma2) {
+    if ((step.sigma2 <= o.min_sigma2 && floor < o.min_sigma2) || change < o.tolerance ||
+        step.sigma2 <= stop_sigma2) {
       stats.termination = Termination::converged;
       return done = true;
     }
@@ -187,7 +194,8 @@ void run_em(const Frame& frame, const CommonOptions& o, const MStep& mstep, EmSt
     }
     const double l0 = std::log(s0), l1 = std::log(a.sigma2), l2 = std::log(b.sigma2);
     const double rr = (T1 - T0).squaredNorm() + (l1 - l0) * (l1 - l0);
-    const double vv = (T2 - 2.0 * T1 + T0).squaredNorm() + (l2 - 2.0 * l1 + l0) * (l2 - 2.0 * l1 + l0);
+    const double vv =
+        (T2 - 2.0 * T1 + T0).squaredNorm() + (l2 - 2.0 * l1 + l0) * (l2 - 2.0 * l1 + l0);
     const double alpha = vv > 0.0 ? std::min(-1.0, -std::sqrt(rr / vv)) : -1.0;
     if (alpha == -1.0) {  // no curvature to exploit: s' would be the second step's result
       T0.swap(T2), s0 = b.sigma2;
@@ -239,19 +247,22 @@ double spacing(const Points& P) {
   const Eigen::Index step = std::max<Eigen::Index>(1, P.rows() / 500);
   double sum = 0.0;
   int count = 0;
-  for (Eigen::Index i = 0; i < P.rows(); i += step, ++count) sum += std::sqrt(tree.knn(P.row(i).transpose(), 2)[1].distance2);
+  for (Eigen::Index i = 0; i < P.rows(); i += step, ++count)
+    sum += std::sqrt(tree.knn(P.row(i).transpose(), 2)[1].distance2);
   return sum / count;
 }
 
-void run_coarse_to_fine(const Frame& frame, const CommonOptions& o, const PhaseFactory& factory, EmState& state,
-                        RegistrationStats& stats) {
+void run_coarse_to_fine(const Frame& frame, const CommonOptions& o, const PhaseFactory& factory,
+                        EmState& state, RegistrationStats& stats) {
   // Levels of 4× more points each, up to the full sets; a level hands over once σ is down to twice
   // its own sampling spacing, below which its subsample no longer describes the surface.
   std::vector<Eigen::Index> sizes;
   const Eigen::Index smaller = std::min(frame.X.rows(), frame.Y.rows());
-  for (Eigen::Index n = o.coarse_points; o.coarse_points > 0 && 4 * n <= smaller; n *= 4) sizes.push_back(n);
+  for (Eigen::Index n = o.coarse_points; o.coarse_points > 0 && 4 * n <= smaller; n *= 4)
+    sizes.push_back(n);
   unsigned seed = 11;
-  std::function<Points(const Points&)> carry;  // the previous level's T, valid until the next factory call
+  std::function<Points(const Points&)>
+      carry;  // the previous level's T, valid until the next factory call
   for (const Eigen::Index n : sizes) {
     Frame sub{frame.normalization, subsample(frame.X, n, seed), subsample(frame.Y, n, seed + 1)};
     seed += 2;
@@ -271,7 +282,8 @@ void run_coarse_to_fine(const Frame& frame, const CommonOptions& o, const PhaseF
   run_em(frame, o, phase.mstep, state, stats);
 }
 
-Correspondences final_correspondences(const Frame& frame, const EmState& state, const CommonOptions& o) {
+Correspondences final_correspondences(const Frame& frame, const EmState& state,
+                                      const CommonOptions& o) {
   const double extent = diagonal(frame.X, frame.Y);
   return correspondences(frame.X, state.TY, state.sigma2, o.w, o.backend,
                          use_truncation(o, state.sigma2, extent) ? o.truncation : 0.0,

@@ -23,13 +23,15 @@ double initial_sigma2(const Points& X, const Points& Y);
 
 // One M-step: from the E-step of data X, update TY and return the new σ². `regularizer` receives
 // the motion field's penalty term of the objective (0 for rigid and affine).
-using MStep = std::function<double(const Points& X, const EStepResult& e, Points& TY, double& regularizer)>;
+using MStep =
+    std::function<double(const Points& X, const EStepResult& e, Points& TY, double& regularizer)>;
 
 // What EM carries from step to step (normalized frame).
 struct EmState {
   Points TY;                // T(Y)
   double sigma2 = 1.0;      // σ²
   Eigen::VectorXd weights;  // per-centroid mixing weights a_m (mean 1); empty: uniform
+                            // (set from options.centroid_weights on the set they fit)
 };
 
 // Runs EM from `state` until convergence, max_iterations, or σ² below stop_sigma2; adds to the
@@ -48,11 +50,12 @@ using PhaseFactory = std::function<Phase(const Points& Y, bool coarse)>;
 // (options.coarse_points, then 4× as many, ...), each until σ is down to twice its spacing, and
 // carries the result to the next; it finishes on the full sets. Small problems go straight to
 // the full sets. TY ends as the last phase's T(Y).
-void run_coarse_to_fine(const Frame& frame, const CommonOptions& options, const PhaseFactory& factory, EmState& state,
-                        RegistrationStats& stats);
+void run_coarse_to_fine(const Frame& frame, const CommonOptions& options,
+                        const PhaseFactory& factory, EmState& state, RegistrationStats& stats);
 
 // L_corr with the final TY and σ² (truncated like the E-step when σ is small).
-Correspondences final_correspondences(const Frame& frame, const EmState& state, const CommonOptions& options);
+Correspondences final_correspondences(const Frame& frame, const EmState& state,
+                                      const CommonOptions& options);
 
 double seconds_since(long long start_ns);
 long long now_ns();

@@ -18,7 +18,7 @@ using detail::kMaxLanes;
 using detail::kTileRows;
 using Index = Eigen::Index;
 
-constexpr double kFar = 1e100;  // padding centroids: their kernel value is exactly 0
+constexpr double kFar = 1e100;          // padding centroids: their kernel value is exactly 0
 constexpr double kGatherWorthIt = 0.6;  // truncate only when it keeps under this share of the pairs
 
 // T(Y) by coordinate, padded to a multiple of the widest vector.
@@ -28,7 +28,8 @@ struct SoA {
   SoA(const Points& TY, const Eigen::VectorXd* weights)
       : M(TY.rows()), Mp((TY.rows() + kMaxLanes - 1) / kMaxLanes * kMaxLanes) {
     x.assign(Mp, kFar), y.assign(Mp, kFar), z.assign(Mp, kFar), a.assign(Mp, 0.0);
-    for (Index m = 0; m < M; ++m) x[m] = TY(m, 0), y[m] = TY(m, 1), z[m] = TY(m, 2), a[m] = weights ? (*weights)[m] : 1.0;
+    for (Index m = 0; m < M; ++m)
+      x[m] = TY(m, 0), y[m] = TY(m, 1), z[m] = TY(m, 2), a[m] = weights ? (*weights)[m] : 1.0;
   }
 };
 
@@ -49,14 +50,16 @@ void for_each_chunk(Backend backend, Index count, Index grain, Body&& body) {
     body(Index{0}, count);
     return;
   }
-  tbb::parallel_for(tbb::blocked_range<Index>(0, count, grain),
-                    [&](const tbb::blocked_range<Index>& r) { body(r.begin(), r.end()); },
-                    tbb::simple_partitioner());
+  tbb::parallel_for(
+      tbb::blocked_range<Index>(0, count, grain),
+      [&](const tbb::blocked_range<Index>& r) { body(r.begin(), r.end()); },
+      tbb::simple_partitioner());
 }
 
 // Sums the per-thread accumulators into `out` (P1, PX, Np, log_denominators); with tracking,
 // keeps the largest posterior per centroid.
-void combine(const std::vector<const Accum*>& parts, Index M, EStepResult& out, Correspondences* corr) {
+void combine(const std::vector<const Accum*>& parts, Index M, EStepResult& out,
+             Correspondences* corr) {
   out.P1.setZero(M);
   out.PX.setZero(M, 3);
   out.log_denominators = 0.0;
@@ -66,19 +69,25 @@ void combine(const std::vector<const Accum*>& parts, Index M, EStepResult& out, 
     for (Index m = 0; m < M; ++m) {
       out.P1[m] += a.p1[m];
       out.PX(m, 0) += a.pxx[m], out.PX(m, 1) += a.pxy[m], out.PX(m, 2) += a.pxz[m];
-      if (corr && a.best_p[m] > corr->posterior[m]) corr->posterior[m] = a.best_p[m], corr->index[m] = a.best_n[m];
+      if (corr && a.best_p[m] > corr->posterior[m])
+        corr->posterior[m] = a.best_p[m], corr->index[m] = a.best_n[m];
     }
     out.log_denominators += a.log_sum;
   }
   out.Np = out.P1.sum();
 }
 
-void run_exact(const Points& X, const Points& TY, double sigma2, double w, Backend backend, EStepResult& out,
-               Correspondences* corr, const Eigen::VectorXd* weights) {
+void run_exact(const Points& X, const Points& TY, double sigma2, double w, Backend backend,
+               EStepResult& out, Correspondences* corr, const Eigen::VectorXd* weights) {
   const Index M = TY.rows(), N = X.rows();
   const SoA soa(TY, weights);
   const detail::KernelSet& k = detail::kernels();
-  const detail::TileInput in{soa.x.data(), soa.y.data(), soa.z.data(), soa.a.data(), soa.Mp, -0.5 / sigma2,
+  const detail::TileInput in{soa.x.data(),
+                             soa.y.data(),
+                             soa.z.data(),
+                             soa.a.data(),
+                             soa.Mp,
+                             -0.5 / sigma2,
                              outlier_constant(sigma2, w, M, N)};
   out.Pt1.resize(N);
   if (corr) corr->reverse.resize(N);
@@ -88,14 +97,20 @@ void run_exact(const Points& X, const Points& TY, double sigma2, double w, Backe
   const Index grain = std::max<Index>(1, (1 << 18) / (kTileRows * soa.Mp));
   for_each_chunk(backend, tiles, grain, [&](Index t0, Index t1) {
     Accum& a = locals.local();
-    const detail::TileAccum acc{a.p1.data(), a.pxx.data(), a.pxy.data(), a.pxz.data(),
-                                tracking ? a.best_p.data() : nullptr, tracking ? a.best_n.data() : nullptr, 0};
+    const detail::TileAccum acc{a.p1.data(),
+                                a.pxx.data(),
+                                a.pxy.data(),
+                                a.pxz.data(),
+                                tracking ? a.best_p.data() : nullptr,
+                                tracking ? a.best_n.data() : nullptr,
+                                0};
     for (Index t = t0; t < t1; ++t) {
       const Index n0 = t * kTileRows, count = std::min<Index>(kTileRows, N - n0);
       detail::TileAccum at = acc;
       at.n0 = n0;
-      (tracking ? k.tile_tracking : k.tile)(in, X.data() + 3 * n0, count, a.buf.data(), at, out.Pt1.data() + n0,
-                                            &a.log_sum, tracking ? corr->reverse.data() + n0 : nullptr);
+      (tracking ? k.tile_tracking : k.tile)(in, X.data() + 3 * n0, count, a.buf.data(), at,
+                                            out.Pt1.data() + n0, &a.log_sum,
+                                            tracking ? corr->reverse.data() + n0 : nullptr);
     }
   });
   std::vector<const Accum*> parts;
@@ -124,8 +139,12 @@ struct Grid {
   std::int64_t coord(double v, int d) const {
     return std::clamp<std::int64_t>(static_cast<std::int64_t>((v - lo[d]) / h), 0, dims[d] - 1);
   }
-  std::int64_t key(std::int64_t i, std::int64_t j, std::int64_t k) const { return (i * dims[1] + j) * dims[2] + k; }
-  std::int64_t key_of(const double* p) const { return key(coord(p[0], 0), coord(p[1], 1), coord(p[2], 2)); }
+  std::int64_t key(std::int64_t i, std::int64_t j, std::int64_t k) const {
+    return (i * dims[1] + j) * dims[2] + k;
+  }
+  std::int64_t key_of(const double* p) const {
+    return key(coord(p[0], 0), coord(p[1], 1), coord(p[2], 2));
+  }
 };
 
 // Points sorted by cell: cells[c] = {key, first, end} into order.
@@ -141,7 +160,8 @@ struct Buckets {
     order.resize(kv.size());
     for (size_t i = 0; i < kv.size(); ++i) {
       order[i] = kv[i].second;
-      if (i == 0 || kv[i].first != kv[i - 1].first) keys.push_back(kv[i].first), start.push_back(static_cast<Index>(i));
+      if (i == 0 || kv[i].first != kv[i - 1].first)
+        keys.push_back(kv[i].first), start.push_back(static_cast<Index>(i));
     }
     start.push_back(static_cast<Index>(kv.size()));
   }
@@ -153,17 +173,22 @@ struct Buckets {
   }
 };
 
-void run_truncated(const Points& X, const Points& TY, double sigma2, double w, double epsilon, Backend backend,
-                   EStepResult& out, Correspondences* corr, const Eigen::VectorXd* weights) {
+void run_truncated(const Points& X, const Points& TY, double sigma2, double w, double epsilon,
+                   Backend backend, EStepResult& out, Correspondences* corr,
+                   const Eigen::VectorXd* weights) {
   const Index M = TY.rows(), N = X.rows();
   const double radius = std::sqrt(2.0 * sigma2 * std::log(1.0 / epsilon));
   const Grid grid(X, TY, radius);
   const Buckets ys(TY, grid), xs(X, grid);
-  // The 3 × 3 runs of `order` (z-neighbours are consecutive keys) holding the centroids near a cell.
+  // The 3 × 3 runs of `order` (z-neighbours are consecutive keys) holding the centroids near a
+  // cell.
   auto neighbour_runs = [&](std::int64_t key, auto&& visit) {
-    const std::int64_t iz = key % grid.dims[2], iy = (key / grid.dims[2]) % grid.dims[1], ix = key / (grid.dims[2] * grid.dims[1]);
-    for (std::int64_t a = std::max<std::int64_t>(ix - 1, 0); a <= std::min(ix + 1, grid.dims[0] - 1); ++a) {
-      for (std::int64_t b = std::max<std::int64_t>(iy - 1, 0); b <= std::min(iy + 1, grid.dims[1] - 1); ++b) {
+    const std::int64_t iz = key % grid.dims[2], iy = (key / grid.dims[2]) % grid.dims[1],
+                       ix = key / (grid.dims[2] * grid.dims[1]);
+    for (std::int64_t a = std::max<std::int64_t>(ix - 1, 0);
+         a <= std::min(ix + 1, grid.dims[0] - 1); ++a) {
+      for (std::int64_t b = std::max<std::int64_t>(iy - 1, 0);
+           b <= std::min(iy + 1, grid.dims[1] - 1); ++b) {
         const auto [first, end] = ys.range(grid.key(a, b, std::max<std::int64_t>(iz - 1, 0)),
                                            grid.key(a, b, std::min(iz + 1, grid.dims[2] - 1)));
         visit(first, end);
@@ -175,7 +200,8 @@ void run_truncated(const Points& X, const Points& TY, double sigma2, double w, d
   for (size_t cell = 0; cell < xs.keys.size(); ++cell) {
     Index gathered = 0;
     neighbour_runs(xs.keys[cell], [&](Index first, Index end) { gathered += end - first; });
-    planned += static_cast<double>(gathered) * static_cast<double>(xs.start[cell + 1] - xs.start[cell]);
+    planned +=
+        static_cast<double>(gathered) * static_cast<double>(xs.start[cell + 1] - xs.start[cell]);
   }
   if (planned > kGatherWorthIt * static_cast<double>(M) * static_cast<double>(N)) {
     run_exact(X, TY, sigma2, w, backend, out, corr, weights);
@@ -193,7 +219,10 @@ void run_truncated(const Points& X, const Points& TY, double sigma2, double w, d
     std::vector<std::int32_t> best_n, reverse;
     long long pairs = 0;
   };
-  tbb::enumerable_thread_specific<Local> locals([&] { return Local{Accum(M, tracking, false), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, 0}; });
+  tbb::enumerable_thread_specific<Local> locals([&] {
+    return Local{
+        Accum(M, tracking, false), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, 0};
+  });
   const double c = outlier_constant(sigma2, w, M, N);
   const Index cells = static_cast<Index>(xs.keys.size());
   for_each_chunk(backend, cells, 8, [&](Index c0, Index c1) {
@@ -216,7 +245,8 @@ void run_truncated(const Points& X, const Points& TY, double sigma2, double w, d
       l.yx.assign(Gp, kFar), l.yy.assign(Gp, kFar), l.yz.assign(Gp, kFar), l.ya.assign(Gp, 0.0);
       for (Index i = 0; i < G; ++i) {
         const Index m = l.gathered[i];
-        l.yx[i] = TY(m, 0), l.yy[i] = TY(m, 1), l.yz[i] = TY(m, 2), l.ya[i] = weights ? (*weights)[m] : 1.0;
+        l.yx[i] = TY(m, 0), l.yy[i] = TY(m, 1), l.yz[i] = TY(m, 2),
+        l.ya[i] = weights ? (*weights)[m] : 1.0;
       }
       l.p1.assign(Gp, 0.0), l.pxx.assign(Gp, 0.0), l.pxy.assign(Gp, 0.0), l.pxz.assign(Gp, 0.0);
       l.buf.resize(kTileRows * Gp);
@@ -226,13 +256,20 @@ void run_truncated(const Points& X, const Points& TY, double sigma2, double w, d
         const Index n = xs.order[x0 + j];
         l.xbuf[3 * j] = X(n, 0), l.xbuf[3 * j + 1] = X(n, 1), l.xbuf[3 * j + 2] = X(n, 2);
       }
-      const detail::TileInput in{l.yx.data(), l.yy.data(), l.yz.data(), l.ya.data(), Gp, -0.5 / sigma2, c};
+      const detail::TileInput in{
+          l.yx.data(), l.yy.data(), l.yz.data(), l.ya.data(), Gp, -0.5 / sigma2, c};
       for (Index t = 0; t < nx; t += kTileRows) {
         const Index count = std::min<Index>(kTileRows, nx - t);
-        const detail::TileAccum acc{l.p1.data(), l.pxx.data(), l.pxy.data(), l.pxz.data(),
-                                    tracking ? l.best_p.data() : nullptr, tracking ? l.best_n.data() : nullptr, t};
-        (tracking ? k.tile_tracking : k.tile)(in, l.xbuf.data() + 3 * t, count, l.buf.data(), acc, l.pt1.data() + t,
-                                              &l.sums.log_sum, tracking ? l.reverse.data() + t : nullptr);
+        const detail::TileAccum acc{l.p1.data(),
+                                    l.pxx.data(),
+                                    l.pxy.data(),
+                                    l.pxz.data(),
+                                    tracking ? l.best_p.data() : nullptr,
+                                    tracking ? l.best_n.data() : nullptr,
+                                    t};
+        (tracking ? k.tile_tracking : k.tile)(in, l.xbuf.data() + 3 * t, count, l.buf.data(), acc,
+                                              l.pt1.data() + t, &l.sums.log_sum,
+                                              tracking ? l.reverse.data() + t : nullptr);
       }
       l.pairs += static_cast<long long>(G) * nx;
       for (Index i = 0; i < G; ++i) {
@@ -240,7 +277,8 @@ void run_truncated(const Points& X, const Points& TY, double sigma2, double w, d
         l.sums.p1[m] += l.p1[i];
         l.sums.pxx[m] += l.pxx[i], l.sums.pxy[m] += l.pxy[i], l.sums.pxz[m] += l.pxz[i];
         if (tracking && l.best_p[i] > l.sums.best_p[m]) {
-          l.sums.best_p[m] = l.best_p[i], l.sums.best_n[m] = static_cast<std::int32_t>(xs.order[x0 + l.best_n[i]]);
+          l.sums.best_p[m] = l.best_p[i],
+          l.sums.best_n[m] = static_cast<std::int32_t>(xs.order[x0 + l.best_n[i]]);
         }
       }
       for (Index j = 0; j < nx; ++j) {
@@ -266,27 +304,33 @@ double outlier_constant(double sigma2, double w, Eigen::Index M, Eigen::Index N)
          static_cast<double>(N);
 }
 
-void estep_exact(const Points& X, const Points& TY, double sigma2, double w, Backend backend, EStepResult& out,
-                 const Eigen::VectorXd* weights) {
+void estep_exact(const Points& X, const Points& TY, double sigma2, double w, Backend backend,
+                 EStepResult& out, const Eigen::VectorXd* weights) {
   run_exact(X, TY, sigma2, w, backend, out, nullptr, weights);
 }
 
-void estep_truncated(const Points& X, const Points& TY, double sigma2, double w, double epsilon, Backend backend,
-                     EStepResult& out, const Eigen::VectorXd* weights) {
+void estep_truncated(const Points& X, const Points& TY, double sigma2, double w, double epsilon,
+                     Backend backend, EStepResult& out, const Eigen::VectorXd* weights) {
   run_truncated(X, TY, sigma2, w, epsilon, backend, out, nullptr, weights);
 }
 
-Correspondences correspondences(const Points& X, const Points& TY, double sigma2, double w, Backend backend,
-                                double epsilon, const Eigen::VectorXd* weights) {
+Correspondences correspondences(const Points& X, const Points& TY, double sigma2, double w,
+                                Backend backend, double epsilon, const Eigen::VectorXd* weights) {
   Correspondences corr;
   EStepResult scratch;
-  if (epsilon > 0.0) run_truncated(X, TY, sigma2, w, epsilon, backend, scratch, &corr, weights);
-  else run_exact(X, TY, sigma2, w, backend, scratch, &corr, weights);
+  if (epsilon > 0.0)
+    run_truncated(X, TY, sigma2, w, epsilon, backend, scratch, &corr, weights);
+  else
+    run_exact(X, TY, sigma2, w, backend, scratch, &corr, weights);
   return corr;
 }
 
-void exp_nonpositive(const double* x, double* out, Eigen::Index n) { detail::kernels().exp(x, out, n); }
+void exp_nonpositive(const double* x, double* out, Eigen::Index n) {
+  detail::kernels().exp(x, out, n);
+}
 
-std::string estep_kernel_name() { return detail::kernels().name; }
+std::string estep_kernel_name() {
+  return detail::kernels().name;
+}
 
 }  // namespace vfreg::registration

@@ -14,13 +14,17 @@ constexpr int W = VFREG_LANES;
 using vd = double __attribute__((vector_size(W * 8)));
 using vi = std::int64_t __attribute__((vector_size(W * 8)));
 
-inline vd splat(double x) { return vd{} + x; }
+inline vd splat(double x) {
+  return vd{} + x;
+}
 inline vd load(const double* p) {
   vd v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store(double* p, vd v) { std::memcpy(p, &v, sizeof v); }
+inline void store(double* p, vd v) {
+  std::memcpy(p, &v, sizeof v);
+}
 inline double hsum(vd v) {
   double s = 0.0;
   for (int i = 0; i < W; ++i) s += v[i];
@@ -54,8 +58,8 @@ inline vd exp_neg(vd x) {
 }
 
 template <bool Track>
-void tile(const TileInput& in, const double* x, std::int64_t count, double* buf, const TileAccum& acc,
-          double* pt1, double* log_sum, std::int32_t* reverse) {
+void tile(const TileInput& in, const double* x, std::int64_t count, double* buf,
+          const TileAccum& acc, double* pt1, double* log_sum, std::int32_t* reverse) {
   constexpr int B = kTileRows;
   const std::int64_t Mp = in.Mp;
   double xs[B][3] = {}, den[B] = {};
@@ -95,7 +99,8 @@ void tile(const TileInput& in, const double* x, std::int64_t count, double* buf,
   }
   // Pass 2: P_mn = k_mn / d_n summed into P1 and PX (rows past `count` have weight 0).
   for (std::int64_t i = 0; i < Mp; i += W) {
-    vd p1 = load(acc.p1 + i), px = load(acc.pxx + i), py = load(acc.pxy + i), pz = load(acc.pxz + i);
+    vd p1 = load(acc.p1 + i), px = load(acc.pxx + i), py = load(acc.pxy + i),
+       pz = load(acc.pxz + i);
     for (int j = 0; j < B; ++j) {
       const vd k = load(buf + j * Mp + i);
       p1 += k * a[j];
@@ -105,7 +110,8 @@ void tile(const TileInput& in, const double* x, std::int64_t count, double* buf,
       if constexpr (Track) {
         for (int l = 0; l < W; ++l) {
           const double p = k[l] * a[j];
-          if (j < count && p > acc.best_p[i + l]) acc.best_p[i + l] = p, acc.best_n[i + l] = acc.n0 + j;
+          if (j < count && p > acc.best_p[i + l])
+            acc.best_p[i + l] = p, acc.best_n[i + l] = acc.n0 + j;
         }
       }
     }

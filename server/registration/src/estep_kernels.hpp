@@ -38,8 +38,14 @@ struct KernelSet {
 // The widest kernel set this CPU runs.
 const KernelSet& kernels();
 
-namespace generic { const KernelSet& kernel_set(); }
-namespace avx2 { const KernelSet& kernel_set(); }
-namespace avx512 { const KernelSet& kernel_set(); }
+namespace generic {
+const KernelSet& kernel_set();
+}
+namespace avx2 {
+const KernelSet& kernel_set();
+}
+namespace avx512 {
+const KernelSet& kernel_set();
+}
 
 }  // namespace vfreg::registration::detail

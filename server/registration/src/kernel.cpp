@@ -27,20 +27,24 @@ double Kernel::operator()(double r2) const {
   return a * a * a * a * (4.0 * q + 1.0);
 }
 
-double Kernel::reach() const { return kind == KernelKind::wendland ? width : width * std::sqrt(2.0 * 745.0); }
+double Kernel::reach() const {
+  return kind == KernelKind::wendland ? width : width * std::sqrt(2.0 * 745.0);
+}
 
-Eigen::MatrixXd kernel_matrix(const Points& A, const Points& B, const Kernel& kernel, Backend backend) {
+Eigen::MatrixXd kernel_matrix(const Points& A, const Points& B, const Kernel& kernel,
+                              Backend backend) {
   Eigen::MatrixXd G(A.rows(), B.rows());
   rows(backend, A.rows(), [&](Eigen::Index i0, Eigen::Index i1) {
     for (Eigen::Index i = i0; i < i1; ++i) {
-      for (Eigen::Index j = 0; j < B.rows(); ++j) G(i, j) = kernel((A.row(i) - B.row(j)).squaredNorm());
+      for (Eigen::Index j = 0; j < B.rows(); ++j)
+        G(i, j) = kernel((A.row(i) - B.row(j)).squaredNorm());
     }
   });
   return G;
 }
 
-Points kernel_apply(const Points& Z, const Points& C, const Eigen::MatrixXd& coefficients, const Kernel& kernel,
-                    Backend backend) {
+Points kernel_apply(const Points& Z, const Points& C, const Eigen::MatrixXd& coefficients,
+                    const Kernel& kernel, Backend backend) {
   Points out = Points::Zero(Z.rows(), 3);
   if (kernel.kind == KernelKind::wendland) {
     const geometry::KdTree tree(C);
@@ -56,7 +60,8 @@ Points kernel_apply(const Points& Z, const Points& C, const Eigen::MatrixXd& coe
   rows(backend, Z.rows(), [&](Eigen::Index i0, Eigen::Index i1) {
     for (Eigen::Index i = i0; i < i1; ++i) {
       Eigen::RowVector3d acc = Eigen::RowVector3d::Zero();
-      for (Eigen::Index j = 0; j < C.rows(); ++j) acc += kernel((Z.row(i) - C.row(j)).squaredNorm()) * coefficients.row(j);
+      for (Eigen::Index j = 0; j < C.rows(); ++j)
+        acc += kernel((Z.row(i) - C.row(j)).squaredNorm()) * coefficients.row(j);
       out.row(i) = acc;
     }
   });

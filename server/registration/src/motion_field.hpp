@@ -32,7 +32,8 @@ class MotionField {
 std::unique_ptr<MotionField> make_motion_field(const Points& Y, const NonrigidOptions& options);
 
 std::unique_ptr<MotionField> make_dense(const Points& Y, const Kernel& kernel, Backend backend);
-std::unique_ptr<MotionField> make_lowrank(const Points& Y, const Kernel& kernel, const NonrigidOptions& options);
+std::unique_ptr<MotionField> make_lowrank(const Points& Y, const Kernel& kernel,
+                                          const NonrigidOptions& options);
 std::unique_ptr<MotionField> make_sparse(const Points& Y, const Kernel& kernel, Backend backend);
 
 }  // namespace vfreg::registration::detail

@@ -11,7 +11,10 @@ namespace {
 class DenseField final : public MotionField {
  public:
   DenseField(const Points& Y, const Kernel& kernel, Backend backend)
-      : Y_(Y), kernel_(kernel), G_(kernel_matrix(Y, Y, kernel, backend)), W_(Eigen::MatrixXd::Zero(Y.rows(), 3)) {
+      : Y_(Y),
+        kernel_(kernel),
+        G_(kernel_matrix(Y, Y, kernel, backend)),
+        W_(Eigen::MatrixXd::Zero(Y.rows(), 3)) {
     GW_ = Points::Zero(Y.rows(), 3);
   }
 
@@ -23,18 +26,23 @@ class DenseField final : public MotionField {
     S.diagonal().array() += lambda * sigma2;
     Eigen::MatrixXd rhs(Y.rows(), 3);
     for (Eigen::Index m = 0; m < Y.rows(); ++m) {
-      rhs.row(m) = (d[m] > 0.0 ? Eigen::RowVector3d(e.PX.row(m) / d[m]) : Eigen::RowVector3d::Zero()) - d[m] * Y.row(m);
+      rhs.row(m) =
+          (d[m] > 0.0 ? Eigen::RowVector3d(e.PX.row(m) / d[m]) : Eigen::RowVector3d::Zero()) -
+          d[m] * Y.row(m);
     }
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     if (llt.info() != Eigen::Success) {
-      throw RegistrationError(RegistrationError::Kind::numerical, "nonrigid dense solver: the system is not positive definite");
+      throw RegistrationError(RegistrationError::Kind::numerical,
+                              "nonrigid dense solver: the system is not positive definite");
     }
     W_ = d.asDiagonal() * llt.solve(rhs);
     GW_ = G_ * W_;
   }
 
   double penalty() const override { return (W_.array() * Eigen::MatrixXd(GW_).array()).sum(); }
-  NonrigidStage stage(const geometry::Normalization& n) const override { return {n, Y_, W_, kernel_}; }
+  NonrigidStage stage(const geometry::Normalization& n) const override {
+    return {n, Y_, W_, kernel_};
+  }
   const char* name() const override { return "dense"; }
 
  private:

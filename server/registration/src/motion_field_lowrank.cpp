@@ -1,5 +1,6 @@
 // Low-rank solver: G ≈ QΛQᵀ from a Nyström sample, and the Woodbury identity (Myronenko & Song
-// 2010, section 5): W = (1/λσ²)·[F − dPQ·(λσ²Λ⁻¹ + Qᵀ·dPQ)⁻¹·(QᵀF)], F = PX − d(P1)·Y, dPQ = d(P1)·Q.
+// 2010, section 5): W = (1/λσ²)·[F − dPQ·(λσ²Λ⁻¹ + Qᵀ·dPQ)⁻¹·(QᵀF)], F = PX − d(P1)·Y, dPQ =
+// d(P1)·Q.
 
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
@@ -38,7 +39,7 @@ class LowRankField final : public MotionField {
     const auto idx = farthest_points(Y, L, o.seed);
     landmarks_.resize(L, 3);
     for (Eigen::Index k = 0; k < L; ++k) landmarks_.row(k) = Y.row(idx[static_cast<size_t>(k)]);
-    const Eigen::MatrixXd C = kernel_matrix(Y, landmarks_, kernel, o.backend);       // M × L
+    const Eigen::MatrixXd C = kernel_matrix(Y, landmarks_, kernel, o.backend);            // M × L
     const Eigen::MatrixXd WL = kernel_matrix(landmarks_, landmarks_, kernel, o.backend);  // L × L
     // G ≈ C·WL⁺·Cᵀ = B·Bᵀ with B = C·U·Σ^-½; the eigenpairs of B·Bᵀ come from BᵀB = Ṽ·S·Ṽᵀ.
     const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_w(WL);
@@ -55,8 +56,9 @@ class LowRankField final : public MotionField {
       K = o.rank;
       if (K > keep) {
         throw RegistrationError(RegistrationError::Kind::invalid_input,
-                                "nonrigid lowrank: rank " + std::to_string(K) + " exceeds the numerical rank " +
-                                    std::to_string(keep) + " of the kernel matrix");
+                                "nonrigid lowrank: rank " + std::to_string(K) +
+                                    " exceeds the numerical rank " + std::to_string(keep) +
+                                    " of the kernel matrix");
       }
     } else {
       while (K < std::min<Eigen::Index>(keep, cap) && s[K] > o.eigen_tolerance * s[0]) ++K;
@@ -78,7 +80,8 @@ class LowRankField final : public MotionField {
     inner.diagonal() += ls * lambda_.cwiseInverse();
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(inner);
     if (ldlt.info() != Eigen::Success) {
-      throw RegistrationError(RegistrationError::Kind::numerical, "nonrigid lowrank solver: the Woodbury system is singular");
+      throw RegistrationError(RegistrationError::Kind::numerical,
+                              "nonrigid lowrank solver: the Woodbury system is singular");
     }
     const Eigen::MatrixXd W = (F - dPQ * ldlt.solve(Q_.transpose() * F)) / ls;
     Z_ = Q_.transpose() * W;
@@ -103,7 +106,8 @@ class LowRankField final : public MotionField {
 
 }  // namespace
 
-std::unique_ptr<MotionField> make_lowrank(const Points& Y, const Kernel& kernel, const NonrigidOptions& options) {
+std::unique_ptr<MotionField> make_lowrank(const Points& Y, const Kernel& kernel,
+                                          const NonrigidOptions& options) {
   return std::make_unique<LowRankField>(Y, kernel, options);
 }
 

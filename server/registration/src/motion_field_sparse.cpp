@@ -45,11 +45,14 @@ class SparseField final : public MotionField {
     }
     cholmod_.factorize(S_);
     if (cholmod_.info() != Eigen::Success) {
-      throw RegistrationError(RegistrationError::Kind::numerical, "nonrigid sparse solver: CHOLMOD factorization failed");
+      throw RegistrationError(RegistrationError::Kind::numerical,
+                              "nonrigid sparse solver: CHOLMOD factorization failed");
     }
     Eigen::MatrixXd rhs(Y.rows(), 3);
     for (Eigen::Index m = 0; m < Y.rows(); ++m) {
-      rhs.row(m) = (d[m] > 0.0 ? Eigen::RowVector3d(e.PX.row(m) / d[m]) : Eigen::RowVector3d::Zero()) - d[m] * Y.row(m);
+      rhs.row(m) =
+          (d[m] > 0.0 ? Eigen::RowVector3d(e.PX.row(m) / d[m]) : Eigen::RowVector3d::Zero()) -
+          d[m] * Y.row(m);
     }
     const Eigen::MatrixXd V = cholmod_.solve(rhs);
     W_ = d.asDiagonal() * V;
@@ -57,7 +60,9 @@ class SparseField final : public MotionField {
   }
 
   double penalty() const override { return (W_.array() * Eigen::MatrixXd(GW_).array()).sum(); }
-  NonrigidStage stage(const geometry::Normalization& n) const override { return {n, Y_, W_, kernel_}; }
+  NonrigidStage stage(const geometry::Normalization& n) const override {
+    return {n, Y_, W_, kernel_};
+  }
   const char* name() const override { return "sparse"; }
 
  private:

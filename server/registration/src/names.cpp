@@ -7,10 +7,14 @@ namespace vfreg::registration {
 
 const char* to_string(NonrigidSolver solver) {
   switch (solver) {
-    case NonrigidSolver::automatic: return "automatic";
-    case NonrigidSolver::dense: return "dense";
-    case NonrigidSolver::lowrank: return "lowrank";
-    case NonrigidSolver::sparse: return "sparse";
+    case NonrigidSolver::automatic:
+      return "automatic";
+    case NonrigidSolver::dense:
+      return "dense";
+    case NonrigidSolver::lowrank:
+      return "lowrank";
+    case NonrigidSolver::sparse:
+      return "sparse";
   }
   return "?";
 }
@@ -25,9 +29,12 @@ NonrigidSolver parse_solver(const std::string& name) {
 
 const char* to_string(Termination t) {
   switch (t) {
-    case Termination::converged: return "converged";
-    case Termination::max_iterations: return "max_iterations";
-    case Termination::cancelled: return "cancelled";
+    case Termination::converged:
+      return "converged";
+    case Termination::max_iterations:
+      return "max_iterations";
+    case Termination::cancelled:
+      return "cancelled";
   }
   return "?";
 }

@@ -16,11 +16,16 @@ namespace detail {
 std::unique_ptr<MotionField> make_motion_field(const Points& Y, const NonrigidOptions& o) {
   const Kernel gaussian{KernelKind::gaussian, o.beta};
   switch (o.solver) {
-    case NonrigidSolver::dense: return make_dense(Y, gaussian, o.backend);
-    case NonrigidSolver::lowrank: return make_lowrank(Y, gaussian, o);
+    case NonrigidSolver::dense:
+      return make_dense(Y, gaussian, o.backend);
+    case NonrigidSolver::lowrank:
+      return make_lowrank(Y, gaussian, o);
     case NonrigidSolver::sparse:
-      return make_sparse(Y, {KernelKind::wendland, o.wendland_support > 0.0 ? o.wendland_support : 3.0 * o.beta}, o.backend);
-    case NonrigidSolver::automatic: break;
+      return make_sparse(
+          Y, {KernelKind::wendland, o.wendland_support > 0.0 ? o.wendland_support : 3.0 * o.beta},
+          o.backend);
+    case NonrigidSolver::automatic:
+      break;
   }
   if (Y.rows() <= o.dense_max_points) return make_dense(Y, gaussian, o.backend);
   return make_lowrank(Y, gaussian, o);
@@ -30,15 +35,18 @@ std::unique_ptr<MotionField> make_motion_field(const Points& Y, const NonrigidOp
 RegistrationResult register_nonrigid(const Points& X, const Points& Y, const NonrigidOptions& o) {
   const long long t0 = detail::now_ns();
   detail::validate(X, Y, o, "register_nonrigid");
-  auto bad = [](const std::string& what) { throw RegistrationError(RegistrationError::Kind::invalid_input, what); };
+  auto bad = [](const std::string& what) {
+    throw RegistrationError(RegistrationError::Kind::invalid_input, what);
+  };
   if (!(o.beta > 0.0) || !std::isfinite(o.beta)) bad("register_nonrigid: beta must be > 0");
   if (!(o.lambda > 0.0) || !std::isfinite(o.lambda)) bad("register_nonrigid: lambda must be > 0");
   if (o.rank < 0 || o.max_rank < 1) bad("register_nonrigid: rank must be >= 0 and max_rank >= 1");
   if (o.rank > Y.rows()) {
-    bad("register_nonrigid: rank " + std::to_string(o.rank) + " is larger than the " + std::to_string(Y.rows()) +
-        " points of the moving set");
+    bad("register_nonrigid: rank " + std::to_string(o.rank) + " is larger than the " +
+        std::to_string(Y.rows()) + " points of the moving set");
   }
-  if (!(o.eigen_tolerance > 0.0 && o.eigen_tolerance < 1.0)) bad("register_nonrigid: eigen_tolerance must be in (0, 1)");
+  if (!(o.eigen_tolerance > 0.0 && o.eigen_tolerance < 1.0))
+    bad("register_nonrigid: eigen_tolerance must be in (0, 1)");
   if (o.wendland_support < 0.0) bad("register_nonrigid: wendland_support must be >= 0");
 
   const detail::Frame frame = detail::make_frame(X, Y, o.normalize);
@@ -49,7 +57,8 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
   const double reg_floor = o.regularization_sigma2 / scale2;
   const bool with_similarity = o.rigid_part != RigidPart::none;
   Points TY = frame.Y;
-  const double sigma2_0 = o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
+  const double sigma2_0 =
+      o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
   const detail::PhaseFactory factory = [&](const Points& Yp, bool coarse) {
     NonrigidOptions po = o;
     if (coarse) po.solver = NonrigidSolver::lowrank;  // a coarse field is smooth at large σ anyway
@@ -80,7 +89,8 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
     };
     phase.carry = [&](const Points& Yall) {
       const NonrigidStage s = field->stage(geometry::Normalization{});
-      const Points moved = Yall + kernel_apply(Yall, s.centers, s.coefficients, s.kernel, o.backend);
+      const Points moved =
+          Yall + kernel_apply(Yall, s.centers, s.coefficients, s.kernel, o.backend);
       return with_similarity ? S.apply(moved) : moved;
     };
     return phase;

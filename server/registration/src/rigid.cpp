@@ -11,12 +11,13 @@
 namespace vfreg::registration {
 namespace {
 
-using geometry::Mat3;
 using detail::moments;
 using detail::Moments;
+using geometry::Mat3;
 
 RegistrationResult finish(const detail::Frame& frame, const Points& Y, const CommonOptions& o,
-                          const detail::EmState& state, Stage stage, RegistrationStats stats, long long t0) {
+                          const detail::EmState& state, Stage stage, RegistrationStats stats,
+                          long long t0) {
   RegistrationResult r;
   r.transform = Transform({std::move(stage)});
   r.moved = r.transform.apply(Y);
@@ -37,7 +38,8 @@ RegistrationResult register_rigid(const Points& X, const Points& Y, const RigidO
   stats.solver = "rigid";
   geometry::Similarity S;
   Points TY = frame.Y;
-  const double sigma2_0 = o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
+  const double sigma2_0 =
+      o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
   stats.seconds_setup = detail::seconds_since(t0);
   const detail::PhaseFactory factory = [&](const Points& Yp, bool) {
     detail::Phase phase;
@@ -53,14 +55,16 @@ RegistrationResult register_rigid(const Points& X, const Points& Y, const RigidO
   };
   detail::EmState state{std::move(TY), sigma2_0, {}};
   detail::run_coarse_to_fine(frame, o, factory, state, stats);
-  return finish(frame, Y, o, state, RigidStage{detail::denormalize(S, frame.normalization)}, std::move(stats), t0);
+  return finish(frame, Y, o, state, RigidStage{detail::denormalize(S, frame.normalization)},
+                std::move(stats), t0);
 }
 
 RegistrationResult register_affine(const Points& X, const Points& Y, const AffineOptions& o) {
   const long long t0 = detail::now_ns();
   detail::validate(X, Y, o, "register_affine");
   if (Y.rows() < 4) {
-    throw RegistrationError(RegistrationError::Kind::invalid_input, "register_affine: the moving set needs at least 4 points");
+    throw RegistrationError(RegistrationError::Kind::invalid_input,
+                            "register_affine: the moving set needs at least 4 points");
   }
   const detail::Frame frame = detail::make_frame(X, Y, o.normalize);
   const double scale2 = frame.normalization.scale * frame.normalization.scale;
@@ -69,7 +73,8 @@ RegistrationResult register_affine(const Points& X, const Points& Y, const Affin
   Mat3 B = Mat3::Identity();
   Vec3 t = Vec3::Zero();
   Points TY = frame.Y;
-  const double sigma2_0 = o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
+  const double sigma2_0 =
+      o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
   stats.seconds_setup = detail::seconds_since(t0);
   const detail::PhaseFactory factory = [&](const Points& Yp, bool) {
     detail::Phase phase;
@@ -78,9 +83,10 @@ RegistrationResult register_affine(const Points& X, const Points& Y, const Affin
       // Fig. 3: B = (X̂ᵀPᵀŶ)(Ŷᵀd(P1)Ŷ)⁻¹.
       const Eigen::SelfAdjointEigenSolver<Mat3> eig(m.YPY);
       if (!(eig.eigenvalues()(0) > 1e-12 * eig.eigenvalues()(2))) {
-        throw RegistrationError(RegistrationError::Kind::numerical,
-                                "register_affine: the weighted moving set is planar or degenerate; an affine map is "
-                                "undetermined (use rigid or nonrigid)");
+        throw RegistrationError(
+            RegistrationError::Kind::numerical,
+            "register_affine: the weighted moving set is planar or degenerate; an affine map is "
+            "undetermined (use rigid or nonrigid)");
       }
       B = m.A * m.YPY.inverse();
       t = m.mu_x - B * m.mu_y;

@@ -36,7 +36,9 @@ std::string Transform::kind() const {
   std::string out;
   for (const Stage& stage : stages_) {
     if (!out.empty()) out += "+";
-    out += std::holds_alternative<RigidStage>(stage) ? "rigid" : std::holds_alternative<AffineStage>(stage) ? "affine" : "nonrigid";
+    out += std::holds_alternative<RigidStage>(stage)    ? "rigid"
+           : std::holds_alternative<AffineStage>(stage) ? "affine"
+                                                        : "nonrigid";
   }
   return out;
 }

@@ -47,7 +47,8 @@ TEST(Progress, StatsAddUp) {
   EXPECT_EQ(r.stats.solver, "rigid");
   EXPECT_GT(r.stats.iterations, 1);
   EXPECT_GT(r.stats.seconds_estep, 0.0);
-  EXPECT_LE(r.stats.seconds_setup + r.stats.seconds_estep + r.stats.seconds_mstep, r.stats.seconds_total);
+  EXPECT_LE(r.stats.seconds_setup + r.stats.seconds_estep + r.stats.seconds_mstep,
+            r.stats.seconds_total);
   EXPECT_GE(r.stats.pairs, static_cast<long long>(p.X.rows()) * p.Y.rows());
   EXPECT_EQ(r.correspondences.index.size(), p.Y.rows());
 }
@@ -119,7 +120,8 @@ TEST(Errors, BadInputIsRefusedWithAMessage) {
   expect_error([&] { register_nonrigid(p.X, p.Y, lambda); }, "lambda");
   NonrigidOptions rank;
   rank.rank = 101;
-  expect_error([&] { register_nonrigid(p.X, p.Y, rank); }, "rank 101 is larger than the 100 points");
+  expect_error([&] { register_nonrigid(p.X, p.Y, rank); },
+               "rank 101 is larger than the 100 points");
   expect_error([&] { register_rigid(Points::Ones(5, 3), Points::Ones(4, 3)); }, "coincides");
   expect_error([&] { register_affine(p.X, p.Y.topRows(3)); }, "at least 4 points");
   // A planar moving set leaves an affine map undetermined.

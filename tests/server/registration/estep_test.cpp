@@ -38,14 +38,34 @@ TEST_P(ExactEStep, MatchesTheStoredPosteriorMatrix) {
   EXPECT_LT(max_rel(e.Pt1, Pt1), 1e-12);
   EXPECT_LT(max_rel(e.PX, ref.P * X), 1e-12);
   EXPECT_NEAR(e.Np, ref.P.sum(), 1e-12 * ref.P.sum());
-  EXPECT_NEAR(e.log_denominators, ref.log_denominators, 1e-12 * std::abs(ref.log_denominators) + 1e-12);
+  EXPECT_NEAR(e.log_denominators, ref.log_denominators,
+              1e-12 * std::abs(ref.log_denominators) + 1e-12);
   EXPECT_EQ(e.pairs, c.M * c.N);
 }
 
 INSTANTIATE_TEST_SUITE_P(Sizes, ExactEStep,
-                         ::testing::Values(Case{1, 1, 0.0, 50.0, Backend::serial}, Case{37, 53, 0.1, 30.0, Backend::serial},
-                                           Case{37, 53, 0.1, 30.0, Backend::tbb}, Case{101, 7, 0.5, 4.0, Backend::tbb},
-                                           Case{9, 300, 0.0, 100.0, Backend::tbb}, Case{300, 280, 0.2, 1.0, Backend::tbb}));
+                         ::testing::Values(Case{1, 1, 0.0, 50.0, Backend::serial},
+                                           Case{37, 53, 0.1, 30.0, Backend::serial},
+                                           Case{37, 53, 0.1, 30.0, Backend::tbb},
+                                           Case{101, 7, 0.5, 4.0, Backend::tbb},
+                                           Case{9, 300, 0.0, 100.0, Backend::tbb},
+                                           Case{300, 280, 0.2, 1.0, Backend::tbb}));
+
+TEST(ExactEStep, MixingWeightsScaleEachCentroid) {
+  const Points X = random_cloud(90, 21), Y = random_cloud(70, 22);
+  Eigen::VectorXd a = Eigen::VectorXd::LinSpaced(70, 0.001, 2.0);
+  a *= 70.0 / a.sum();
+  const auto ref = reference::posterior(X, Y, 8.0, 0.1, &a);
+  for (double eps : {0.0, 1e-12}) {
+    EStepResult e;
+    if (eps > 0)
+      estep_truncated(X, Y, 8.0, 0.1, eps, Backend::tbb, e, &a);
+    else
+      estep_exact(X, Y, 8.0, 0.1, Backend::tbb, e, &a);
+    EXPECT_LT(max_rel(e.P1, ref.P.rowwise().sum()), 1e-9);
+    EXPECT_LT(max_rel(e.PX, ref.P * X), 1e-9);
+  }
+}
 
 TEST(ExactEStep, SerialTbbAndThreadCountsAgree) {
   const Points X = random_cloud(1500, 3), Y = random_cloud(1300, 4);
@@ -69,9 +89,11 @@ TEST(TruncatedEStep, StaysWithinItsStatedBound) {
     EStepResult exact, trunc;
     estep_exact(X, Y, sigma2, w, Backend::tbb, exact);
     estep_truncated(X, Y, sigma2, w, eps, Backend::tbb, trunc);
-    const double bound = double(X.rows()) * double(Y.rows()) * eps / outlier_constant(sigma2, w, Y.rows(), X.rows());
+    const double bound =
+        double(X.rows()) * double(Y.rows()) * eps / outlier_constant(sigma2, w, Y.rows(), X.rows());
     EXPECT_LT(trunc.pairs, exact.pairs / 4) << "eps " << eps;
-    EXPECT_LE((trunc.P1 - exact.P1).cwiseAbs().maxCoeff(), bound * exact.P1.cwiseAbs().maxCoeff() + bound);
+    EXPECT_LE((trunc.P1 - exact.P1).cwiseAbs().maxCoeff(),
+              bound * exact.P1.cwiseAbs().maxCoeff() + bound);
     EXPECT_LE((trunc.Pt1 - exact.Pt1).cwiseAbs().maxCoeff(), bound);
     EXPECT_LE(max_rel(trunc.PX, exact.PX), bound);
     EXPECT_LT(max_rel(trunc.P1, exact.P1), 1e3 * eps);  // and far better than the bound in practice
@@ -86,7 +108,8 @@ TEST(FastExp, WithinOneE13OfStdExp) {
   for (int i = 0; i < n; ++i) x[i] = i < 1000 ? -i * 1e-3 : u(rng);
   exp_nonpositive(x.data(), y.data(), n);
   double worst = 0;
-  for (int i = 0; i < n; ++i) worst = std::max(worst, std::abs(y[i] - std::exp(x[i])) / std::exp(x[i]));
+  for (int i = 0; i < n; ++i)
+    worst = std::max(worst, std::abs(y[i] - std::exp(x[i])) / std::exp(x[i]));
   EXPECT_LT(worst, 1e-13) << "kernel " << estep_kernel_name();
   double tail[4] = {-708.5, -800.0, -1e300, -std::numeric_limits<double>::infinity()}, out[4];
   exp_nonpositive(tail, out, 4);

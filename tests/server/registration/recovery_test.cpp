@@ -10,15 +10,19 @@ namespace {
 
 using namespace testsets;
 
-const RigidStage& rigid_of(const RegistrationResult& r) { return std::get<RigidStage>(r.transform.stages().at(0)); }
+const RigidStage& rigid_of(const RegistrationResult& r) {
+  return std::get<RigidStage>(r.transform.stages().at(0));
+}
 
 TEST(RigidRecovery, RotationTranslationScaleExactly) {
   const Points Y = random_cloud(400, 11);
   std::mt19937 rng(12);
   std::normal_distribution<double> g;
   for (int trial = 0; trial < 5; ++trial) {
-    const geometry::Similarity truth{geometry::rotation_about({g(rng), g(rng), g(rng)}, 0.6 * (trial + 1) / 5.0),
-                                     {g(rng) * 5, g(rng) * 5, g(rng) * 5}, 0.8 + 0.1 * trial};
+    const geometry::Similarity truth{
+        geometry::rotation_about({g(rng), g(rng), g(rng)}, 0.6 * (trial + 1) / 5.0),
+        {g(rng) * 5, g(rng) * 5, g(rng) * 5},
+        0.8 + 0.1 * trial};
     const Points X = truth.apply(Y);
     RigidOptions o;
     o.scale = true;
@@ -95,14 +99,16 @@ TEST_P(NonrigidRecovery, KnownSmoothDeformation) {
     o.lambda = 200.0;
   }
   const auto r = register_nonrigid(X, Y, o);
-  EXPECT_LT(rms(r.moved, truth), 0.01 * ext) << "solver " << r.stats.solver << " rank " << r.stats.rank;
+  EXPECT_LT(rms(r.moved, truth), 0.01 * ext)
+      << "solver " << r.stats.solver << " rank " << r.stats.rank;
   EXPECT_LT(rms(r.moved, truth), 0.5 * rms(Y, truth));
   // The transform object reproduces the moved set.
   EXPECT_LT((r.transform.apply(Y) - r.moved).cwiseAbs().maxCoeff(), 1e-9 * ext);
 }
 
 INSTANTIATE_TEST_SUITE_P(Solvers, NonrigidRecovery,
-                         ::testing::Values(NonrigidSolver::dense, NonrigidSolver::lowrank, NonrigidSolver::sparse),
+                         ::testing::Values(NonrigidSolver::dense, NonrigidSolver::lowrank,
+                                           NonrigidSolver::sparse),
                          [](const auto& info) { return std::string(to_string(info.param)); });
 
 }  // namespace

@@ -23,7 +23,9 @@ O fixed_run(O o) {
   return o;
 }
 
-double rel(const Points& a, const Eigen::MatrixXd& b) { return (Eigen::MatrixXd(a) - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff(); }
+double rel(const Points& a, const Eigen::MatrixXd& b) {
+  return (Eigen::MatrixXd(a) - b).cwiseAbs().maxCoeff() / b.cwiseAbs().maxCoeff();
+}
 
 struct Sets {
   Points X, Y;
@@ -41,7 +43,8 @@ TEST(ReferenceAgreement, Rigid) {
     o.scale = scale;
     const auto r = register_rigid(s.X, s.Y, fixed_run(o));
     EXPECT_EQ(r.stats.iterations, kIterations);
-    EXPECT_LT(rel(r.moved, reference::rigid(s.X, s.Y, 0.1, kIterations, scale)), 1e-9) << "scale " << scale;
+    EXPECT_LT(rel(r.moved, reference::rigid(s.X, s.Y, 0.1, kIterations, scale)), 1e-9)
+        << "scale " << scale;
   }
 }
 

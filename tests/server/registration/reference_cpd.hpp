@@ -20,14 +20,18 @@ struct Posterior {
 };
 
 // P_mn = exp(−|x_n − y_m|²/2σ²) / (Σ_k exp(−|x_n − y_k|²/2σ²) + (2πσ²)^{3/2}·w/(1−w)·M/N).
-inline Posterior posterior(const Mat& X, const Mat& TY, double sigma2, double w) {
+inline Posterior posterior(const Mat& X, const Mat& TY, double sigma2, double w,
+                           const Vec* a = nullptr) {
   const auto M = TY.rows(), N = X.rows();
   Posterior out{Mat(M, N), 0.0};
-  const double c = w > 0 ? std::pow(2 * std::numbers::pi * sigma2, 1.5) * w / (1 - w) * double(M) / double(N) : 0.0;
+  const double c =
+      w > 0 ? std::pow(2 * std::numbers::pi * sigma2, 1.5) * w / (1 - w) * double(M) / double(N)
+            : 0.0;
   for (Eigen::Index n = 0; n < N; ++n) {
     double den = 0;
     for (Eigen::Index m = 0; m < M; ++m) {
-      out.P(m, n) = std::exp(-(X.row(n) - TY.row(m)).squaredNorm() / (2 * sigma2));
+      out.P(m, n) =
+          (a ? (*a)[m] : 1.0) * std::exp(-(X.row(n) - TY.row(m)).squaredNorm() / (2 * sigma2));
       den += out.P(m, n);
     }
     out.P.col(n) /= (den + c);
@@ -104,10 +108,13 @@ inline Mat affine(const Mat& X0, const Mat& Y0, double w, int iterations) {
     const Vec P1 = P * Vec::Ones(X.rows()), Pt1 = P.transpose() * Vec::Ones(Y.rows());
     const Eigen::Vector3d mx = X.transpose() * Pt1 / Np, my = Y.transpose() * P1 / Np;
     const Mat Xh = X.rowwise() - mx.transpose(), Yh = Y.rowwise() - my.transpose();
-    const Mat B = (Xh.transpose() * P.transpose() * Yh) * (Yh.transpose() * P1.asDiagonal() * Yh).inverse();
+    const Mat B =
+        (Xh.transpose() * P.transpose() * Yh) * (Yh.transpose() * P1.asDiagonal() * Yh).inverse();
     const Eigen::Vector3d t = mx - B * my;
     T = (Y * B.transpose()).rowwise() + t.transpose();
-    sigma2 = ((Xh.transpose() * Pt1.asDiagonal() * Xh).trace() - (Xh.transpose() * P.transpose() * Yh * B.transpose()).trace()) / (Np * 3);
+    sigma2 = ((Xh.transpose() * Pt1.asDiagonal() * Xh).trace() -
+              (Xh.transpose() * P.transpose() * Yh * B.transpose()).trace()) /
+             (Np * 3);
   }
   return denormalize(n, T);
 }
@@ -115,7 +122,8 @@ inline Mat affine(const Mat& X0, const Mat& Y0, double w, int iterations) {
 // Fig. 4 with a given kernel matrix function of the normalized Y: G W solved by a general LU of
 // (G + λσ²·d(P1)⁻¹) W = d(P1)⁻¹·P·X − Y.
 template <class KernelFn>
-Mat nonrigid(const Mat& X0, const Mat& Y0, double w, double lambda, int iterations, KernelFn kernel) {
+Mat nonrigid(const Mat& X0, const Mat& Y0, double w, double lambda, int iterations,
+             KernelFn kernel) {
   const Normalized n = normalize(X0, Y0);
   const Mat &X = n.X, &Y = n.Y;
   const auto M = Y.rows();
@@ -131,8 +139,10 @@ Mat nonrigid(const Mat& X0, const Mat& Y0, double w, double lambda, int iteratio
     const Mat A = G + lambda * sigma2 * Mat(P1.cwiseInverse().asDiagonal());
     const Mat W = A.fullPivLu().solve(Mat(P1.cwiseInverse().asDiagonal()) * P * X - Y);
     T = Y + G * W;
-    sigma2 = ((X.transpose() * Pt1.asDiagonal() * X).trace() - 2 * (((P * X).transpose()) * T).trace() +
-              (T.transpose() * P1.asDiagonal() * T).trace()) / (Np * 3);
+    sigma2 =
+        ((X.transpose() * Pt1.asDiagonal() * X).trace() - 2 * (((P * X).transpose()) * T).trace() +
+         (T.transpose() * P1.asDiagonal() * T).trace()) /
+        (Np * 3);
   }
   return denormalize(n, T);
 }

@@ -12,8 +12,11 @@
 
 namespace vfreg::registration {
 
-RegistrationResult register_rigid(const Points& X, const Points& Y, const RigidOptions& options = {});
-RegistrationResult register_affine(const Points& X, const Points& Y, const AffineOptions& options = {});
-RegistrationResult register_nonrigid(const Points& X, const Points& Y, const NonrigidOptions& options = {});
+RegistrationResult register_rigid(const Points& X, const Points& Y,
+                                  const RigidOptions& options = {});
+RegistrationResult register_affine(const Points& X, const Points& Y,
+                                   const AffineOptions& options = {});
+RegistrationResult register_nonrigid(const Points& X, const Points& Y,
+                                     const NonrigidOptions& options = {});
 
 }  // namespace vfreg::registration

@@ -12,24 +12,16 @@ namespace vfreg::registration {
 
 using geometry::PointSet;
 
-// The rigid stage's defaults: adaptive mixing weights on (a partial scan of a larger model).
-inline RigidOptions default_rigid() {
-  RigidOptions o;
-  o.adapt_weights = true;
-  return o;
-}
-
 struct DeformableOptions {
-  RigidOptions rigid = default_rigid();  // the pre-alignment stage
-  double beta_mm = 40.0;           // width of the motion field's Gaussian, caller's units (mm)
-  double lambda = 10.0;            // smoothness weight of the motion field
-  double w = 0.1;                  // outlier weight of the nonrigid stage
-  int max_iterations = 100;        // nonrigid iterations at most
-  double tolerance = 1e-6;         // nonrigid stop: relative change of the objective
+  RigidOptions rigid;                // the pre-alignment stage
+  double beta_mm = 40.0;             // width of the motion field's Gaussian, caller's units (mm)
+  double lambda = 10.0;              // smoothness weight of the motion field
+  double w = 0.1;                    // outlier weight of the nonrigid stage
+  int max_iterations = 100;          // nonrigid iterations at most
+  double tolerance = 1e-6;           // nonrigid stop: relative change of the objective
   double start_sigma2_factor = 1.0;  // nonrigid σ² starts at this × the rigid stage's final σ²
-  double sigma_floor_mm = 0.0;     // nonrigid σ never below this (caller's units)
+  double sigma_floor_mm = 0.0;       // nonrigid σ never below this (caller's units)
   double regularization_sigma_mm = 4.0;  // the field's stiffness as if σ were at least this
-  bool adapt_weights = false;      // learn model points' mixing weights (partial coverage)
   // Model points with no data within this distance after a first rigid alignment are unexplored:
   // their mixing weight drops to `unexplored_weight`, so they follow the field instead of being
   // pulled onto the scan's edge. 0: every model point weighs the same.
@@ -38,11 +30,12 @@ struct DeformableOptions {
   RigidPart rigid_part = RigidPart::rigid;  // the nonrigid stage re-estimates a free rigid part
   NonrigidSolver solver = NonrigidSolver::automatic;
   Backend backend = Backend::tbb;
-  ProgressCallback progress;       // both stages, iterations numbered on
+  ProgressCallback progress;  // both stages, iterations numbered on
 };
 
 // T with T(Y) ≈ X as a rigid stage followed by a nonrigid one. Normals are optional (used where
 // both sets have them). Throws RegistrationError for bad input, like register_nonrigid.
-RegistrationResult register_deformable(const PointSet& X, const PointSet& Y, const DeformableOptions& options = {});
+RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
+                                       const DeformableOptions& options = {});
 
 }  // namespace vfreg::registration

@@ -12,7 +12,8 @@ class RegistrationError : public std::invalid_argument {
     invalid_input,  // empty sets, NaN/Inf, bad options, degenerate geometry
     numerical,      // a singular system, σ² collapsing to NaN
   };
-  RegistrationError(Kind kind, const std::string& what) : std::invalid_argument(what), kind_(kind) {}
+  RegistrationError(Kind kind, const std::string& what)
+      : std::invalid_argument(what), kind_(kind) {}
   Kind kind() const { return kind_; }
 
  private:

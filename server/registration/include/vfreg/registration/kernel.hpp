@@ -26,10 +26,11 @@ struct Kernel {
 };
 
 // G(A, B): |A| × |B|, parallel over rows (backend).
-Eigen::MatrixXd kernel_matrix(const Points& A, const Points& B, const Kernel& kernel, Backend backend = Backend::tbb);
+Eigen::MatrixXd kernel_matrix(const Points& A, const Points& B, const Kernel& kernel,
+                              Backend backend = Backend::tbb);
 
 // G(Z, C)·coefficients without storing G: |Z| × 3. The Wendland sum visits only centres within h.
-Points kernel_apply(const Points& Z, const Points& centers, const Eigen::MatrixXd& coefficients, const Kernel& kernel,
-                    Backend backend = Backend::tbb);
+Points kernel_apply(const Points& Z, const Points& centers, const Eigen::MatrixXd& coefficients,
+                    const Kernel& kernel, Backend backend = Backend::tbb);
 
 }  // namespace vfreg::registration

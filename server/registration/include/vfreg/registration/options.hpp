@@ -34,25 +34,23 @@ struct CommonOptions {
   // σ² never falls below this (caller's units²); EM goes on at it. A floor near the data's
   // sampling gap keeps centroids from snapping onto sparse scan lines.
   double sigma2_floor = 0.0;
-  bool normalize = true;      // work in the shared normalized frame (undone in every output)
-  bool accelerate = true;     // SQUAREM extrapolation of the EM steps (Varadhan & Roland 2008)
-  // Learn each centroid's mixing proportion (α_m = P1_m / Np) instead of 1/M, so that model points
-  // where the data has no coverage stop competing for the data at its edge (partial scans).
-  bool adapt_weights = false;
-  // Per-centroid mixing weights to start from (M values ≥ 0, rescaled to mean 1); empty: uniform.
-  // Without adapt_weights they stay fixed (e.g. 0 for model points known to be unexplored).
+  bool normalize = true;   // work in the shared normalized frame (undone in every output)
+  bool accelerate = true;  // SQUAREM extrapolation of the EM steps (Varadhan & Roland 2008)
+  // Per-centroid mixing weights (M values ≥ 0, rescaled to mean 1) in place of CPD's uniform 1/M:
+  // near 0 for model points known to be unexplored, so that they stop competing for the data at
+  // the scan's edge. Empty: uniform.
   Eigen::VectorXd centroid_weights;
   Backend backend = Backend::tbb;
   // Truncated E-step: pairs whose kernel exp(−d²/2σ²) is below this are skipped once their radius
   // σ·sqrt(2·ln(1/ε)) is under `truncate_below` of the data's extent. 0 keeps every pair.
   double truncation = 1e-9;
-  double truncate_below = 0.5;   // fraction of the bounding-box diagonal of both sets (the E-step
-                                 // still runs every pair where its grid would keep most of them)
+  double truncate_below = 0.5;  // fraction of the bounding-box diagonal of both sets (the E-step
+                                // still runs every pair where its grid would keep most of them)
   // Coarse to fine: while σ is large, EM runs on random subsets of this many points of each set,
   // then of 4× as many, and so on (while both sets are at least 4× larger), handing over when σ
   // falls to twice the subset's spacing; it finishes on all points. 0: always all points.
   Eigen::Index coarse_points = 2000;
-  ProgressCallback progress;     // called after each iteration; may be empty
+  ProgressCallback progress;  // called after each iteration; may be empty
 };
 
 struct RigidOptions : CommonOptions {
@@ -76,12 +74,12 @@ struct NonrigidOptions : CommonOptions {
   double beta = 2.0;    // kernel width β (normalized units when `normalize`, else caller's units)
   double lambda = 2.0;  // smoothness weight λ of the motion field
   NonrigidSolver solver = NonrigidSolver::automatic;
-  int rank = 0;                    // low rank K; 0: chosen by `eigen_tolerance`, at most max_rank
-  int max_rank = 200;              // cap on K when chosen automatically
-  double eigen_tolerance = 1e-6;   // keep eigenvalues above this fraction of the largest
-  int dense_max_points = 800;      // `automatic` uses dense up to this M
-  double wendland_support = 0.0;   // sparse solver's support radius (same units as β); 0: 3·β
-  unsigned seed = 1;               // Nyström landmark choice
+  int rank = 0;                   // low rank K; 0: chosen by `eigen_tolerance`, at most max_rank
+  int max_rank = 200;             // cap on K when chosen automatically
+  double eigen_tolerance = 1e-6;  // keep eigenvalues above this fraction of the largest
+  int dense_max_points = 800;     // `automatic` uses dense up to this M
+  double wendland_support = 0.0;  // sparse solver's support radius (same units as β); 0: 3·β
+  unsigned seed = 1;              // Nyström landmark choice
   RigidPart rigid_part = RigidPart::none;
   // The M-step regularizes with λ·max(σ², this) (caller's units²). CPD's λσ² fades as σ shrinks to
   // the noise and lets the field chase noise and scan lines; a floor keeps it stiff. 0: textbook.

@@ -9,7 +9,7 @@
 namespace vfreg::registration {
 
 enum class Termination {
-  converged,       // the objective's relative change fell under the tolerance (or σ² under its floor)
+  converged,  // the objective's relative change fell under the tolerance (or σ² under its floor)
   max_iterations,  // ran out of iterations
   cancelled,       // the progress callback returned false
 };
@@ -17,23 +17,23 @@ const char* to_string(Termination t);
 
 struct RegistrationStats {
   int iterations = 0;
-  int truncated_iterations = 0;   // iterations whose E-step was truncated
-  double sigma2 = 0.0;            // final σ², caller's units²
-  double objective = 0.0;         // final negative log-likelihood (normalized frame)
-  double seconds_setup = 0.0;     // normalization, kernel and eigen set-up
+  int truncated_iterations = 0;  // iterations whose E-step was truncated
+  double sigma2 = 0.0;           // final σ², caller's units²
+  double objective = 0.0;        // final negative log-likelihood (normalized frame)
+  double seconds_setup = 0.0;    // normalization, kernel and eigen set-up
   double seconds_estep = 0.0;
   double seconds_mstep = 0.0;
   double seconds_total = 0.0;
-  long long pairs = 0;            // kernel values evaluated by all E-steps
-  std::string solver;             // "rigid", "affine", "dense", "lowrank", "sparse"
-  int rank = 0;                   // K of the low-rank solver
+  long long pairs = 0;  // kernel values evaluated by all E-steps
+  std::string solver;   // "rigid", "affine", "dense", "lowrank", "sparse"
+  int rank = 0;         // K of the low-rank solver
   Termination termination = Termination::max_iterations;
 };
 
 struct RegistrationResult {
-  Transform transform;               // applies to any points, caller's units
-  Points moved;                      // T(Y)
-  Correspondences correspondences;   // L_corr: for each y_m the x_n of largest posterior
+  Transform transform;              // applies to any points, caller's units
+  Points moved;                     // T(Y)
+  Correspondences correspondences;  // L_corr: for each y_m the x_n of largest posterior
   RegistrationStats stats;
 };
 

@@ -1,0 +1,86 @@
+// DReg on the phantom: better than textbook nonrigid CPD, a VF curve error below the rigid
+// stage's, and the usual contract.
+
+#include "vfreg/registration/deformable.hpp"
+
+#include <gtest/gtest.h>
+
+#include "vfreg/geometry/kdtree.hpp"
+#include "vfreg/geometry/polyline.hpp"
+#include "vfreg/geometry/sampling.hpp"
+#include "vfreg/phantom/phantom.hpp"
+#include "vfreg/registration/cpd.hpp"
+#include "vfreg/registration/errors.hpp"
+
+namespace vfreg::registration {
+namespace {
+
+struct Fixture {
+  phantom::Phantom ph = phantom::make_phantom();
+  geometry::PointSet Pa = geometry::sample_surface(ph.model, {.spacing = 1.5, .seed = 3});
+  Points truth = ph.deform(Pa.points);
+  geometry::KdTree explored{Points(ph.exploration.points.topRows(ph.exploration_inliers))};
+
+  double region_rms(const Transform& T) const {
+    const Points moved = T.apply(Pa.points);
+    double s = 0;
+    int n = 0;
+    for (Eigen::Index m = 0; m < truth.rows(); ++m) {
+      if (explored.nearest(truth.row(m).transpose()).distance2 >= 4.0) continue;
+      s += (moved.row(m) - truth.row(m)).squaredNorm(), ++n;
+    }
+    return std::sqrt(s / n);
+  }
+  double curve_error(const Transform& T) const {  // ε_o, eq. 5, on the explored part of the curve
+    const Points c = T.apply(ph.curve_model);
+    double e = 0;
+    int n = 0;
+    for (Eigen::Index i = 0; i < c.rows(); i += 10) {
+      if (explored.nearest(ph.curve_deformed.row(i).transpose()).distance2 > 4.0) continue;
+      e += std::pow(
+          geometry::closest_point_on_polyline(ph.curve_deformed, c.row(i).transpose()).distance, 2),
+          ++n;
+    }
+    return std::sqrt(e / n);
+  }
+};
+
+TEST(Deformable, DoesNotSlideOnThePhantom) {
+  const Fixture f;
+  const auto dreg = register_deformable(f.ph.exploration, f.Pa, {});
+  const auto textbook = register_nonrigid(f.ph.exploration.points, f.Pa.points, {});
+  const auto rigid = register_rigid(f.ph.exploration.points, f.Pa.points, {});
+  EXPECT_EQ(dreg.transform.kind(), "rigid+nonrigid+rigid");
+  EXPECT_LT(f.region_rms(dreg.transform), 1.2);  // measured 1.0 mm (perf/RESULTS.md)
+  EXPECT_LT(f.region_rms(dreg.transform), 0.4 * f.region_rms(textbook.transform));
+  EXPECT_LT(f.curve_error(dreg.transform), f.curve_error(rigid.transform));
+  EXPECT_LT((dreg.transform.apply(f.Pa.points) - dreg.moved).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(Deformable, ProgressNumbersBothStagesAndCancels) {
+  const Fixture f;
+  int last = 0;
+  DeformableOptions o;
+  o.progress = [&](const IterationInfo& i) {
+    EXPECT_GT(i.iteration,
+              last);  // on across stages (a refused SQUAREM step is counted, not shown)
+    last = i.iteration;
+    return i.iteration < 40;
+  };
+  const auto r = register_deformable(f.ph.exploration, f.Pa, o);
+  EXPECT_EQ(r.stats.termination, Termination::cancelled);
+  EXPECT_GE(last, 40);
+  EXPECT_LE(last, 41);
+  EXPECT_EQ(r.stats.iterations, last);
+}
+
+TEST(Deformable, RejectsBadOptions) {
+  const Fixture f;
+  DeformableOptions o;
+  o.beta_mm = 0;
+  EXPECT_THROW(register_deformable(f.ph.exploration, f.Pa, o), RegistrationError);
+  EXPECT_THROW(register_deformable(geometry::PointSet{}, f.Pa, {}), RegistrationError);
+}
+
+}  // namespace
+}  // namespace vfreg::registration
