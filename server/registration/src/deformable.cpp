@@ -77,6 +77,7 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
   no.max_iterations = o.max_iterations;
   no.tolerance = o.tolerance;
   no.solver = o.solver;
+  no.rank = o.rank;
   no.beta = o.beta_mm / frame.normalization.scale;
   no.lambda = o.lambda;
   no.sigma2 = o.start_sigma2_factor * rigid.stats.sigma2;

@@ -1,0 +1,10 @@
+# vfreg: the command line (local mode for now).
+add_executable(vfreg
+  main.cpp
+  cli_common.cpp
+  progress_bar.cpp
+  register_command.cpp
+  phantom_command.cpp
+  eval_command.cpp)
+target_link_libraries(vfreg PRIVATE vfreg::registration vfreg::phantom vfreg::geometry CLI11::CLI11
+                                    nlohmann_json::nlohmann_json vfreg::warnings)

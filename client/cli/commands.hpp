@@ -1,0 +1,20 @@
+#pragma once
+// The `vfreg` subcommands. Each adds itself to the app and runs when chosen.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+
+#include "cli_common.hpp"
+
+namespace vfreg::cli {
+
+using Run = std::function<int()>;
+
+// vfreg register --fixed X --moving Y [--mode rigid|affine|nonrigid] ... --out MOVED
+Run add_register(CLI::App& app, const GlobalOptions& global);
+// vfreg phantom --out-dir D [--seed S] [...]
+Run add_phantom(CLI::App& app, const GlobalOptions& global);
+// vfreg eval curve --curve C --truth GT
+Run add_eval(CLI::App& app, const GlobalOptions& global);
+
+}  // namespace vfreg::cli

@@ -1,0 +1,44 @@
+// vfreg: the command line for scan tools and people. Local mode runs the engine in process.
+
+#include <CLI/CLI.hpp>
+#include <iostream>
+#include <vector>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  using namespace vfreg::cli;
+  CLI::App app{"vfreg: virtual-fixture registration (CPD) for model-mediated telemanipulation"};
+  app.fallthrough();  // global options may come before or after the subcommand
+  app.require_subcommand(1);
+  GlobalOptions global;
+  app.add_flag("--json", global.json, "Print the report as JSON on stdout");
+  app.add_flag("--quiet", global.quiet, "Print nothing but errors");
+  app.add_option("--store", global.store, "Model store directory (local mode)");
+  app.add_option("--server", global.server, "HOST:PORT of a vfreg-server");
+  const std::vector<Run> commands = {add_register(app, global), add_phantom(app, global),
+                                     add_eval(app, global)};
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kOk : kUsage;
+  }
+  if (!global.server.empty()) {
+    std::cerr << "vfreg: --server: this build has no server client yet; run without --server "
+                 "(local mode)\n";
+    return kServerUnreachable;
+  }
+  try {
+    for (const Run& run : commands) {
+      if (const int code = run(); code >= 0) return code;
+    }
+  } catch (const Failure& f) {
+    std::cerr << "vfreg: " << f.what << "\n";
+    return f.code;
+  } catch (const std::exception& e) {
+    std::cerr << "vfreg: " << e.what() << "\n";
+    return kRegistrationFailed;
+  }
+  return kUsage;
+}

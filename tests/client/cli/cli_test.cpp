@@ -1,0 +1,100 @@
+// The `vfreg` binary end to end on a generated phantom, as scripts drive it: files in, files and
+// JSON reports out, and the documented exit codes.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "vfreg/geometry/io/io.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int vfreg(const std::string& args) {
+  const std::string cmd = std::string(VFREG_CLI) + " " + args + " > /dev/null 2>&1";
+  const int status = std::system(cmd.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("vfreg_cli_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    ASSERT_EQ(vfreg("phantom --out-dir " + dir_.string() + " --seed 3"), 0);
+  }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
+  static std::string p(const std::string& name) { return (dir_ / name).string(); }
+  static fs::path dir_;
+};
+fs::path Cli::dir_;
+
+TEST_F(Cli, PhantomWritesEveryFile) {
+  for (const char* f : {"model.stl", "model_points.ply", "curve_model.csv", "laser_scan.ply",
+                        "curve_digitized.mrk.json", "exploration.ply", "curve_truth.csv",
+                        "model_points_truth.ply", "phantom.json"}) {
+    EXPECT_TRUE(fs::exists(dir_ / f)) << f;
+  }
+  EXPECT_EQ(read_json(dir_ / "phantom.json")["seed"], 3);
+  EXPECT_GT(vfreg::geometry::read_point_set(p("exploration.ply")).normals.rows(), 0);
+}
+
+TEST_F(Cli, RegisterWarpsTheCurveAndEvalScoresIt) {
+  ASSERT_EQ(
+      vfreg("register --fixed " + p("exploration.ply") + " --moving " + p("model_points.ply") +
+            " --apply " + p("curve_model.csv") + " --apply-out " + p("curve_updated.csv") +
+            " --out " + p("moved.ply") + " --report " + p("register.json")),
+      0);
+  const auto report = read_json(dir_ / "register.json");
+  EXPECT_EQ(report["stats"]["transform"], "rigid+nonrigid+rigid");
+  EXPECT_GT(report["stats"]["iterations"].get<int>(), 1);
+  EXPECT_EQ(report["moving_points"], vfreg::geometry::read_point_set(p("moved.ply")).size());
+  ASSERT_EQ(vfreg("eval curve --curve " + p("curve_updated.csv") + " --truth " +
+                  p("curve_truth.csv") + " --report " + p("eval.json") + " --json"),
+            0);
+  const double updated = read_json(dir_ / "eval.json")["eps_o_mm"];
+  ASSERT_EQ(vfreg("eval curve --curve " + p("curve_model.csv") + " --truth " +
+                  p("curve_truth.csv") + " --report " + p("eval_before.json")),
+            0);
+  const double before = read_json(dir_ / "eval_before.json")["eps_o_mm"];
+  EXPECT_LT(updated, 1.0);
+  EXPECT_GT(before, 5.0);
+}
+
+TEST_F(Cli, GlobalOptionsGoBeforeOrAfterTheSubcommand) {
+  const std::string args =
+      "eval curve --curve " + p("curve_model.csv") + " --truth " + p("curve_truth.csv");
+  EXPECT_EQ(vfreg("--quiet " + args), 0);
+  EXPECT_EQ(vfreg(args + " --quiet --json"), 0);
+}
+
+TEST_F(Cli, ExitCodesNameTheFault) {
+  EXPECT_EQ(vfreg("register --fixed " + p("exploration.ply")), 2);               // missing options
+  EXPECT_EQ(vfreg("register --fixed a --moving b --out c --mode sideways"), 2);  // bad value
+  EXPECT_EQ(vfreg("register --fixed /nonexistent.ply --moving " + p("model_points.ply") +
+                  " --out " + p("x.ply")),
+            3);
+  std::ofstream(p("broken.ply")) << "ply\nformat ascii 1.0\nelement vertex 5\nproperty float x\n";
+  EXPECT_EQ(vfreg("register --fixed " + p("broken.ply") + " --moving " + p("model_points.ply") +
+                  " --out " + p("x.ply")),
+            3);
+  std::ofstream(p("nan.xyz")) << "1 2 3\nnan 0 0\n";
+  EXPECT_EQ(vfreg("eval curve --curve " + p("nan.xyz") + " --truth " + p("curve_truth.csv")), 3);
+  EXPECT_EQ(vfreg("--server 127.0.0.1:1 eval curve --curve " + p("curve_model.csv") + " --truth " +
+                  p("curve_truth.csv")),
+            5);
+  EXPECT_EQ(vfreg("--help"), 0);
+  EXPECT_EQ(vfreg("frobnicate"), 2);
+}
+
+}  // namespace
