@@ -5,6 +5,7 @@
 #include <sys/resource.h>
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -13,6 +14,7 @@
 #include "vfreg/geometry/primitives.hpp"
 #include "vfreg/geometry/sampling.hpp"
 #include "vfreg/registration/cpd.hpp"
+#include "vfreg/registration/deformable.hpp"
 
 using namespace vfreg;
 using geometry::Points;
@@ -58,7 +60,10 @@ int main(int argc, char** argv) {
                        .points;
   const geometry::Similarity motion{
       geometry::rotation_about({0.2, 0.3, 1.0}, 0.25), {6.0, -4.0, 3.0}, 1.0};
-  const Points truth = mode == "nonrigid" ? bend(Y) : motion.apply(Y);
+  // Rigid and affine: the rigid motion; nonrigid: the bend; deformable: both.
+  const Points truth = mode == "nonrigid"     ? bend(Y)
+                       : mode == "deformable" ? motion.apply(bend(Y))
+                                              : motion.apply(Y);
   std::mt19937 rng(2);
   std::normal_distribution<double> noise(0.0, 0.3);
   std::uniform_real_distribution<double> u(-50.0, 50.0);
@@ -70,6 +75,10 @@ int main(int argc, char** argv) {
   registration::RegistrationResult r;
   registration::NonrigidOptions o;
   if (argc > 4) o.tolerance = std::atof(argv[4]);
+  if (argc > 5) o.solver = registration::parse_solver(argv[5]);
+  if (argc > 6) o.wendland_support = std::atof(argv[6]);
+  if (o.solver == registration::NonrigidSolver::sparse)
+    o.lambda = 200.0;  // Wendland needs a stiffer λ
   if (std::getenv("VFREG_VERBOSE")) {
     o.progress = [&](const registration::IterationInfo& i) {
       std::fprintf(stderr, "  it %3d sigma2 %.6g change %.3g\n", i.iteration, i.sigma2, i.change);
@@ -84,7 +93,11 @@ int main(int argc, char** argv) {
     r = registration::register_rigid(X, Y, ro);
   else if (mode == "affine")
     r = registration::register_affine(X, Y, ao);
-  else
+  else if (mode == "deformable") {
+    registration::DeformableOptions d;
+    d.progress = o.progress;
+    r = registration::register_deformable({X, {}}, {Y, {}}, d);
+  } else
     r = registration::register_nonrigid(X, Y, o);
   rusage ru{};
   getrusage(RUSAGE_SELF, &ru);
@@ -92,11 +105,11 @@ int main(int argc, char** argv) {
   std::printf(
       "%-9s M=%-7ld N=%-7ld threads=%d solver=%-8s K=%-4d iters=%-4d total_s=%.3f setup_s=%.3f "
       "estep_s=%.3f mstep_s=%.3f "
-      "truncated=%d pairs=%.3g rms_mm=%.3f peak_MiB=%.0f\n",
+      "mstep_ms_per_iter=%.2f truncated=%d pairs=%.3g rms_mm=%.3f peak_MiB=%.0f\n",
       mode.c_str(), static_cast<long>(M), static_cast<long>(X.rows()), threads,
       r.stats.solver.c_str(), r.stats.rank, r.stats.iterations, r.stats.seconds_total,
       r.stats.seconds_setup, r.stats.seconds_estep, r.stats.seconds_mstep,
-      r.stats.truncated_iterations, static_cast<double>(r.stats.pairs), err,
-      static_cast<double>(ru.ru_maxrss) / 1024.0);
+      1e3 * r.stats.seconds_mstep / std::max(1, r.stats.iterations), r.stats.truncated_iterations,
+      static_cast<double>(r.stats.pairs), err, static_cast<double>(ru.ru_maxrss) / 1024.0);
   return 0;
 }

@@ -69,7 +69,7 @@ class SparseField final : public MotionField {
   Points Y_;
   Kernel kernel_;
   SpMat G_, S_;
-  Eigen::CholmodDecomposition<SpMat, Eigen::Lower> cholmod_;
+  Eigen::CholmodSupernodalLLT<SpMat, Eigen::Lower> cholmod_;
   Eigen::MatrixXd W_;
 };
 

@@ -62,7 +62,9 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
   const detail::PhaseFactory factory = [&](const Points& Yp, bool coarse) {
     NonrigidOptions po = o;
     if (coarse) po.solver = NonrigidSolver::lowrank;  // a coarse field is smooth at large σ anyway
+    const long long built = detail::now_ns();
     field = detail::make_motion_field(Yp, po);
+    stats.seconds_setup += detail::seconds_since(built);
     stats.solver = field->name();
     stats.rank = field->rank();
     detail::Phase phase;
