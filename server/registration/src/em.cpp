@@ -65,6 +65,18 @@ void validate(const Points& X, const Points& Y, const CommonOptions& o, const ch
     bad(w + ": sigma2 must be >= 0 (0: from the data)");
   if (!(o.min_sigma2 > 0.0)) bad(w + ": min_sigma2 must be > 0");
   if (!(o.truncation >= 0.0 && o.truncation < 1.0)) bad(w + ": truncation must be in [0, 1)");
+  if (!(o.sigma2_floor >= 0.0) || !std::isfinite(o.sigma2_floor))
+    bad(w + ": sigma2_floor must be >= 0");
+  if (o.centroid_weights.size() != 0) {
+    if (o.centroid_weights.size() != Y.rows()) {
+      bad(w + ": " + std::to_string(o.centroid_weights.size()) + " centroid weights for " +
+          std::to_string(Y.rows()) + " moving points");
+    }
+    if (!o.centroid_weights.allFinite() || (o.centroid_weights.array() < 0.0).any() ||
+        !(o.centroid_weights.sum() > 0.0)) {
+      bad(w + ": centroid weights must be finite, >= 0 and not all 0");
+    }
+  }
 }
 
 Frame make_frame(const Points& X, const Points& Y, bool normalize) {
@@ -91,6 +103,11 @@ double initial_sigma2(const Points& X, const Points& Y) {
   const double sx = X.rowwise().squaredNorm().sum(), sy = Y.rowwise().squaredNorm().sum();
   const Eigen::RowVector3d mx = X.colwise().sum(), my = Y.colwise().sum();
   return (M * sx + N * sy - 2.0 * mx.dot(my)) / (3.0 * M * N);
+}
+
+double starting_sigma2(const Frame& f, const CommonOptions& o) {
+  return o.sigma2 > 0.0 ? o.sigma2 / (f.normalization.scale * f.normalization.scale)
+                        : initial_sigma2(f.X, f.Y);
 }
 
 void run_em(const Frame& frame, const CommonOptions& o, const MStep& mstep, EmState& state,

@@ -20,6 +20,8 @@ void validate(const Points& X, const Points& Y, const CommonOptions& options, co
 Frame make_frame(const Points& X, const Points& Y, bool normalize);
 // σ² = Σ_mn |x_n − y_m|² / (3·M·N), in O(M + N).
 double initial_sigma2(const Points& X, const Points& Y);
+// The σ² EM starts from (normalized units): the options' σ² if given, else initial_sigma2.
+double starting_sigma2(const Frame& frame, const CommonOptions& options);
 
 // One M-step: from the E-step of data X, update TY and return the new σ². `regularizer` receives
 // the motion field's penalty term of the objective (0 for rigid and affine).

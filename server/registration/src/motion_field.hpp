@@ -27,6 +27,11 @@ class MotionField {
   Points GW_;
 };
 
+// Right-hand side of the scaled system both Cholesky solvers factor: with D = d(P1), d = D^½ and
+// W = D^½·V, (D^½·G·D^½ + λσ²·I)·V = D^-½·PX − D^½·Y. It is symmetric positive definite with
+// eigenvalues ≥ λσ², and finite where P1 → 0 (PX_m ≤ P1_m·max|x|).
+Eigen::MatrixXd scaled_rhs(const EStepResult& e, const Points& Y, const Eigen::VectorXd& d);
+
 // Picks and builds the solver (the automatic choice by M); throws RegistrationError for a rank
 // larger than M.
 std::unique_ptr<MotionField> make_motion_field(const Points& Y, const NonrigidOptions& options);

@@ -19,17 +19,10 @@ class DenseField final : public MotionField {
   }
 
   void solve(const EStepResult& e, const Points& Y, double sigma2, double lambda) override {
-    // With D = d(P1) and W = D^½·V: (D^½·G·D^½ + λσ²·I)·V = D^-½·PX − D^½·Y, symmetric positive
-    // definite with eigenvalues ≥ λσ², and finite where P1 → 0 (PX_m ≤ P1_m·max|x|).
     const Eigen::VectorXd d = e.P1.cwiseSqrt();
     Eigen::MatrixXd S = d.asDiagonal() * G_ * d.asDiagonal();
     S.diagonal().array() += lambda * sigma2;
-    Eigen::MatrixXd rhs(Y.rows(), 3);
-    for (Eigen::Index m = 0; m < Y.rows(); ++m) {
-      rhs.row(m) =
-          (d[m] > 0.0 ? Eigen::RowVector3d(e.PX.row(m) / d[m]) : Eigen::RowVector3d::Zero()) -
-          d[m] * Y.row(m);
-    }
+    const Eigen::MatrixXd rhs = scaled_rhs(e, Y, d);
     const Eigen::LLT<Eigen::MatrixXd> llt(S);
     if (llt.info() != Eigen::Success) {
       throw RegistrationError(RegistrationError::Kind::numerical,
@@ -53,6 +46,16 @@ class DenseField final : public MotionField {
 };
 
 }  // namespace
+
+Eigen::MatrixXd scaled_rhs(const EStepResult& e, const Points& Y, const Eigen::VectorXd& d) {
+  Eigen::MatrixXd rhs(Y.rows(), 3);
+  for (Eigen::Index m = 0; m < Y.rows(); ++m) {
+    rhs.row(m) =
+        (d[m] > 0.0 ? Eigen::RowVector3d(e.PX.row(m) / d[m]) : Eigen::RowVector3d::Zero()) -
+        d[m] * Y.row(m);
+  }
+  return rhs;
+}
 
 std::unique_ptr<MotionField> make_dense(const Points& Y, const Kernel& kernel, Backend backend) {
   return std::make_unique<DenseField>(Y, kernel, backend);

@@ -35,7 +35,7 @@ class SparseField final : public MotionField {
   }
 
   void solve(const EStepResult& e, const Points& Y, double sigma2, double lambda) override {
-    // Same scaled system as the dense solver: (D^½·G·D^½ + λσ²·I)·V = D^-½·PX − D^½·Y, W = D^½·V.
+    // The scaled system of scaled_rhs, with G's sparsity pattern.
     const Eigen::VectorXd d = e.P1.cwiseSqrt();
     for (Eigen::Index col = 0; col < G_.outerSize(); ++col) {
       SpMat::InnerIterator g(G_, col);
@@ -48,13 +48,7 @@ class SparseField final : public MotionField {
       throw RegistrationError(RegistrationError::Kind::numerical,
                               "nonrigid sparse solver: CHOLMOD factorization failed");
     }
-    Eigen::MatrixXd rhs(Y.rows(), 3);
-    for (Eigen::Index m = 0; m < Y.rows(); ++m) {
-      rhs.row(m) =
-          (d[m] > 0.0 ? Eigen::RowVector3d(e.PX.row(m) / d[m]) : Eigen::RowVector3d::Zero()) -
-          d[m] * Y.row(m);
-    }
-    const Eigen::MatrixXd V = cholmod_.solve(rhs);
+    const Eigen::MatrixXd V = cholmod_.solve(scaled_rhs(e, Y, d));
     W_ = d.asDiagonal() * V;
     GW_ = G_.selfadjointView<Eigen::Lower>() * W_;
   }

@@ -57,8 +57,7 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
   const double reg_floor = o.regularization_sigma2 / scale2;
   const bool with_similarity = o.rigid_part != RigidPart::none;
   Points TY = frame.Y;
-  const double sigma2_0 =
-      o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
+  const double sigma2_0 = detail::starting_sigma2(frame, o);
   const detail::PhaseFactory factory = [&](const Points& Yp, bool coarse) {
     NonrigidOptions po = o;
     if (coarse) po.solver = NonrigidSolver::lowrank;  // a coarse field is smooth at large σ anyway

@@ -33,13 +33,11 @@ RegistrationResult register_rigid(const Points& X, const Points& Y, const RigidO
   const long long t0 = detail::now_ns();
   detail::validate(X, Y, o, "register_rigid");
   const detail::Frame frame = detail::make_frame(X, Y, o.normalize);
-  const double scale2 = frame.normalization.scale * frame.normalization.scale;
   RegistrationStats stats;
   stats.solver = "rigid";
   geometry::Similarity S;
   Points TY = frame.Y;
-  const double sigma2_0 =
-      o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
+  const double sigma2_0 = detail::starting_sigma2(frame, o);
   stats.seconds_setup = detail::seconds_since(t0);
   const detail::PhaseFactory factory = [&](const Points& Yp, bool) {
     detail::Phase phase;
@@ -67,14 +65,12 @@ RegistrationResult register_affine(const Points& X, const Points& Y, const Affin
                             "register_affine: the moving set needs at least 4 points");
   }
   const detail::Frame frame = detail::make_frame(X, Y, o.normalize);
-  const double scale2 = frame.normalization.scale * frame.normalization.scale;
   RegistrationStats stats;
   stats.solver = "affine";
   Mat3 B = Mat3::Identity();
   Vec3 t = Vec3::Zero();
   Points TY = frame.Y;
-  const double sigma2_0 =
-      o.sigma2 > 0.0 ? o.sigma2 / scale2 : detail::initial_sigma2(frame.X, frame.Y);
+  const double sigma2_0 = detail::starting_sigma2(frame, o);
   stats.seconds_setup = detail::seconds_since(t0);
   const detail::PhaseFactory factory = [&](const Points& Yp, bool) {
     detail::Phase phase;

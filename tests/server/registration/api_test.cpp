@@ -128,6 +128,11 @@ TEST(Errors, BadInputIsRefusedWithAMessage) {
   Points flat = p.Y;
   flat.col(2).setZero();
   expect_error([&] { register_affine(p.X, flat); }, "planar");
+  RigidOptions weights;
+  weights.centroid_weights = Eigen::VectorXd::Ones(7);
+  expect_error([&] { register_rigid(p.X, p.Y, weights); }, "7 centroid weights for 100 moving points");
+  weights.centroid_weights = Eigen::VectorXd::Zero(100);
+  expect_error([&] { register_rigid(p.X, p.Y, weights); }, "not all 0");
   AffineOptions iters;
   iters.max_iterations = 0;
   expect_error([&] { register_affine(p.X, p.Y, iters); }, "max_iterations");

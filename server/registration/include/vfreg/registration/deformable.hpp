@@ -29,7 +29,7 @@ struct DeformableOptions {
   double unexplored_weight = 1e-3;
   RigidPart rigid_part = RigidPart::rigid;  // the nonrigid stage re-estimates a free rigid part
   NonrigidSolver solver = NonrigidSolver::automatic;
-  int rank = 0;                    // low-rank K; 0: automatic
+  int rank = 0;  // low-rank K; 0: automatic
   Backend backend = Backend::tbb;
   ProgressCallback progress;  // both stages, iterations numbered on
 };
