@@ -1,7 +1,7 @@
 // Accuracy on the phantom ("do not slide"): RMS of |T(y_m) − true(y_m)| over the model points in
 // the explored region (and over its inner part, 7 mm in from the scan's edge), and the VF curve
 // error ε_o of eq. 5 on the explored part of the curve, for each registration path.
-// Usage: phantom_accuracy [seed [bend_mm [outlier_fraction]]]
+// Usage: phantom_accuracy [seed [bend_mm [outlier_fraction [noise_mm [line_spacing_mm]]]]]
 #include <cstdio>
 #include <cstdlib>
 
@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   if (argc > 1) po.seed = std::strtoull(argv[1], nullptr, 10);
   if (argc > 2) po.bend_mm = std::atof(argv[2]);
   if (argc > 3) po.outlier_fraction = std::atof(argv[3]);
+  if (argc > 4) po.exploration_noise_mm = std::atof(argv[4]);
+  if (argc > 5) po.line_spacing_mm = std::atof(argv[5]);
   const phantom::Phantom ph = phantom::make_phantom(po);
   const geometry::PointSet Pa = geometry::sample_surface(ph.model, {.spacing = 1.5, .seed = 3});
   const Points truth = ph.deform(Pa.points);

@@ -1,5 +1,7 @@
 #include "vfreg/registration/deformable.hpp"
 
+#include <cmath>
+
 #include "em.hpp"
 #include "vfreg/geometry/kdtree.hpp"
 #include "vfreg/registration/cpd.hpp"
@@ -56,9 +58,11 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
   relay(ro.progress);
   RegistrationResult rigid = register_rigid(X.points, Y.points, ro);
   Eigen::VectorXd cover;
-  if (o.coverage_mm > 0.0 && rigid.stats.termination != Termination::cancelled) {
+  const double reach =
+      o.coverage_mm > 0.0 ? o.coverage_mm : o.coverage_sigmas * std::sqrt(rigid.stats.sigma2);
+  if (reach > 0.0 && rigid.stats.termination != Termination::cancelled) {
     // Which model points the data reach after a first alignment; then align again without the rest.
-    cover = coverage(X.points, rigid.moved, o.coverage_mm, o.unexplored_weight);
+    cover = coverage(X.points, rigid.moved, reach, o.unexplored_weight);
     ro.centroid_weights = cover;
     accumulate(done, rigid.stats);
     rigid = register_rigid(X.points, Y.points, ro);

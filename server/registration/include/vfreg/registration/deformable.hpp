@@ -22,10 +22,12 @@ struct DeformableOptions {
   double start_sigma2_factor = 1.0;  // nonrigid σ² starts at this × the rigid stage's final σ²
   double sigma_floor_mm = 0.0;       // nonrigid σ never below this (caller's units)
   double regularization_sigma_mm = 4.0;  // the field's stiffness as if σ were at least this
-  // Model points with no data within this distance after a first rigid alignment are unexplored:
-  // their mixing weight drops to `unexplored_weight`, so they follow the field instead of being
-  // pulled onto the scan's edge. 0: every model point weighs the same.
-  double coverage_mm = 3.0;
+  // Model points with no data within `coverage_sigmas` × the first rigid alignment's σ (or within
+  // coverage_mm, when > 0) are unexplored: their mixing weight drops to `unexplored_weight`, so
+  // they follow the field instead of being pulled onto the scan's edge. coverage_sigmas = 0 and
+  // coverage_mm = 0: every model point weighs the same.
+  double coverage_sigmas = 1.5;
+  double coverage_mm = 0.0;
   double unexplored_weight = 1e-3;
   RigidPart rigid_part = RigidPart::rigid;  // the nonrigid stage re-estimates a free rigid part
   NonrigidSolver solver = NonrigidSolver::automatic;
