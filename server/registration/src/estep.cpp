@@ -212,17 +212,16 @@ void run_truncated(const Points& X, const Points& TY, double sigma2, double w, d
   const bool tracking = corr != nullptr;
   out.Pt1.resize(N);
   if (corr) corr->reverse.setConstant(N, -1);
+  // Per thread: sums over all M, and the scratch of one cell (reused, so no allocation per cell).
   struct Local {
-    Accum sums;  // over all M
+    explicit Local(Accum a) : sums(std::move(a)) {}
+    Accum sums;
     std::vector<Index> gathered;
     std::vector<double> yx, yy, yz, ya, p1, pxx, pxy, pxz, buf, best_p, xbuf, pt1;
     std::vector<std::int32_t> best_n, reverse;
     long long pairs = 0;
   };
-  tbb::enumerable_thread_specific<Local> locals([&] {
-    return Local{
-        Accum(M, tracking, false), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, 0};
-  });
+  tbb::enumerable_thread_specific<Local> locals([&] { return Local(Accum(M, tracking, false)); });
   const double c = outlier_constant(sigma2, w, M, N);
   const Index cells = static_cast<Index>(xs.keys.size());
   for_each_chunk(backend, cells, 8, [&](Index c0, Index c1) {
