@@ -35,6 +35,7 @@ find_package(spdlog REQUIRED CONFIG)
 add_subdirectory(geometry)
 add_subdirectory(proto)
 add_subdirectory(server/registration)
+add_subdirectory(server/fixture)
 add_subdirectory(client/cli)
 
 if(VFREG_TESTS)

@@ -6,5 +6,5 @@ add_executable(vfreg
   register_command.cpp
   phantom_command.cpp
   eval_command.cpp)
-target_link_libraries(vfreg PRIVATE vfreg::registration vfreg::phantom vfreg::geometry CLI11::CLI11
+target_link_libraries(vfreg PRIVATE vfreg::fixture vfreg::registration vfreg::phantom vfreg::geometry CLI11::CLI11
                                     nlohmann_json::nlohmann_json vfreg::warnings)

@@ -4,8 +4,8 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "vfreg/fixture/metrics.hpp"
 #include "vfreg/geometry/io/io.hpp"
-#include "vfreg/geometry/polyline.hpp"
 
 namespace vfreg::cli {
 namespace {
@@ -25,11 +25,10 @@ geometry::Points read(const std::string& path, const char* what) {
 int run(const EvalArgs& a, const GlobalOptions& g) {
   const geometry::Points curve = read(a.curve, "--curve"), truth = read(a.truth, "--truth");
   if (truth.rows() < 2) throw Failure{kBadInput, "--truth: a curve needs at least 2 points"};
-  // Eq. 5: each sample of the curve against its closest point on the dense ground-truth polyline.
-  Eigen::VectorXd err(curve.rows());
-  for (Eigen::Index i = 0; i < curve.rows(); ++i)
-    err[i] = geometry::closest_point_on_polyline(truth, curve.row(i).transpose()).distance;
-  const double rms = std::sqrt(err.squaredNorm() / static_cast<double>(err.size()));
+  if (curve.rows() == 0) throw Failure{kBadInput, "--curve: the curve is empty"};
+  const fixture::CurveError e = fixture::curve_error(curve, truth);  // eq. 5
+  const Eigen::VectorXd& err = e.per_sample;
+  const double rms = e.rms;
   nlohmann::json report = {{"command", "eval curve"}, {"curve", a.curve},        {"truth", a.truth},
                            {"samples", err.size()},   {"eps_o_mm", rms},         {"rms_mm", rms},
                            {"mean_mm", err.mean()},   {"max_mm", err.maxCoeff()}};

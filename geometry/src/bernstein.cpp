@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -182,9 +183,20 @@ namespace {
 // min Σ |c(t_i) − p_i|², with the (diagonal) t block eliminated by its Schur complement. Unlike
 // alternating foot-point steps, which converge linearly, this converges quadratically at a
 // zero-residual fit. On noisy data the joint optimum can fold the curve into a small loop that
-// threads the noise; a step that makes the curve longer than `max_length` is refused.
+// threads the noise, or bunch the parameters until the curve nearly stops and kinks; a step that
+// makes the curve longer than `limits.length` or slower anywhere than `limits.speed` is refused.
 // Returns the rounds taken.
-int refine_jointly(const Points& samples, const BernsteinFitOptions& o, double max_length,
+struct Shape {
+  double length = 0.0;  // arc length
+  double speed = 0.0;   // least |c'(t)| over a dense grid
+};
+Shape shape_of(const BernsteinCurve& c) {
+  Shape s{c.arc_length(), std::numeric_limits<double>::infinity()};
+  for (int k = 0; k <= 256; ++k) s.speed = std::min(s.speed, c.derivative(k / 256.0).norm());
+  return s;
+}
+
+int refine_jointly(const Points& samples, const BernsteinFitOptions& o, const Shape& limits,
                    Points& C, Eigen::VectorXd& t) {
   const int degree = o.degree;
   const Eigen::Index N = samples.rows(), K = 3 * (degree + 1);
@@ -236,7 +248,8 @@ int refine_jointly(const Points& samples, const BernsteinFitOptions& o, double m
       for (Eigen::Index i = 1; i + 1 < N; ++i) {
         t_next[i] = std::clamp(t[i] - (gt[i] + coupling[i].dot(dC)) / (htt[i] + mu), 0.0, 1.0);
       }
-      const bool folds = BernsteinCurve(C_next).arc_length() > max_length;
+      const Shape next_shape = shape_of(BernsteinCurve(C_next));
+      const bool folds = next_shape.length > limits.length || next_shape.speed < limits.speed;
       const double next_cost = folds ? cost : residuals(C_next, t_next).squaredNorm();
       if (std::isfinite(next_cost) && next_cost < cost) {
         const double change = cost - next_cost;
@@ -274,8 +287,9 @@ BernsteinFit fit_bernstein(const Points& samples, const BernsteinFitOptions& o) 
   Eigen::VectorXd t = chord / total;
   const Eigen::MatrixXd B = basis(t, o.degree);
   Points C = B.colPivHouseholderQr().solve(Eigen::MatrixXd(samples));
-  const double max_length = (1.0 + o.max_length_gain) * BernsteinCurve(C).arc_length();
-  const int rounds = refine_jointly(samples, o, max_length, C, t);
+  const Shape start = shape_of(BernsteinCurve(C));
+  const Shape limits{(1.0 + o.max_length_gain) * start.length, o.min_speed_ratio * start.speed};
+  const int rounds = refine_jointly(samples, o, limits, C, t);
   BernsteinFit fit{BernsteinCurve(C), t, 0.0, rounds};
   // Report the true distances: each sample to its foot point on the final curve.
   for (Eigen::Index i = 0; i < t.size(); ++i) {

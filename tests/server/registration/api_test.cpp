@@ -130,7 +130,8 @@ TEST(Errors, BadInputIsRefusedWithAMessage) {
   expect_error([&] { register_affine(p.X, flat); }, "planar");
   RigidOptions weights;
   weights.centroid_weights = Eigen::VectorXd::Ones(7);
-  expect_error([&] { register_rigid(p.X, p.Y, weights); }, "7 centroid weights for 100 moving points");
+  expect_error([&] { register_rigid(p.X, p.Y, weights); },
+               "7 centroid weights for 100 moving points");
   weights.centroid_weights = Eigen::VectorXd::Zero(100);
   expect_error([&] { register_rigid(p.X, p.Y, weights); }, "not all 0");
   AffineOptions iters;

@@ -48,6 +48,8 @@ struct BernsteinFitOptions {
   double tolerance = 1e-12;  // stop when the squared residual falls by less than this, relative
   double max_length_gain = 0.005;  // refuse refinement steps that lengthen the curve beyond this
                                    // fraction of the chord-length fit: on noisy data they fold it
+  double min_speed_ratio = 0.3;    // and steps whose least |c'(t)| falls under this share of the
+                                   // chord-length fit's: bunched parameters make kinks
 };
 
 struct BernsteinFit {
