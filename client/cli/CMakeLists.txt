@@ -4,6 +4,8 @@ add_executable(vfreg
   cli_common.cpp
   progress_bar.cpp
   register_command.cpp
+  model_command.cpp
+  fixture_command.cpp
   phantom_command.cpp
   eval_command.cpp)
 target_link_libraries(vfreg PRIVATE vfreg::fixture vfreg::registration vfreg::phantom vfreg::geometry CLI11::CLI11

@@ -1,9 +1,18 @@
 #include "cli_common.hpp"
 
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 
 namespace vfreg::cli {
+
+std::string store_path(const GlobalOptions& g) {
+  if (!g.store.empty()) return g.store;
+  const char* home = std::getenv("HOME");
+  if (!home || !*home)
+    throw Failure{kUsage, "--store: no store directory given and HOME is not set"};
+  return std::string(home) + "/.local/share/vfreg";
+}
 
 void emit(const GlobalOptions& g, const nlohmann::json& report, const std::string& summary) {
   if (g.json) {

@@ -28,6 +28,9 @@ struct Failure {
   std::string what;
 };
 
+// The local model store: --store, else $HOME/.local/share/vfreg. Failure(kUsage) without either.
+std::string store_path(const GlobalOptions& g);
+
 // Prints the human summary unless quiet, or the JSON report when asked.
 void emit(const GlobalOptions& g, const nlohmann::json& report, const std::string& summary);
 // Writes a JSON report file; Failure(kBadInput) if it cannot.

@@ -16,5 +16,9 @@ Run add_register(CLI::App& app, const GlobalOptions& global);
 Run add_phantom(CLI::App& app, const GlobalOptions& global);
 // vfreg eval curve --curve C --truth GT
 Run add_eval(CLI::App& app, const GlobalOptions& global);
+// vfreg model create NAME --mesh M [--laser-scan LS] --curve C ... | list | show NAME | delete NAME
+Run add_model(CLI::App& app, const GlobalOptions& global);
+// vfreg fixture update NAME --scan EXPLORATION ... | get NAME [--version V] ...
+Run add_fixture(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace vfreg::cli

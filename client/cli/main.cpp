@@ -16,7 +16,8 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", global.quiet, "Print nothing but errors");
   app.add_option("--store", global.store, "Model store directory (local mode)");
   app.add_option("--server", global.server, "HOST:PORT of a vfreg-server");
-  const std::vector<Run> commands = {add_register(app, global), add_phantom(app, global),
+  const std::vector<Run> commands = {add_register(app, global), add_model(app, global),
+                                     add_fixture(app, global), add_phantom(app, global),
                                      add_eval(app, global)};
   try {
     app.parse(argc, argv);

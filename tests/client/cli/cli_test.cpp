@@ -71,6 +71,43 @@ TEST_F(Cli, RegisterWarpsTheCurveAndEvalScoresIt) {
   EXPECT_GT(before, 5.0);
 }
 
+TEST_F(Cli, ModelAndFixtureThroughTheStore) {
+  const std::string store = " --store " + p("store");
+  ASSERT_EQ(
+      vfreg("model create liver --mesh " + p("model.stl") + " --laser-scan " + p("laser_scan.ply") +
+            " --curve " + p("curve_digitized.mrk.json") + " --report " + p("model.json") + store),
+      0);
+  EXPECT_GT(read_json(dir_ / "model.json")["model"]["points"].get<int>(), 2000);
+  EXPECT_EQ(vfreg("model create liver --mesh " + p("model.stl") + " --curve " +
+                  p("curve_model.csv") + store),
+            3);  // exists
+  ASSERT_EQ(vfreg("fixture update liver --scan " + p("exploration.ply") + " --out-curve " +
+                  p("curve_v1.csv") + " --out-mesh " + p("mesh_v1.ply") + " --report " +
+                  p("update.json") + store),
+            0);
+  EXPECT_EQ(read_json(dir_ / "update.json")["version"], 1);
+  ASSERT_EQ(vfreg("eval curve --curve " + p("curve_v1.csv") + " --truth " + p("curve_truth.csv") +
+                  " --report " + p("eval_v1.json")),
+            0);
+  EXPECT_LT(read_json(dir_ / "eval_v1.json")["eps_o_mm"].get<double>(), 1.0);
+  // A second update is version 2; get fetches either, and the mesh keeps its faces.
+  ASSERT_EQ(vfreg("fixture update liver --scan " + p("exploration.ply") + store), 0);
+  ASSERT_EQ(vfreg("fixture get liver --version 1 --out-curve " + p("curve_v1b.csv") + store), 0);
+  EXPECT_EQ(vfreg::geometry::read_curve(p("curve_v1b.csv")),
+            vfreg::geometry::read_curve(p("curve_v1.csv")));
+  EXPECT_EQ(vfreg::geometry::read_mesh(p("mesh_v1.ply")).faces,
+            vfreg::geometry::read_mesh(p("model.stl")).faces);
+  EXPECT_EQ(vfreg("fixture get liver --version 3" + store), 3);
+  EXPECT_EQ(vfreg("model show liver" + store + " --json"), 0);
+  EXPECT_EQ(vfreg("model list" + store), 0);
+  EXPECT_EQ(vfreg("model create ../escape --mesh " + p("model.stl") + " --curve " +
+                  p("curve_model.csv") + store),
+            2);
+  EXPECT_EQ(vfreg("fixture update nosuch --scan " + p("exploration.ply") + store), 3);
+  EXPECT_EQ(vfreg("model delete liver" + store), 0);
+  EXPECT_EQ(vfreg("model show liver" + store), 3);
+}
+
 TEST_F(Cli, GlobalOptionsGoBeforeOrAfterTheSubcommand) {
   const std::string args =
       "eval curve --curve " + p("curve_model.csv") + " --truth " + p("curve_truth.csv");

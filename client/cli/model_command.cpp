@@ -1,0 +1,137 @@
+// vfreg model: build, list, show and delete a-priori models in the local store (section 4.1).
+
+#include <memory>
+#include <sstream>
+
+#include "commands.hpp"
+#include "progress_bar.hpp"
+#include "vfreg/fixture/model_store.hpp"
+#include "vfreg/geometry/io/io.hpp"
+#include "vfreg/registration/errors.hpp"
+
+namespace vfreg::cli {
+namespace {
+
+struct ModelArgs {
+  std::string name, mesh, laser_scan, curve, report;
+  int degree = 10;
+  double spacing = 0.5;
+};
+
+int fail_store(const fixture::StoreError& e) {
+  throw Failure{e.kind() == fixture::StoreError::Kind::invalid_name ? kUsage : kBadInput, e.what()};
+}
+
+nlohmann::json info_json(const fixture::ModelInfo& i) {
+  return {{"name", i.name},
+          {"versions", i.versions},
+          {"points", i.points},
+          {"curve_points", i.curve_points},
+          {"curve_fit_rms_mm", i.curve_fit_rms}};
+}
+
+int create(const ModelArgs& a, const GlobalOptions& g) {
+  geometry::TriangleMesh mesh;
+  geometry::Points curve;
+  geometry::PointSet laser;
+  try {
+    mesh = geometry::read_mesh(a.mesh);
+    curve = geometry::read_curve(a.curve);
+    if (!a.laser_scan.empty()) laser = geometry::read_point_set(a.laser_scan);
+  } catch (const std::exception& e) {
+    throw Failure{kBadInput, e.what()};
+  }
+  fixture::ModelStore store(store_path(g));
+  if (!fixture::valid_model_name(a.name))
+    throw Failure{kUsage, "model name '" + a.name + "': use letters, digits, '_', '-', '.'"};
+  fixture::ModelOptions o;
+  o.degree = a.degree;
+  o.curve_spacing_mm = a.spacing;
+  ProgressBar bar("model " + a.name, 150, g.quiet || g.json);
+  o.dreg.progress = bar.callback();
+  fixture::AprioriModel m;
+  try {
+    m = fixture::build_model(mesh, curve, a.laser_scan.empty() ? nullptr : &laser, o);
+  } catch (const registration::RegistrationError& e) {
+    throw Failure{kRegistrationFailed, std::string("laser scan registration failed: ") + e.what()};
+  } catch (const std::invalid_argument& e) {
+    throw Failure{kBadInput, e.what()};
+  }
+  try {
+    store.create(a.name, m);
+  } catch (const fixture::StoreError& e) {
+    return fail_store(e);
+  }
+  nlohmann::json report = {{"command", "model create"}, {"model", info_json(store.info(a.name))}};
+  if (m.laser_stats) {
+    report["laser_registration"] = {{"iterations", m.laser_stats->iterations},
+                                    {"sigma2", m.laser_stats->sigma2},
+                                    {"seconds", m.laser_stats->seconds_total},
+                                    {"solver", m.laser_stats->solver}};
+  }
+  write_report(a.report, report);
+  std::ostringstream s;
+  s << "model '" << a.name << "': " << m.points.size() << " points, VF curve of " << m.curve.rows()
+    << " samples (degree " << a.degree << " fit, residual " << m.curve_fit_rms << " mm)"
+    << (m.laser_stats ? ", digitized curve carried in by the laser scan registration" : "") << "\n";
+  emit(g, report, s.str());
+  return kOk;
+}
+
+}  // namespace
+
+Run add_model(CLI::App& app, const GlobalOptions& global) {
+  auto args = std::make_shared<ModelArgs>();
+  CLI::App* model = app.add_subcommand("model", "A-priori models in the store");
+  CLI::App* c = model->add_subcommand(
+      "create", "Build a model from a mesh, a digitized VF curve and a laser scan");
+  c->add_option("NAME", args->name, "Model name")->required();
+  c->add_option("--mesh", args->mesh, "A-priori mesh (.stl .ply .obj)")->required();
+  c->add_option("--curve", args->curve, "Digitized VF curve points (any point format, .mrk.json)")
+      ->required();
+  c->add_option("--laser-scan", args->laser_scan,
+                "Laser scan of the undeformed phantom, in the digitizer's frame");
+  c->add_option("--degree", args->degree, "Bernstein degree of the VF curve")
+      ->check(CLI::Range(1, 30));
+  c->add_option("--spacing", args->spacing, "Arc-length spacing of the VF curve, mm")
+      ->check(CLI::PositiveNumber);
+  c->add_option("--report", args->report, "Write a JSON report here");
+  CLI::App* l = model->add_subcommand("list", "List the models");
+  CLI::App* show = model->add_subcommand("show", "Show one model");
+  show->add_option("NAME", args->name, "Model name")->required();
+  CLI::App* del = model->add_subcommand("delete", "Delete a model and its fixture versions");
+  del->add_option("NAME", args->name, "Model name")->required();
+  model->require_subcommand(1);  // after the children: they would inherit it
+  return [args, &global, c, l, show, del]() -> int {
+    if (c->parsed()) return create(*args, global);
+    if (!l->parsed() && !show->parsed() && !del->parsed()) return -1;
+    fixture::ModelStore store(store_path(global));
+    try {
+      if (l->parsed()) {
+        nlohmann::json models = nlohmann::json::array();
+        std::ostringstream s;
+        for (const auto& i : store.list()) {
+          models.push_back(info_json(i));
+          s << i.name << "  " << i.points << " points, " << i.versions << " fixture version(s)\n";
+        }
+        emit(global, {{"command", "model list"}, {"models", models}}, s.str());
+      } else if (show->parsed()) {
+        const auto i = store.info(args->name);
+        std::ostringstream s;
+        s << i.name << ": " << i.points << " points, VF curve " << i.curve_points
+          << " samples (fit residual " << i.curve_fit_rms << " mm), " << i.versions
+          << " fixture version(s)\n";
+        emit(global, {{"command", "model show"}, {"model", info_json(i)}}, s.str());
+      } else {
+        store.remove(args->name);
+        emit(global, {{"command", "model delete"}, {"name", args->name}},
+             "deleted model '" + args->name + "'\n");
+      }
+    } catch (const fixture::StoreError& e) {
+      return fail_store(e);
+    }
+    return kOk;
+  };
+}
+
+}  // namespace vfreg::cli
