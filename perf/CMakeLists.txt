@@ -10,3 +10,6 @@ target_link_libraries(cpd_scenarios PRIVATE vfreg::registration TBB::tbb vfreg::
 
 add_executable(phantom_accuracy phantom_accuracy.cpp)
 target_link_libraries(phantom_accuracy PRIVATE vfreg::registration vfreg::phantom vfreg::warnings)
+
+add_executable(table1 table1.cpp)
+target_link_libraries(table1 PRIVATE vfreg::fixture vfreg::phantom vfreg::warnings)

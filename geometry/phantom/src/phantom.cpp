@@ -162,4 +162,14 @@ Phantom make_phantom(const PhantomOptions& o) {
   return ph;
 }
 
+PointSet deformed_laser_scan(const Phantom& ph, Eigen::Index count, double noise_mm,
+                             std::uint64_t seed) {
+  if (count < 1 || !(noise_mm >= 0.0))
+    throw std::invalid_argument("deformed_laser_scan: count >= 1, noise >= 0");
+  const PointSet undeformed = geometry::sample_surface(
+      ph.model, {.count = count, .seed = seed, .method = geometry::SamplingMethod::random});
+  std::mt19937_64 rng(seed + 1);
+  return {gaussian_noise(ph.deform(undeformed.points), noise_mm, rng), {}};
+}
+
 }  // namespace vfreg::phantom

@@ -62,4 +62,9 @@ struct Phantom {
 // larger than the phantom.
 Phantom make_phantom(const PhantomOptions& options = {});
 
+// A dense laser scan of the deformed phantom in the robot frame (the paper's reference scan of
+// Table 1): `count` random surface points with isotropic noise, no outliers.
+PointSet deformed_laser_scan(const Phantom& phantom, Eigen::Index count, double noise_mm,
+                             std::uint64_t seed);
+
 }  // namespace vfreg::phantom
