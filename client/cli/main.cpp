@@ -15,7 +15,10 @@ int main(int argc, char** argv) {
   app.add_flag("--json", global.json, "Print the report as JSON on stdout");
   app.add_flag("--quiet", global.quiet, "Print nothing but errors");
   app.add_option("--store", global.store, "Model store directory (local mode)");
-  app.add_option("--server", global.server, "HOST:PORT of a vfreg-server");
+  bool local = false;
+  CLI::Option* local_flag = app.add_flag(
+      "--local", local, "Run in process with the model store in --store (the default)");
+  app.add_option("--server", global.server, "HOST:PORT of a vfreg-server")->excludes(local_flag);
   const std::vector<Run> commands = {add_register(app, global), add_model(app, global),
                                      add_fixture(app, global), add_phantom(app, global),
                                      add_eval(app, global)};

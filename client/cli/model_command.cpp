@@ -16,6 +16,7 @@ struct ModelArgs {
   std::string name, mesh, laser_scan, curve, report;
   int degree = 10;
   double spacing = 0.5;
+  std::string laser_mode = "nonrigid";
 };
 
 int fail_store(const fixture::StoreError& e) {
@@ -47,6 +48,9 @@ int create(const ModelArgs& a, const GlobalOptions& g) {
   fixture::ModelOptions o;
   o.degree = a.degree;
   o.curve_spacing_mm = a.spacing;
+  o.laser = a.laser_mode == "rigid"    ? fixture::LaserRegistration::rigid
+            : a.laser_mode == "affine" ? fixture::LaserRegistration::affine
+                                       : fixture::LaserRegistration::nonrigid;
   ProgressBar bar("model " + a.name, 150, g.quiet || g.json);
   o.dreg.progress = bar.callback();
   fixture::AprioriModel m;
@@ -91,6 +95,9 @@ Run add_model(CLI::App& app, const GlobalOptions& global) {
       ->required();
   c->add_option("--laser-scan", args->laser_scan,
                 "Laser scan of the undeformed phantom, in the digitizer's frame");
+  c->add_option("--laser-mode", args->laser_mode,
+                "T1, the laser scan registration: rigid, affine or nonrigid")
+      ->check(CLI::IsMember({"rigid", "affine", "nonrigid"}));
   c->add_option("--degree", args->degree, "Bernstein degree of the VF curve")
       ->check(CLI::Range(1, 30));
   c->add_option("--spacing", args->spacing, "Arc-length spacing of the VF curve, mm")
