@@ -48,6 +48,9 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
   if (!(o.eigen_tolerance > 0.0 && o.eigen_tolerance < 1.0))
     bad("register_nonrigid: eigen_tolerance must be in (0, 1)");
   if (o.wendland_support < 0.0) bad("register_nonrigid: wendland_support must be >= 0");
+  if (!(o.regularization_sigma2 >= 0.0) || !std::isfinite(o.regularization_sigma2)) {
+    bad("register_nonrigid: regularization_sigma2 must be >= 0");
+  }
 
   const detail::Frame frame = detail::make_frame(X, Y, o.normalize);
   const double scale2 = frame.normalization.scale * frame.normalization.scale;

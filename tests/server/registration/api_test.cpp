@@ -118,6 +118,9 @@ TEST(Errors, BadInputIsRefusedWithAMessage) {
   NonrigidOptions lambda;
   lambda.lambda = -1.0;
   expect_error([&] { register_nonrigid(p.X, p.Y, lambda); }, "lambda");
+  NonrigidOptions stiff;
+  stiff.regularization_sigma2 = -1.0;
+  expect_error([&] { register_nonrigid(p.X, p.Y, stiff); }, "regularization_sigma2");
   NonrigidOptions rank;
   rank.rank = 101;
   expect_error([&] { register_nonrigid(p.X, p.Y, rank); },
