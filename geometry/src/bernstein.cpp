@@ -184,15 +184,23 @@ namespace {
 // alternating foot-point steps, which converge linearly, this converges quadratically at a
 // zero-residual fit. On noisy data the joint optimum can fold the curve into a small loop that
 // threads the noise, or bunch the parameters until the curve nearly stops and kinks; a step that
-// makes the curve longer than `limits.length` or slower anywhere than `limits.speed` is refused.
+// makes the curve longer than `limits.length`, slower anywhere than `limits.speed` or more curved
+// anywhere than `limits.curvature` is refused.
 // Returns the rounds taken.
 struct Shape {
-  double length = 0.0;  // arc length
-  double speed = 0.0;   // least |c'(t)| over a dense grid
+  double length = 0.0;     // arc length
+  double speed = 0.0;      // least |c'(t)| over a dense grid
+  double curvature = 0.0;  // largest |c' × c''| / |c'|³ over the grid
 };
 Shape shape_of(const BernsteinCurve& c) {
-  Shape s{c.arc_length(), std::numeric_limits<double>::infinity()};
-  for (int k = 0; k <= 256; ++k) s.speed = std::min(s.speed, c.derivative(k / 256.0).norm());
+  Shape s{c.arc_length(), std::numeric_limits<double>::infinity(), 0.0};
+  for (int k = 0; k <= 256; ++k) {
+    const Vec3 d1 = c.derivative(k / 256.0, 1), d2 = c.derivative(k / 256.0, 2);
+    const double speed = d1.norm();
+    s.speed = std::min(s.speed, speed);
+    if (speed > 0.0)
+      s.curvature = std::max(s.curvature, d1.cross(d2).norm() / (speed * speed * speed));
+  }
   return s;
 }
 
@@ -249,7 +257,8 @@ int refine_jointly(const Points& samples, const BernsteinFitOptions& o, const Sh
         t_next[i] = std::clamp(t[i] - (gt[i] + coupling[i].dot(dC)) / (htt[i] + mu), 0.0, 1.0);
       }
       const Shape next_shape = shape_of(BernsteinCurve(C_next));
-      const bool folds = next_shape.length > limits.length || next_shape.speed < limits.speed;
+      const bool folds = next_shape.length > limits.length || next_shape.speed < limits.speed ||
+                         next_shape.curvature > limits.curvature;
       const double next_cost = folds ? cost : residuals(C_next, t_next).squaredNorm();
       if (std::isfinite(next_cost) && next_cost < cost) {
         const double change = cost - next_cost;
@@ -288,7 +297,8 @@ BernsteinFit fit_bernstein(const Points& samples, const BernsteinFitOptions& o) 
   const Eigen::MatrixXd B = basis(t, o.degree);
   Points C = B.colPivHouseholderQr().solve(Eigen::MatrixXd(samples));
   const Shape start = shape_of(BernsteinCurve(C));
-  const Shape limits{(1.0 + o.max_length_gain) * start.length, o.min_speed_ratio * start.speed};
+  const Shape limits{(1.0 + o.max_length_gain) * start.length, o.min_speed_ratio * start.speed,
+                     o.max_curvature_ratio * start.curvature};
   const int rounds = refine_jointly(samples, o, limits, C, t);
   BernsteinFit fit{BernsteinCurve(C), t, 0.0, rounds};
   // Report the true distances: each sample to its foot point on the final curve.

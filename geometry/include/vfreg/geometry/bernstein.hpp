@@ -46,10 +46,12 @@ struct BernsteinFitOptions {
   int degree = 10;           // polynomial degree (the paper uses 10)
   int max_iterations = 500;  // joint refinement rounds (control points and parameters together)
   double tolerance = 1e-12;  // stop when the squared residual falls by less than this, relative
-  double max_length_gain = 0.005;  // refuse refinement steps that lengthen the curve beyond this
-                                   // fraction of the chord-length fit: on noisy data they fold it
-  double min_speed_ratio = 0.3;    // and steps whose least |c'(t)| falls under this share of the
-                                   // chord-length fit's: bunched parameters make kinks
+  double max_length_gain = 0.005;    // refuse refinement steps that lengthen the curve beyond this
+                                     // fraction of the chord-length fit: on noisy data they fold it
+  double min_speed_ratio = 0.3;      // and steps whose least |c'(t)| falls under this share of the
+                                     // chord-length fit's: bunched parameters make kinks
+  double max_curvature_ratio = 2.0;  // and steps whose largest curvature exceeds the chord-length
+                                     // fit's by more than this factor (a VF curve has no kinks)
 };
 
 struct BernsteinFit {
