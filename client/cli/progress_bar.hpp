@@ -14,7 +14,6 @@ class ProgressBar {
   ~ProgressBar();
   // A callback for the engine: redraws `label [#####    ] it 12  σ 0.43 mm  Δ 3.1e-05`.
   registration::ProgressCallback callback();
-  bool active() const { return active_; }
 
  private:
   std::string label_;

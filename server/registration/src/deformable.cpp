@@ -84,8 +84,7 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
   no.rank = o.rank;
   no.beta = o.beta_mm / frame.normalization.scale;
   no.lambda = o.lambda;
-  no.sigma2 = o.start_sigma2_factor * rigid.stats.sigma2;
-  no.sigma2_floor = o.sigma_floor_mm * o.sigma_floor_mm;
+  no.sigma2 = rigid.stats.sigma2;
   no.centroid_weights = cover;
   no.rigid_part = o.rigid_part;
   no.regularization_sigma2 = o.regularization_sigma_mm * o.regularization_sigma_mm;

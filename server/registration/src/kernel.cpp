@@ -27,10 +27,6 @@ double Kernel::operator()(double r2) const {
   return a * a * a * a * (4.0 * q + 1.0);
 }
 
-double Kernel::reach() const {
-  return kind == KernelKind::wendland ? width : width * std::sqrt(2.0 * 745.0);
-}
-
 Eigen::MatrixXd kernel_matrix(const Points& A, const Points& B, const Kernel& kernel,
                               Backend backend) {
   Eigen::MatrixXd G(A.rows(), B.rows());

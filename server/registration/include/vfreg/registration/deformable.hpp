@@ -13,14 +13,12 @@ namespace vfreg::registration {
 using geometry::PointSet;
 
 struct DeformableOptions {
-  RigidOptions rigid;                // the pre-alignment stage
-  double beta_mm = 40.0;             // width of the motion field's Gaussian, caller's units (mm)
-  double lambda = 10.0;              // smoothness weight of the motion field
-  double w = 0.1;                    // outlier weight of the nonrigid stage
-  int max_iterations = 100;          // nonrigid iterations at most
-  double tolerance = 1e-6;           // nonrigid stop: relative change of the objective
-  double start_sigma2_factor = 1.0;  // nonrigid σ² starts at this × the rigid stage's final σ²
-  double sigma_floor_mm = 0.0;       // nonrigid σ never below this (caller's units)
+  RigidOptions rigid;        // the pre-alignment stage
+  double beta_mm = 40.0;     // width of the motion field's Gaussian, caller's units (mm)
+  double lambda = 10.0;      // smoothness weight of the motion field
+  double w = 0.1;            // outlier weight of the nonrigid stage
+  int max_iterations = 100;  // nonrigid iterations at most
+  double tolerance = 1e-6;   // nonrigid stop: relative change of the objective
   double regularization_sigma_mm = 4.0;  // the field's stiffness as if σ were at least this
   // Model points with no data within `coverage_sigmas` × the first rigid alignment's σ (or within
   // coverage_mm, when > 0) are unexplored: their mixing weight drops to `unexplored_weight`, so

@@ -21,8 +21,6 @@ struct Kernel {
   double width = 1.0;  // β for the Gaussian, the support radius h for Wendland
 
   double operator()(double r2) const;
-  // Beyond this distance the kernel is zero (Wendland) or negligible to double precision.
-  double reach() const;
 };
 
 // G(A, B): |A| × |B|, parallel over rows (backend).
