@@ -151,11 +151,11 @@ TEST(Errors, DisjointSetsFailCleanlyInsteadOfHanging) {
   o.truncation = 0.0;
   try {
     register_rigid(far, p.Y, o);
+    FAIL() << "expected a numerical error";
   } catch (const RegistrationError& e) {
     EXPECT_EQ(e.kind(), RegistrationError::Kind::numerical);
-    return;
+    EXPECT_NE(std::string(e.what()).find("do not overlap"), std::string::npos) << e.what();
   }
-  SUCCEED();  // or it converges, within max_iterations; either way it returns
 }
 
 }  // namespace
