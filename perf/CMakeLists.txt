@@ -6,7 +6,7 @@ add_executable(estep_bench estep_bench.cpp)
 target_link_libraries(estep_bench PRIVATE vfreg::registration TBB::tbb benchmark::benchmark vfreg::warnings)
 
 add_executable(cpd_scenarios cpd_scenarios.cpp)
-target_link_libraries(cpd_scenarios PRIVATE vfreg::registration TBB::tbb vfreg::warnings)
+target_link_libraries(cpd_scenarios PRIVATE vfreg::registration vfreg::phantom TBB::tbb vfreg::warnings)
 
 add_executable(phantom_accuracy phantom_accuracy.cpp)
 target_link_libraries(phantom_accuracy PRIVATE vfreg::registration vfreg::phantom vfreg::warnings)

@@ -11,38 +11,13 @@
 #include <random>
 #include <string>
 
-#include "vfreg/geometry/primitives.hpp"
 #include "vfreg/geometry/sampling.hpp"
+#include "vfreg/phantom/blob.hpp"
 #include "vfreg/registration/cpd.hpp"
 #include "vfreg/registration/deformable.hpp"
 
 using namespace vfreg;
 using geometry::Points;
-
-namespace {
-
-geometry::TriangleMesh organ() {
-  geometry::TriangleMesh m = geometry::make_icosphere(1.0, 6);
-  for (Eigen::Index i = 0; i < m.vertex_count(); ++i) {
-    const geometry::Vec3 v = m.vertices.row(i).transpose();
-    m.vertices.row(i) << 40.0 * v.x(), 28.0 * v.y() * (1.0 + 0.2 * v.x()),
-        15.0 * v.z() + 4.0 * v.x() * v.x();
-  }
-  geometry::compute_normals(m);
-  return m;
-}
-
-Points bend(const Points& p) {
-  Points out = p;
-  for (Eigen::Index i = 0; i < p.rows(); ++i) {
-    const double x = p(i, 0), y = p(i, 1);
-    out(i, 2) += 3.0 * std::sin(x / 25.0) + 2.0 * std::exp(-(x * x + y * y) / 400.0);
-    out(i, 0) += 1.5 * std::cos(y / 20.0);
-  }
-  return out;
-}
-
-}  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
@@ -54,15 +29,15 @@ int main(int argc, char** argv) {
   const int threads = argc > 3 ? std::atoi(argv[3]) : 2;
   tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                             static_cast<size_t>(threads));
-  const geometry::TriangleMesh mesh = organ();
+  const geometry::TriangleMesh mesh = phantom::blob_mesh(6);
   const Points Y = geometry::sample_surface(
                        mesh, {.count = M, .seed = 1, .method = geometry::SamplingMethod::random})
                        .points;
   const geometry::Similarity motion{
       geometry::rotation_about({0.2, 0.3, 1.0}, 0.25), {6.0, -4.0, 3.0}, 1.0};
   // Rigid and affine: the rigid motion; nonrigid: the bend; deformable: both.
-  const Points truth = mode == "nonrigid"     ? bend(Y)
-                       : mode == "deformable" ? motion.apply(bend(Y))
+  const Points truth = mode == "nonrigid"     ? phantom::bend_blob(Y)
+                       : mode == "deformable" ? motion.apply(phantom::bend_blob(Y))
                                               : motion.apply(Y);
   std::mt19937 rng(2);
   std::normal_distribution<double> noise(0.0, 0.3);

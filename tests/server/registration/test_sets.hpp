@@ -3,9 +3,9 @@
 
 #include <random>
 
-#include "vfreg/geometry/primitives.hpp"
 #include "vfreg/geometry/sampling.hpp"
 #include "vfreg/geometry/transform.hpp"
+#include "vfreg/phantom/blob.hpp"
 
 namespace vfreg::testsets {
 
@@ -42,27 +42,14 @@ inline Points with_outliers(const Points& p, Eigen::Index count, unsigned seed) 
   return out;
 }
 
-// An organ-like closed surface: an ellipsoidal blob, sampled evenly (mm).
+// The organ-like blob of vfreg::phantom, sampled evenly (mm).
 inline Points blob(Eigen::Index n, unsigned seed) {
-  geometry::TriangleMesh m = geometry::make_icosphere(1.0, 4);
-  for (Eigen::Index i = 0; i < m.vertex_count(); ++i) {
-    const geometry::Vec3 v = m.vertices.row(i).transpose();
-    m.vertices.row(i) << 40.0 * v.x(), 28.0 * v.y() * (1.0 + 0.2 * v.x()),
-        15.0 * v.z() + 4.0 * v.x() * v.x();
-  }
-  geometry::compute_normals(m);
-  return geometry::sample_surface(m, {.count = n, .seed = seed}).points;
+  return geometry::sample_surface(phantom::blob_mesh(4), {.count = n, .seed = seed}).points;
 }
 
-// A smooth known deformation (mm): bending and a bump, a few millimetres.
+// Its smooth known deformation: bending and a bump, a few millimetres.
 inline Points deform(const Points& p) {
-  Points out = p;
-  for (Eigen::Index i = 0; i < p.rows(); ++i) {
-    const double x = p(i, 0), y = p(i, 1);
-    out(i, 2) += 3.0 * std::sin(x / 25.0) + 2.0 * std::exp(-(x * x + y * y) / 400.0);
-    out(i, 0) += 1.5 * std::cos(y / 20.0);
-  }
-  return out;
+  return phantom::bend_blob(p);
 }
 
 inline double rms(const Points& a, const Points& b) {
