@@ -59,8 +59,7 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
   geometry::Similarity S;  // the free similarity part, T(y) = S(y + v(y)), when asked for
   const double reg_floor = o.regularization_sigma2 / scale2;
   const bool with_similarity = o.rigid_part != RigidPart::none;
-  Points TY = frame.Y;
-  const double sigma2_0 = detail::starting_sigma2(frame, o);
+  detail::EmState state{frame.Y, detail::starting_sigma2(frame, o), {}};
   const detail::PhaseFactory factory = [&](const Points& Yp, bool coarse) {
     NonrigidOptions po = o;
     if (coarse) po.solver = NonrigidSolver::lowrank;  // a coarse field is smooth at large σ anyway
@@ -100,7 +99,6 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
     return phase;
   };
   stats.seconds_setup = detail::seconds_since(t0);
-  detail::EmState state{std::move(TY), sigma2_0, {}};
   detail::run_coarse_to_fine(frame, o, factory, state, stats);
 
   RegistrationResult r;

@@ -36,8 +36,7 @@ RegistrationResult register_rigid(const Points& X, const Points& Y, const RigidO
   RegistrationStats stats;
   stats.solver = "rigid";
   geometry::Similarity S;
-  Points TY = frame.Y;
-  const double sigma2_0 = detail::starting_sigma2(frame, o);
+  detail::EmState state{frame.Y, detail::starting_sigma2(frame, o), {}};
   stats.seconds_setup = detail::seconds_since(t0);
   const detail::PhaseFactory factory = [&](const Points& Yp, bool) {
     detail::Phase phase;
@@ -51,7 +50,6 @@ RegistrationResult register_rigid(const Points& X, const Points& Y, const RigidO
     phase.carry = [&](const Points& Yall) { return S.apply(Yall); };
     return phase;
   };
-  detail::EmState state{std::move(TY), sigma2_0, {}};
   detail::run_coarse_to_fine(frame, o, factory, state, stats);
   return finish(frame, Y, o, state, RigidStage{detail::denormalize(S, frame.normalization)},
                 std::move(stats), t0);
@@ -69,8 +67,7 @@ RegistrationResult register_affine(const Points& X, const Points& Y, const Affin
   stats.solver = "affine";
   Mat3 B = Mat3::Identity();
   Vec3 t = Vec3::Zero();
-  Points TY = frame.Y;
-  const double sigma2_0 = detail::starting_sigma2(frame, o);
+  detail::EmState state{frame.Y, detail::starting_sigma2(frame, o), {}};
   stats.seconds_setup = detail::seconds_since(t0);
   const detail::PhaseFactory factory = [&](const Points& Yp, bool) {
     detail::Phase phase;
@@ -97,7 +94,6 @@ RegistrationResult register_affine(const Points& X, const Points& Y, const Affin
     };
     return phase;
   };
-  detail::EmState state{std::move(TY), sigma2_0, {}};
   detail::run_coarse_to_fine(frame, o, factory, state, stats);
   // Caller's frame: x = s·(B·(y − c)/s + t) + c = B·y + s·t + c − B·c.
   const geometry::Normalization& n = frame.normalization;
