@@ -34,8 +34,8 @@ find_package(spdlog REQUIRED CONFIG)
 
 add_subdirectory(geometry)
 add_subdirectory(proto)
-add_subdirectory(server/registration)
-add_subdirectory(server/fixture)
+add_subdirectory(server)
+add_subdirectory(client/lib)
 add_subdirectory(client/cli)
 
 if(VFREG_TESTS)

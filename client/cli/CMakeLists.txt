@@ -1,4 +1,4 @@
-# vfreg: the command line (local mode for now).
+# vfreg: the command line, in process (--local) or against a vfreg-server (--server).
 add_executable(vfreg
   main.cpp
   cli_common.cpp
@@ -7,6 +7,9 @@ add_executable(vfreg
   model_command.cpp
   fixture_command.cpp
   phantom_command.cpp
-  eval_command.cpp)
-target_link_libraries(vfreg PRIVATE vfreg::fixture vfreg::registration vfreg::phantom vfreg::geometry CLI11::CLI11
+  eval_command.cpp
+  health_command.cpp
+  local_backend.cpp
+  remote_backend.cpp)
+target_link_libraries(vfreg PRIVATE vfreg::client vfreg::fixture vfreg::registration vfreg::phantom vfreg::geometry CLI11::CLI11
                                     nlohmann_json::nlohmann_json vfreg::warnings)

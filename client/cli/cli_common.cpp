@@ -4,6 +4,8 @@
 #include <fstream>
 #include <iostream>
 
+#include "vfreg/fixture/model_store.hpp"
+
 namespace vfreg::cli {
 
 std::string store_path(const GlobalOptions& g) {
@@ -12,6 +14,12 @@ std::string store_path(const GlobalOptions& g) {
   if (!home || !*home)
     throw Failure{kUsage, "--store: no store directory given and HOME is not set"};
   return std::string(home) + "/.local/share/vfreg";
+}
+
+void require_model_name(const std::string& name) {
+  if (!fixture::valid_model_name(name))
+    throw Failure{kUsage, "model name '" + name +
+                              "': use 1-64 letters, digits, '_', '-' or '.', not starting with '.'"};
 }
 
 void emit(const GlobalOptions& g, const nlohmann::json& report, const std::string& summary) {

@@ -19,7 +19,9 @@ struct GlobalOptions {
   bool json = false;   // print the report to stdout as JSON
   bool quiet = false;  // nothing but errors
   std::string store;   // model store directory (local mode)
-  std::string server;  // HOST:PORT of a vfreg-server (not in this build yet)
+  std::string server;  // HOST:PORT of a vfreg-server; empty: local mode
+  std::string token_file;  // bearer token for a secured server
+  std::string tls_ca;      // CA (PEM) of a TLS server
 };
 
 // An error carrying its exit code; main prints "vfreg: <what>" and exits with it.
@@ -30,6 +32,9 @@ struct Failure {
 
 // The local model store: --store, else $HOME/.local/share/vfreg. Failure(kUsage) without either.
 std::string store_path(const GlobalOptions& g);
+
+// Failure(kUsage) unless `name` is a valid model name.
+void require_model_name(const std::string& name);
 
 // Prints the human summary unless quiet, or the JSON report when asked.
 void emit(const GlobalOptions& g, const nlohmann::json& report, const std::string& summary);

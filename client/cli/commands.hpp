@@ -18,7 +18,9 @@ Run add_phantom(CLI::App& app, const GlobalOptions& global);
 Run add_eval(CLI::App& app, const GlobalOptions& global);
 // vfreg model create NAME --mesh M [--laser-scan LS] --curve C ... | list | show NAME | delete NAME
 Run add_model(CLI::App& app, const GlobalOptions& global);
-// vfreg fixture update NAME --scan EXPLORATION ... | get NAME [--version V] ...
+// vfreg fixture update NAME --scan EXPLORATION ... | get NAME [--version V] ... | watch NAME
 Run add_fixture(CLI::App& app, const GlobalOptions& global);
+// vfreg health (with --server)
+Run add_health(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace vfreg::cli

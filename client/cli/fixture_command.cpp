@@ -1,13 +1,14 @@
-// vfreg fixture: update a model's VF from an exploration scan (section 4.2), and fetch versions.
+// vfreg fixture: update a model's VF from an exploration scan (section 4.2), fetch versions, and
+// watch for new ones.
 
+#include <filesystem>
 #include <memory>
 #include <sstream>
 
+#include "backend.hpp"
 #include "commands.hpp"
 #include "progress_bar.hpp"
-#include "vfreg/fixture/model_store.hpp"
 #include "vfreg/geometry/io/io.hpp"
-#include "vfreg/registration/errors.hpp"
 
 namespace vfreg::cli {
 namespace {
@@ -15,12 +16,25 @@ namespace {
 struct FixtureArgs {
   std::string name, scan, out_curve, out_mesh, report;
   int version = 0;
+  int after = 0, count = 0;  // watch
 };
+
+// Writes through a temporary beside the target, so a reader never sees half a file.
+template <class Write>
+void write_atomically(const std::string& path, Write&& write) {
+  const std::filesystem::path p(path);
+  const std::filesystem::path tmp =
+      p.parent_path() / (".tmp-" + p.stem().string() + p.extension().string());
+  write(tmp);
+  std::filesystem::rename(tmp, p);
+}
 
 void write_outputs(const FixtureArgs& a, const fixture::FixtureVersion& v) {
   try {
-    if (!a.out_curve.empty()) geometry::write_curve(a.out_curve, v.curve);
-    if (!a.out_mesh.empty()) geometry::write_mesh(a.out_mesh, v.mesh);
+    if (!a.out_curve.empty())
+      write_atomically(a.out_curve, [&](const auto& p) { geometry::write_curve(p, v.curve); });
+    if (!a.out_mesh.empty())
+      write_atomically(a.out_mesh, [&](const auto& p) { geometry::write_mesh(p, v.mesh); });
   } catch (const std::exception& e) {
     throw Failure{kBadInput, e.what()};
   }
@@ -38,30 +52,24 @@ nlohmann::json version_json(const std::string& name, const fixture::FixtureVersi
             {"seconds", v.stats.seconds_total}}}};
 }
 
+std::string version_line(const std::string& name, const fixture::FixtureVersion& v) {
+  std::ostringstream s;
+  s << "model '" << name << "' fixture version " << v.version << ": VF curve " << v.curve.rows()
+    << " samples\n";
+  return s.str();
+}
+
 int update(const FixtureArgs& a, const GlobalOptions& g) {
-  fixture::ModelStore store(store_path(g));
-  fixture::AprioriModel model;
+  require_model_name(a.name);
   geometry::PointSet scan;
-  try {
-    model = store.model(a.name);
-  } catch (const fixture::StoreError& e) {
-    throw Failure{kBadInput, e.what()};
-  }
   try {
     scan = geometry::read_point_set(a.scan);
   } catch (const std::exception& e) {
     throw Failure{kBadInput, std::string("--scan: ") + e.what()};
   }
-  fixture::UpdateOptions o;
+  const auto backend = make_backend(g);
   ProgressBar bar("fixture " + a.name, 150, g.quiet || g.json);
-  o.dreg.progress = bar.callback();
-  fixture::FixtureVersion v;
-  try {
-    v = fixture::update_fixture(model, scan, 0, o);
-  } catch (const registration::RegistrationError& e) {
-    throw Failure{kRegistrationFailed, std::string("registration failed: ") + e.what()};
-  }
-  v.version = store.add_version(a.name, v);
+  const fixture::FixtureVersion v = backend->update_fixture(a.name, scan, bar.callback());
   write_outputs(a, v);
   nlohmann::json report = version_json(a.name, v);
   report["command"] = "fixture update";
@@ -78,20 +86,31 @@ int update(const FixtureArgs& a, const GlobalOptions& g) {
 }
 
 int get(const FixtureArgs& a, const GlobalOptions& g) {
-  fixture::ModelStore store(store_path(g));
-  fixture::FixtureVersion v;
-  try {
-    v = store.version(a.name, a.version);
-  } catch (const fixture::StoreError& e) {
-    throw Failure{kBadInput, e.what()};
-  }
+  require_model_name(a.name);
+  const fixture::FixtureVersion v = make_backend(g)->get_fixture(a.name, a.version);
   write_outputs(a, v);
   nlohmann::json report = version_json(a.name, v);
   report["command"] = "fixture get";
-  std::ostringstream s;
-  s << "model '" << a.name << "' fixture version " << v.version << ": VF curve " << v.curve.rows()
-    << " samples\n";
-  emit(g, report, s.str());
+  emit(g, report, version_line(a.name, v));
+  return kOk;
+}
+
+// One line (or one compact JSON object) per version as it arrives; --out-curve/--out-mesh are
+// replaced atomically by each. Runs until interrupted, or --count versions.
+int watch(const FixtureArgs& a, const GlobalOptions& g) {
+  require_model_name(a.name);
+  int seen = 0;
+  make_backend(g)->watch(a.name, a.after, [&](const fixture::FixtureVersion& v) {
+    write_outputs(a, v);
+    if (g.json) {
+      nlohmann::json report = version_json(a.name, v);
+      report["command"] = "fixture watch";
+      std::cout << report.dump() << std::endl;
+    } else if (!g.quiet) {
+      std::cout << version_line(a.name, v) << std::flush;
+    }
+    return a.count == 0 || ++seen < a.count;
+  });
   return kOk;
 }
 
@@ -110,15 +129,22 @@ Run add_fixture(CLI::App& app, const GlobalOptions& global) {
   gcmd->add_option("NAME", args->name, "Model name")->required();
   gcmd->add_option("--version", args->version, "Version (default: the latest)")
       ->check(CLI::NonNegativeNumber);
-  for (CLI::App* c : {u, gcmd}) {
+  CLI::App* w = fixture->add_subcommand("watch", "Print each new fixture version as it is made");
+  w->add_option("NAME", args->name, "Model name")->required();
+  w->add_option("--after", args->after, "Start after this version (default 0: all of them)")
+      ->check(CLI::NonNegativeNumber);
+  w->add_option("--count", args->count, "Stop after this many versions (default: never)")
+      ->check(CLI::NonNegativeNumber);
+  for (CLI::App* c : {u, gcmd, w}) {
     c->add_option("--out-curve", args->out_curve, "Write the VF curve here");
     c->add_option("--out-mesh", args->out_mesh, "Write the warped mesh here");
   }
   u->add_option("--report", args->report, "Write a JSON report here");
   fixture->require_subcommand(1);  // after the children: they would inherit it
-  return [args, &global, u, gcmd]() -> int {
+  return [args, &global, u, gcmd, w]() -> int {
     if (u->parsed()) return update(*args, global);
     if (gcmd->parsed()) return get(*args, global);
+    if (w->parsed()) return watch(*args, global);
     return -1;
   };
 }

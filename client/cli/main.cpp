@@ -1,4 +1,5 @@
-// vfreg: the command line for scan tools and people. Local mode runs the engine in process.
+// vfreg: the command line for scan tools and people. Local mode runs the engine in process;
+// --server HOST:PORT runs the same subcommands on a vfreg-server.
 
 #include <CLI/CLI.hpp>
 #include <iostream>
@@ -19,19 +20,16 @@ int main(int argc, char** argv) {
   CLI::Option* local_flag = app.add_flag(
       "--local", local, "Run in process with the model store in --store (the default)");
   app.add_option("--server", global.server, "HOST:PORT of a vfreg-server")->excludes(local_flag);
+  app.add_option("--token-file", global.token_file, "Bearer token for a secured server");
+  app.add_option("--tls-ca", global.tls_ca, "CA certificate (PEM) of a TLS server");
   const std::vector<Run> commands = {add_register(app, global), add_model(app, global),
                                      add_fixture(app, global), add_phantom(app, global),
-                                     add_eval(app, global)};
+                                     add_eval(app, global),    add_health(app, global)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kOk : kUsage;
-  }
-  if (!global.server.empty()) {
-    std::cerr << "vfreg: --server: this build has no server client yet; run without --server "
-                 "(local mode)\n";
-    return kServerUnreachable;
   }
   try {
     for (const Run& run : commands) {

@@ -3,11 +3,10 @@
 #include <memory>
 #include <sstream>
 
+#include "backend.hpp"
 #include "commands.hpp"
 #include "progress_bar.hpp"
-#include "vfreg/fixture/model_store.hpp"
 #include "vfreg/geometry/io/io.hpp"
-#include "vfreg/registration/errors.hpp"
 
 namespace vfreg::cli {
 namespace {
@@ -19,10 +18,6 @@ struct ModelArgs {
   std::string laser_mode = "nonrigid";
 };
 
-int fail_store(const fixture::StoreError& e) {
-  throw Failure{e.kind() == fixture::StoreError::Kind::invalid_name ? kUsage : kBadInput, e.what()};
-}
-
 nlohmann::json info_json(const fixture::ModelInfo& i) {
   return {{"name", i.name},
           {"versions", i.versions},
@@ -32,6 +27,7 @@ nlohmann::json info_json(const fixture::ModelInfo& i) {
 }
 
 int create(const ModelArgs& a, const GlobalOptions& g) {
+  require_model_name(a.name);
   geometry::TriangleMesh mesh;
   geometry::Points curve;
   geometry::PointSet laser;
@@ -42,9 +38,6 @@ int create(const ModelArgs& a, const GlobalOptions& g) {
   } catch (const std::exception& e) {
     throw Failure{kBadInput, e.what()};
   }
-  fixture::ModelStore store(store_path(g));
-  if (!fixture::valid_model_name(a.name))
-    throw Failure{kUsage, "model name '" + a.name + "': use letters, digits, '_', '-', '.'"};
   fixture::ModelOptions o;
   o.degree = a.degree;
   o.curve_spacing_mm = a.spacing;
@@ -53,20 +46,10 @@ int create(const ModelArgs& a, const GlobalOptions& g) {
                                        : fixture::LaserRegistration::nonrigid;
   ProgressBar bar("model " + a.name, 150, g.quiet || g.json);
   o.dreg.progress = bar.callback();
-  fixture::AprioriModel m;
-  try {
-    m = fixture::build_model(mesh, curve, a.laser_scan.empty() ? nullptr : &laser, o);
-  } catch (const registration::RegistrationError& e) {
-    throw Failure{kRegistrationFailed, std::string("laser scan registration failed: ") + e.what()};
-  } catch (const std::invalid_argument& e) {
-    throw Failure{kBadInput, e.what()};
-  }
-  try {
-    store.create(a.name, m);
-  } catch (const fixture::StoreError& e) {
-    return fail_store(e);
-  }
-  nlohmann::json report = {{"command", "model create"}, {"model", info_json(store.info(a.name))}};
+  const auto backend = make_backend(g);
+  const client::ModelCreated m =
+      backend->create_model(a.name, mesh, curve, a.laser_scan.empty() ? nullptr : &laser, o);
+  nlohmann::json report = {{"command", "model create"}, {"model", info_json(m.info)}};
   if (m.laser_stats) {
     report["laser_registration"] = {{"iterations", m.laser_stats->iterations},
                                     {"sigma2", m.laser_stats->sigma2},
@@ -75,8 +58,9 @@ int create(const ModelArgs& a, const GlobalOptions& g) {
   }
   write_report(a.report, report);
   std::ostringstream s;
-  s << "model '" << a.name << "': " << m.points.size() << " points, VF curve of " << m.curve.rows()
-    << " samples (degree " << a.degree << " fit, residual " << m.curve_fit_rms << " mm)"
+  s << "model '" << a.name << "': " << m.info.points << " points, VF curve of "
+    << m.info.curve_points << " samples (degree " << a.degree << " fit, residual "
+    << m.info.curve_fit_rms << " mm)"
     << (m.laser_stats ? ", digitized curve carried in by the laser scan registration" : "") << "\n";
   emit(g, report, s.str());
   return kOk;
@@ -112,30 +96,28 @@ Run add_model(CLI::App& app, const GlobalOptions& global) {
   return [args, &global, c, l, show, del]() -> int {
     if (c->parsed()) return create(*args, global);
     if (!l->parsed() && !show->parsed() && !del->parsed()) return -1;
-    fixture::ModelStore store(store_path(global));
-    try {
-      if (l->parsed()) {
-        nlohmann::json models = nlohmann::json::array();
-        std::ostringstream s;
-        for (const auto& i : store.list()) {
-          models.push_back(info_json(i));
-          s << i.name << "  " << i.points << " points, " << i.versions << " fixture version(s)\n";
-        }
-        emit(global, {{"command", "model list"}, {"models", models}}, s.str());
-      } else if (show->parsed()) {
-        const auto i = store.info(args->name);
-        std::ostringstream s;
-        s << i.name << ": " << i.points << " points, VF curve " << i.curve_points
-          << " samples (fit residual " << i.curve_fit_rms << " mm), " << i.versions
-          << " fixture version(s)\n";
-        emit(global, {{"command", "model show"}, {"model", info_json(i)}}, s.str());
-      } else {
-        store.remove(args->name);
-        emit(global, {{"command", "model delete"}, {"name", args->name}},
-             "deleted model '" + args->name + "'\n");
+    const auto backend = make_backend(global);
+    if (l->parsed()) {
+      nlohmann::json models = nlohmann::json::array();
+      std::ostringstream s;
+      for (const auto& i : backend->list_models()) {
+        models.push_back(info_json(i));
+        s << i.name << "  " << i.points << " points, " << i.versions << " fixture version(s)\n";
       }
-    } catch (const fixture::StoreError& e) {
-      return fail_store(e);
+      emit(global, {{"command", "model list"}, {"models", models}}, s.str());
+    } else if (show->parsed()) {
+      require_model_name(args->name);
+      const auto i = backend->model_info(args->name);
+      std::ostringstream s;
+      s << i.name << ": " << i.points << " points, VF curve " << i.curve_points
+        << " samples (fit residual " << i.curve_fit_rms << " mm), " << i.versions
+        << " fixture version(s)\n";
+      emit(global, {{"command", "model show"}, {"model", info_json(i)}}, s.str());
+    } else {
+      require_model_name(args->name);
+      backend->delete_model(args->name);
+      emit(global, {{"command", "model delete"}, {"name", args->name}},
+           "deleted model '" + args->name + "'\n");
     }
     return kOk;
   };

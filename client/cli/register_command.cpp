@@ -4,12 +4,10 @@
 #include <memory>
 #include <sstream>
 
+#include "backend.hpp"
 #include "commands.hpp"
 #include "progress_bar.hpp"
 #include "vfreg/geometry/io/io.hpp"
-#include "vfreg/registration/cpd.hpp"
-#include "vfreg/registration/deformable.hpp"
-#include "vfreg/registration/errors.hpp"
 
 namespace vfreg::cli {
 namespace {
@@ -63,38 +61,18 @@ int run(const RegisterArgs& a, const GlobalOptions& g) {
   const geometry::PointSet Y = read_points(a.moving, "--moving");
   geometry::PointSet Z;
   if (!a.apply.empty()) Z = read_points(a.apply, "--apply");
+  const auto backend = make_backend(g);
   ProgressBar bar("register " + a.mode, a.max_iterations, g.quiet || g.json);
-  registration::RegistrationResult r;
-  try {
-    if (a.mode == "rigid" || a.mode == "affine") {
-      registration::RigidOptions o;
-      o.w = a.w, o.max_iterations = a.max_iterations, o.tolerance = a.tolerance,
-      o.progress = bar.callback();
-      if (a.mode == "rigid") {
-        r = registration::register_rigid(X.points, Y.points, o);
-      } else {
-        registration::AffineOptions ao;
-        static_cast<registration::CommonOptions&>(ao) = o;
-        r = registration::register_affine(X.points, Y.points, ao);
-      }
-    } else {
-      registration::DeformableOptions o;
-      o.w = a.w, o.beta_mm = a.beta, o.lambda = a.lambda, o.max_iterations = a.max_iterations,
-      o.tolerance = a.tolerance;
-      o.rigid.w = a.w;
-      o.solver = registration::parse_solver(a.solver);
-      o.rank = a.rank;
-      o.progress = bar.callback();
-      r = registration::register_deformable(X, Y, o);
-    }
-  } catch (const registration::RegistrationError& e) {
-    throw Failure{e.kind() == registration::RegistrationError::Kind::invalid_input
-                      ? kBadInput
-                      : kRegistrationFailed,
-                  std::string("registration failed: ") + e.what()};
-  }
+  registration::ModeOptions o;
+  o.mode = registration::parse_mode(a.mode);
+  o.w = a.w, o.max_iterations = a.max_iterations, o.tolerance = a.tolerance, o.beta_mm = a.beta,
+  o.lambda = a.lambda, o.solver = registration::parse_solver(a.solver), o.rank = a.rank;
+  o.progress = bar.callback();
+  const registration::RegistrationResult r = backend->register_points(X, Y, o);
+  geometry::Points applied;
+  if (!a.apply.empty()) applied = backend->apply(r.transform, Z.points);
   write_points(a.out, r.moved);
-  if (!a.apply.empty()) write_points(a.apply_out, r.transform.apply(Z.points));
+  if (!a.apply.empty()) write_points(a.apply_out, applied);
   nlohmann::json report = {
       {"command", "register"},     {"mode", a.mode},        {"fixed", a.fixed},
       {"moving", a.moving},        {"out", a.out},          {"fixed_points", X.size()},

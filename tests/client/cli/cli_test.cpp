@@ -127,9 +127,11 @@ TEST_F(Cli, ExitCodesNameTheFault) {
             3);
   std::ofstream(p("nan.xyz")) << "1 2 3\nnan 0 0\n";
   EXPECT_EQ(vfreg("eval curve --curve " + p("nan.xyz") + " --truth " + p("curve_truth.csv")), 3);
-  EXPECT_EQ(vfreg("--server 127.0.0.1:1 eval curve --curve " + p("curve_model.csv") + " --truth " +
-                  p("curve_truth.csv")),
-            5);
+  // Nothing listens on port 1: unreachable, after the client's retries.
+  EXPECT_EQ(vfreg("--server 127.0.0.1:1 model list"), 5);
+  EXPECT_EQ(vfreg("--server 127.0.0.1:1 health"), 5);
+  EXPECT_EQ(vfreg("health"), 2);  // needs --server
+  EXPECT_EQ(vfreg("--server 127.0.0.1:1 --local model list"), 2);
   EXPECT_EQ(vfreg("--help"), 0);
   EXPECT_EQ(vfreg("frobnicate"), 2);
 }

@@ -1,0 +1,112 @@
+// The server backend: every call through vfreg_client, gRPC codes turned into exit codes.
+
+#include <fstream>
+
+#include "backend.hpp"
+
+namespace vfreg::cli {
+namespace {
+
+template <class F>
+auto call(const std::string& server, F&& f) {
+  try {
+    return f();
+  } catch (const client::ClientError& e) {
+    using grpc::StatusCode;
+    switch (e.code()) {
+      case StatusCode::UNAVAILABLE:
+      case StatusCode::DEADLINE_EXCEEDED:
+        throw Failure{kServerUnreachable, "server " + server + ": " + e.what()};
+      case StatusCode::RESOURCE_EXHAUSTED:
+        throw Failure{kServerUnreachable, "server " + server + " is busy: " + e.what()};
+      case StatusCode::UNAUTHENTICATED:
+      case StatusCode::PERMISSION_DENIED:
+        throw Failure{kUsage, std::string(e.what()) + " (see --token-file)"};
+      case StatusCode::INVALID_ARGUMENT:
+      case StatusCode::NOT_FOUND:
+      case StatusCode::ALREADY_EXISTS:
+      case StatusCode::DATA_LOSS:
+        throw Failure{kBadInput, e.what()};
+      default:
+        throw Failure{kRegistrationFailed, e.what()};
+    }
+  }
+}
+
+class RemoteBackend final : public Backend {
+ public:
+  explicit RemoteBackend(const GlobalOptions& g) : server_(g.server), client_(make(g)) {}
+
+  registration::RegistrationResult register_points(const geometry::PointSet& X,
+                                                   const geometry::PointSet& Y,
+                                                   const registration::ModeOptions& o) override {
+    return call(server_, [&] { return client_.register_points(X, Y, o); });
+  }
+  geometry::Points apply(const registration::Transform& t, const geometry::Points& z) override {
+    return call(server_, [&] { return client_.apply(t, z); });
+  }
+  client::ModelCreated create_model(const std::string& name, const geometry::TriangleMesh& mesh,
+                                    const geometry::Points& curve,
+                                    const geometry::PointSet* laser,
+                                    const fixture::ModelOptions& o) override {
+    return call(server_, [&] { return client_.create_model(name, mesh, curve, laser, o); });
+  }
+  std::vector<fixture::ModelInfo> list_models() override {
+    return call(server_, [&] { return client_.list_models(); });
+  }
+  fixture::ModelInfo model_info(const std::string& name) override {
+    return call(server_, [&] { return client_.model_info(name); });
+  }
+  void delete_model(const std::string& name) override {
+    call(server_, [&] { client_.delete_model(name); });
+  }
+  fixture::FixtureVersion update_fixture(const std::string& name, const geometry::PointSet& scan,
+                                         const registration::ProgressCallback& p) override {
+    return call(server_, [&] { return client_.update_fixture(name, scan, p); });
+  }
+  fixture::FixtureVersion get_fixture(const std::string& name, int version) override {
+    return call(server_, [&] { return client_.get_fixture(name, version); });
+  }
+  void watch(const std::string& name, int after,
+             const std::function<bool(const fixture::FixtureVersion&)>& on_version) override {
+    call(server_, [&] { client_.watch_fixture(name, after, on_version); });
+  }
+
+ private:
+  static client::Client make(const GlobalOptions& g) {
+    try {
+      return client::Client(client_options(g));
+    } catch (const client::ClientError& e) {
+      throw Failure{kUsage, e.what()};
+    }
+  }
+
+  std::string server_;
+  client::Client client_;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_local_backend(const GlobalOptions& g);
+
+client::ClientOptions client_options(const GlobalOptions& g) {
+  client::ClientOptions o;
+  o.target = g.server;
+  o.tls_ca = g.tls_ca;
+  if (!g.token_file.empty()) {
+    std::ifstream in(g.token_file);
+    std::getline(in, o.token);
+    const auto b = o.token.find_first_not_of(" \t\r"), e = o.token.find_last_not_of(" \t\r");
+    if (!in || b == std::string::npos)
+      throw Failure{kUsage, "--token-file: " + g.token_file + ": cannot read a token"};
+    o.token = o.token.substr(b, e - b + 1);
+  }
+  return o;
+}
+
+std::unique_ptr<Backend> make_backend(const GlobalOptions& g) {
+  if (g.server.empty()) return make_local_backend(g);
+  return std::make_unique<RemoteBackend>(g);
+}
+
+}  // namespace vfreg::cli

@@ -1,0 +1,95 @@
+// vfreg-server: the registration server. Runs until SIGINT or SIGTERM, then stops cleanly.
+
+#include <CLI/CLI.hpp>
+#include <csignal>
+#include <fstream>
+#include <iostream>
+#include <thread>
+
+#include "vfreg/service/server.hpp"
+
+namespace {
+
+// Signals reach a thread that waits for them, not a handler: the shutdown takes locks.
+sigset_t stop_signals() {
+  sigset_t s;
+  sigemptyset(&s);
+  sigaddset(&s, SIGINT);
+  sigaddset(&s, SIGTERM);
+  return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using vfreg::service::ServerConfig;
+  CLI::App app{"vfreg-server: Coherent Point Drift registration and virtual-fixture updates over gRPC"};
+  ServerConfig c;
+  std::string config_file;
+  app.add_option("--config", config_file, "TOML file with any of these options (flags win)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--listen", c.listen, "HOST:PORT to listen on (port 0: any free port)");
+  app.add_option("--data-dir", c.data_dir, "Model store (default ~/.local/share/vfreg)");
+  app.add_option("--threads", c.threads, "Threads for registrations (default: cores - 1)");
+  app.add_option("--max-jobs", c.max_jobs, "Registrations running at once");
+  app.add_option("--queue-length", c.queue_length, "Jobs waiting beyond those");
+  app.add_option("--max-message-mb", c.max_message_mb, "Largest request or response, MiB");
+  app.add_option("--log-level", c.log_level, "trace, debug, info, warn, error, off");
+  app.add_option("--tls-cert", c.tls_cert, "Server certificate (PEM)");
+  app.add_option("--tls-key", c.tls_key, "Server private key (PEM)");
+  app.add_option("--client-ca", c.client_ca, "CA of client certificates: mutual TLS");
+  app.add_option("--token-file", c.token_file, "Bearer token every call but health must carry");
+  app.add_flag("--insecure", c.insecure, "Allow a non-loopback address without TLS");
+  app.add_option("--port-file", c.port_file, "Write the bound port here once listening");
+  try {
+    app.parse(argc, argv);
+    if (!config_file.empty()) {
+      ServerConfig from_file;
+      vfreg::service::load_toml(config_file, from_file);
+      // Flags given on the command line override the file.
+      auto keep = [&](const char* flag, auto& field, const auto& file_value) {
+        if (app.count(flag) == 0) field = file_value;
+      };
+      keep("--listen", c.listen, from_file.listen);
+      keep("--data-dir", c.data_dir, from_file.data_dir);
+      keep("--threads", c.threads, from_file.threads);
+      keep("--max-jobs", c.max_jobs, from_file.max_jobs);
+      keep("--queue-length", c.queue_length, from_file.queue_length);
+      keep("--max-message-mb", c.max_message_mb, from_file.max_message_mb);
+      keep("--log-level", c.log_level, from_file.log_level);
+      keep("--tls-cert", c.tls_cert, from_file.tls_cert);
+      keep("--tls-key", c.tls_key, from_file.tls_key);
+      keep("--client-ca", c.client_ca, from_file.client_ca);
+      keep("--token-file", c.token_file, from_file.token_file);
+      keep("--insecure", c.insecure, from_file.insecure);
+      keep("--port-file", c.port_file, from_file.port_file);
+    }
+    vfreg::service::finalize(c);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? 0 : 2;
+  } catch (const std::exception& e) {
+    std::cerr << "vfreg-server: " << e.what() << "\n";
+    return 2;
+  }
+  const sigset_t signals = stop_signals();
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread starts
+  try {
+    vfreg::service::Server server(c);
+    if (!c.port_file.empty()) {
+      const std::string tmp = c.port_file + ".tmp";
+      std::ofstream(tmp) << server.port() << "\n";
+      std::rename(tmp.c_str(), c.port_file.c_str());
+    }
+    std::thread stopper([&] {
+      int sig = 0;
+      sigwait(&signals, &sig);
+      server.shutdown();
+    });
+    server.wait();
+    stopper.join();
+  } catch (const std::exception& e) {
+    std::cerr << "vfreg-server: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

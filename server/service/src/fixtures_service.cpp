@@ -1,0 +1,272 @@
+#include "fixtures_service.hpp"
+
+#include "streamed_job.hpp"
+#include "vfreg/fixture/update.hpp"
+
+namespace vfreg::service {
+namespace {
+
+fixture::LaserRegistration laser_mode(v1::LaserMode m) {
+  switch (m) {
+    case v1::LASER_NONRIGID:
+      return fixture::LaserRegistration::nonrigid;
+    case v1::LASER_RIGID:
+      return fixture::LaserRegistration::rigid;
+    case v1::LASER_AFFINE:
+      return fixture::LaserRegistration::affine;
+    default:
+      throw wire::WireError("options.laser_mode: unknown value " + std::to_string(m));
+  }
+}
+
+void require_name(const std::string& name) {
+  if (!fixture::valid_model_name(name))
+    throw wire::WireError("name: '" + name.substr(0, 80) +
+                          "' is not a model name (1-64 of letters, digits, '_', '-', '.')");
+}
+
+}  // namespace
+
+void FixturesService::changed() {
+  {
+    std::lock_guard lock(watch_mutex_);
+    ++generation_;
+  }
+  watch_cv_.notify_all();
+}
+
+void FixturesService::stop() {
+  {
+    std::lock_guard lock(watch_mutex_);
+    stopping_ = true;
+  }
+  watch_cv_.notify_all();
+}
+
+grpc::Status FixturesService::CreateModel(grpc::ServerContext* context,
+                                          const v1::CreateModelRequest* request,
+                                          grpc::ServerWriter<v1::ModelEvent>* writer) {
+  Call call(context, "CreateModel", security_, request->ByteSizeLong());
+  if (auto s = call.authorize(); !s.ok()) return call.finish(s);
+  struct State {
+    geometry::TriangleMesh mesh;
+    geometry::Points curve;
+    geometry::PointSet laser;
+    fixture::ModelOptions options;
+    std::optional<registration::RegistrationStats> laser_stats;
+    fixture::ModelInfo info;
+  };
+  auto st = std::make_shared<State>();
+  const std::string name = request->name();
+  try {
+    require_name(name);
+    st->mesh = wire::from_proto(request->mesh(), "mesh", limits_);
+    if (st->mesh.face_count() == 0) throw wire::WireError("mesh: no faces");
+    st->curve = wire::from_proto(request->curve_digitized(), "curve_digitized", limits_);
+    st->laser = wire::from_proto(request->laser_scan(), "laser_scan", limits_);
+    const auto& o = request->options();
+    if (o.degree() < 0 || o.degree() > 30) throw wire::WireError("options.degree: must be in [1, 30]");
+    if (o.degree() != 0) st->options.degree = o.degree();
+    if (o.curve_spacing_mm() < 0.0) throw wire::WireError("options.curve_spacing_mm: must be > 0");
+    if (o.curve_spacing_mm() > 0.0) st->options.curve_spacing_mm = o.curve_spacing_mm();
+    if (o.sample_spacing_mm() < 0.0)
+      throw wire::WireError("options.sample_spacing_mm: must be > 0");
+    if (o.sample_spacing_mm() > 0.0) st->options.sample_spacing_mm = o.sample_spacing_mm();
+    st->options.laser = laser_mode(o.laser_mode());
+    if (static_cast<int>(st->curve.rows()) <= st->options.degree)
+      throw wire::WireError("curve_digitized: " + std::to_string(st->curve.rows()) +
+                            " points cannot fit a degree " + std::to_string(st->options.degree) +
+                            " curve");
+    bool exists = true;
+    try {
+      store_.info(name);
+    } catch (const fixture::StoreError& e) {
+      if (e.kind() != fixture::StoreError::Kind::not_found) throw;
+      exists = false;
+    }
+    if (exists) throw fixture::StoreError(fixture::StoreError::Kind::exists, "model '" + name + "' exists already");
+  } catch (...) {
+    return call.finish(status_of(std::current_exception()));
+  }
+  auto work = [this, st, name](Job& job) {
+    fixture::ModelOptions o = st->options;
+    o.dreg.progress = [&job](const registration::IterationInfo& i) {
+      job.report(i);
+      return !job.cancelled();
+    };
+    const fixture::AprioriModel m =
+        fixture::build_model(st->mesh, st->curve, st->laser.size() ? &st->laser : nullptr, o);
+    if (job.cancelled()) return;
+    {
+      std::lock_guard lock(write_mutex_);
+      store_.create(name, m);
+    }
+    st->laser_stats = m.laser_stats;
+    st->info = store_.info(name);
+    changed();
+  };
+  const grpc::Status status = run_streamed(scheduler_, context, writer, call, work);
+  if (!status.ok()) return call.finish(status);
+  v1::ModelEvent event;
+  wire::to_proto(st->info, event.mutable_created()->mutable_info());
+  if (st->laser_stats) wire::to_proto(*st->laser_stats, event.mutable_created()->mutable_laser_stats());
+  call.sent(event.ByteSizeLong());
+  writer->Write(event);
+  return call.finish(grpc::Status::OK);
+}
+
+grpc::Status FixturesService::GetModel(grpc::ServerContext* context,
+                                       const v1::GetModelRequest* request, v1::Model* response) {
+  Call call(context, "GetModel", security_, request->ByteSizeLong());
+  if (auto s = call.authorize(); !s.ok()) return call.finish(s);
+  try {
+    require_name(request->name());
+    wire::to_proto(store_.info(request->name()), response->mutable_info());
+    if (request->info_only()) return call.finish(grpc::Status::OK);
+    const fixture::AprioriModel m = store_.model(request->name());
+    wire::to_proto(m.mesh, response->mutable_mesh());
+    wire::to_proto(m.points, response->mutable_points());
+    wire::to_proto(m.curve, response->mutable_curve());
+    wire::to_proto(m.curve_digitized, response->mutable_curve_digitized());
+  } catch (...) {
+    return call.finish(status_of(std::current_exception()));
+  }
+  call.sent(response->ByteSizeLong());
+  return call.finish(grpc::Status::OK);
+}
+
+grpc::Status FixturesService::ListModels(grpc::ServerContext* context,
+                                         const v1::ListModelsRequest* request,
+                                         v1::ListModelsResponse* response) {
+  Call call(context, "ListModels", security_, request->ByteSizeLong());
+  if (auto s = call.authorize(); !s.ok()) return call.finish(s);
+  try {
+    std::vector<fixture::ModelInfo> models;
+    {
+      std::lock_guard lock(write_mutex_);  // listing may set corrupt models aside
+      models = store_.list();
+    }
+    for (const auto& i : models) wire::to_proto(i, response->add_models());
+  } catch (...) {
+    return call.finish(status_of(std::current_exception()));
+  }
+  call.sent(response->ByteSizeLong());
+  return call.finish(grpc::Status::OK);
+}
+
+grpc::Status FixturesService::DeleteModel(grpc::ServerContext* context,
+                                          const v1::DeleteModelRequest* request,
+                                          v1::DeleteModelResponse*) {
+  Call call(context, "DeleteModel", security_, request->ByteSizeLong());
+  if (auto s = call.authorize(); !s.ok()) return call.finish(s);
+  try {
+    require_name(request->name());
+    std::lock_guard lock(write_mutex_);
+    store_.remove(request->name());
+  } catch (...) {
+    return call.finish(status_of(std::current_exception()));
+  }
+  changed();
+  return call.finish(grpc::Status::OK);
+}
+
+grpc::Status FixturesService::UpdateFixture(grpc::ServerContext* context,
+                                            const v1::UpdateFixtureRequest* request,
+                                            grpc::ServerWriter<v1::FixtureEvent>* writer) {
+  Call call(context, "UpdateFixture", security_, request->ByteSizeLong());
+  if (auto s = call.authorize(); !s.ok()) return call.finish(s);
+  struct State {
+    fixture::AprioriModel model;
+    geometry::PointSet scan;
+    fixture::FixtureVersion version;
+  };
+  auto st = std::make_shared<State>();
+  const std::string name = request->name();
+  try {
+    require_name(name);
+    st->scan = wire::from_proto(request->scan(), "scan", limits_);
+    if (st->scan.size() == 0) throw wire::WireError("scan: no points");
+    st->model = store_.model(name);
+  } catch (...) {
+    return call.finish(status_of(std::current_exception()));
+  }
+  auto work = [this, st, name](Job& job) {
+    fixture::UpdateOptions o;
+    o.dreg.progress = [&job](const registration::IterationInfo& i) {
+      job.report(i);
+      return !job.cancelled();
+    };
+    st->version = fixture::update_fixture(st->model, st->scan, 0, o);
+    if (job.cancelled()) return;
+    {
+      std::lock_guard lock(write_mutex_);
+      st->version.version = store_.add_version(name, st->version);
+    }
+    changed();
+  };
+  double queued = 0.0;
+  const grpc::Status status = run_streamed(scheduler_, context, writer, call, work, &queued);
+  if (!status.ok()) return call.finish(status);
+  v1::FixtureEvent event;
+  wire::to_proto(name, st->version, event.mutable_version());
+  event.mutable_version()->mutable_stats()->set_seconds_queued(queued);
+  call.sent(event.ByteSizeLong());
+  writer->Write(event);
+  return call.finish(grpc::Status::OK);
+}
+
+grpc::Status FixturesService::GetFixture(grpc::ServerContext* context,
+                                         const v1::GetFixtureRequest* request,
+                                         v1::FixtureVersion* response) {
+  Call call(context, "GetFixture", security_, request->ByteSizeLong());
+  if (auto s = call.authorize(); !s.ok()) return call.finish(s);
+  try {
+    require_name(request->name());
+    if (request->version() < 0) throw wire::WireError("version: must be >= 0 (0: the latest)");
+    wire::to_proto(request->name(), store_.version(request->name(), request->version()), response);
+  } catch (...) {
+    return call.finish(status_of(std::current_exception()));
+  }
+  call.sent(response->ByteSizeLong());
+  return call.finish(grpc::Status::OK);
+}
+
+grpc::Status FixturesService::WatchFixture(grpc::ServerContext* context,
+                                           const v1::WatchFixtureRequest* request,
+                                           grpc::ServerWriter<v1::FixtureVersion>* writer) {
+  Call call(context, "WatchFixture", security_, request->ByteSizeLong());
+  if (auto s = call.authorize(); !s.ok()) return call.finish(s);
+  const std::string& name = request->name();
+  int last = request->after_version();
+  try {
+    require_name(name);
+    if (last < 0) throw wire::WireError("after_version: must be >= 0");
+    for (;;) {
+      long long generation;
+      {
+        std::lock_guard lock(watch_mutex_);
+        if (stopping_)
+          return call.finish({grpc::StatusCode::UNAVAILABLE, "the server is shutting down"});
+        generation = generation_;
+      }
+      if (context->IsCancelled()) return call.finish({grpc::StatusCode::CANCELLED, "client left"});
+      const int latest = store_.latest_version(name);  // NOT_FOUND once the model is deleted
+      for (int v = last + 1; v <= latest; ++v) {
+        v1::FixtureVersion m;
+        wire::to_proto(name, store_.version(name, v), &m);
+        call.sent(m.ByteSizeLong());
+        if (!writer->Write(m))
+          return call.finish({grpc::StatusCode::CANCELLED, "client left"});
+        last = v;
+      }
+      // Wake on a change, on shutdown, or every second to notice a client that has left.
+      std::unique_lock lock(watch_mutex_);
+      watch_cv_.wait_for(lock, std::chrono::seconds(1),
+                         [&] { return stopping_ || generation_ != generation; });
+    }
+  } catch (...) {
+    return call.finish(status_of(std::current_exception()));
+  }
+}
+
+}  // namespace vfreg::service
