@@ -168,7 +168,7 @@ TEST_P(MalformedFile, GivesAnErrorNamingTheProblem) {
     EXPECT_NE(msg.find(c.expected), std::string::npos) << msg;
     EXPECT_EQ(e.location().substr(0, c.location.size()), c.location) << msg;
   }
-  fs::remove(path);
+  fs::remove_all(dir);
 }
 
 INSTANTIATE_TEST_SUITE_P(Files, MalformedFile, ::testing::ValuesIn(cases()), [](const auto& info) {

@@ -24,6 +24,17 @@ fs::path temp_dir() {
   return dir;
 }
 
+// The directory goes when the test program ends (ctest runs each case as its own process).
+class RemoveTempDir : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(temp_dir(), ec);
+  }
+};
+[[maybe_unused]] const auto* const remove_temp_dir =
+    ::testing::AddGlobalTestEnvironment(new RemoveTempDir);
+
 struct MeshCase {
   std::string name;
   std::string extension;

@@ -238,6 +238,11 @@ grpc::Status FixturesService::WatchFixture(grpc::ServerContext* context,
   if (auto s = call.authorize(); !s.ok()) return call.finish(s);
   const std::string& name = request->name();
   int last = request->after_version();
+  ++watchers_;
+  struct Leave {
+    std::atomic<int>& n;
+    ~Leave() { --n; }
+  } leave{watchers_};
   try {
     require_name(name);
     if (last < 0) throw wire::WireError("after_version: must be >= 0");

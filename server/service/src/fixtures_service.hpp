@@ -3,6 +3,7 @@
 // scheduler; store writes are serialized here (one writer at a time, so version numbers never
 // race); watchers wake on every new version and end when the server stops or the client leaves.
 
+#include <atomic>
 #include <condition_variable>
 #include <mutex>
 
@@ -38,6 +39,7 @@ class FixturesService final : public v1::Fixtures::Service {
 
   // Ends every watch stream (server shutdown).
   void stop();
+  int watchers() const { return watchers_.load(); }  // WatchFixture streams open now
 
  private:
   void changed();  // a model or version was written or removed: wake the watchers
@@ -51,6 +53,7 @@ class FixturesService final : public v1::Fixtures::Service {
   std::condition_variable watch_cv_;
   long long generation_ = 0;
   bool stopping_ = false;
+  std::atomic<int> watchers_{0};
 };
 
 }  // namespace vfreg::service

@@ -24,7 +24,7 @@ registration::ModeOptions mode_options(const v1::RegisterRequest& r) {
   const auto& p = r.options();
   if (p.has_w()) o.w = p.w();
   if (p.max_iterations() != 0) o.max_iterations = p.max_iterations();
-  if (p.tolerance() != 0.0) o.tolerance = p.tolerance();
+  if (p.has_tolerance()) o.tolerance = p.tolerance();
   if (p.beta_mm() != 0.0) o.beta_mm = p.beta_mm();
   if (p.lambda() != 0.0) o.lambda = p.lambda();
   o.rank = p.rank();

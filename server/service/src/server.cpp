@@ -112,4 +112,6 @@ void Server::shutdown() {
 
 SchedulerCounters Server::counters() const { return impl_->scheduler.counters(); }
 
+int Server::watchers() const { return impl_->fixtures.watchers(); }
+
 }  // namespace vfreg::service

@@ -21,6 +21,7 @@ class Server {
   // Health NOT_SERVING, watchers ended, running jobs cancelled, then the gRPC server stopped.
   void shutdown();
   SchedulerCounters counters() const;
+  int watchers() const;  // WatchFixture streams open now
 
  private:
   struct Impl;

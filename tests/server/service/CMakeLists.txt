@@ -1,0 +1,12 @@
+# The gRPC service: scheduler, configuration, wire conversions, and the real server in process.
+add_library(vfreg_reflection_client STATIC)
+target_sources(vfreg_reflection_client PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/reflection_client.proto)
+target_link_libraries(vfreg_reflection_client PUBLIC protobuf::libprotobuf gRPC::grpc++)
+target_include_directories(vfreg_reflection_client PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+protobuf_generate(TARGET vfreg_reflection_client LANGUAGE cpp
+  IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
+
+vfreg_add_test(service_test SOURCES scheduler_test.cpp config_test.cpp wire_test.cpp
+               LIBS vfreg::service vfreg::wire vfreg::phantom)
+vfreg_add_test(server_test SOURCES server_test.cpp
+               LIBS vfreg::service vfreg::client vfreg::wire vfreg::phantom vfreg_reflection_client)

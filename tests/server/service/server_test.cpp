@@ -1,0 +1,421 @@
+// The real server on an ephemeral loopback port, through real gRPC: every RPC, progress order,
+// cancellation, deadlines, a full queue, watchers, and bad input with the codes it must get.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "grpc/health/v1/health.grpc.pb.h"
+#include <grpcpp/generic/generic_stub.h>
+
+#include "reflection_client.pb.h"
+#include "test_server.hpp"
+#include "vfreg/fixture/metrics.hpp"
+#include "vfreg/phantom/phantom.hpp"
+#include "vfreg/v1/fixtures.grpc.pb.h"
+#include "vfreg/v1/registration.grpc.pb.h"
+#include "vfreg/wire/convert.hpp"
+
+namespace vfreg::service {
+namespace {
+
+using testing::SlowJob;
+using testing::TestServer;
+using namespace std::chrono_literals;
+namespace v1 = ::vfreg::v1;
+
+geometry::Points rotated(const geometry::Points& p, double angle, const geometry::Vec3& t) {
+  const geometry::Mat3 R = Eigen::AngleAxisd(angle, geometry::Vec3(0.3, -0.5, 0.8).normalized())
+                               .toRotationMatrix();
+  return (p * R.transpose()).rowwise() + t.transpose();
+}
+
+grpc::StatusCode code_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const client::ClientError& e) {
+    return e.code();
+  }
+  return grpc::StatusCode::OK;
+}
+
+std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+template <class Pred>
+bool eventually(Pred&& p, std::chrono::milliseconds limit = 5s) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (p()) return true;
+    std::this_thread::sleep_for(10ms);
+  }
+  return p();
+}
+
+TEST(Server, HealthAndReflectionAnswer) {
+  TestServer s;
+  EXPECT_TRUE(s.client().health());
+  EXPECT_TRUE(s.client().health("vfreg.v1.Fixtures"));
+  // ServerReflectionInfo through a generic stub: list the services.
+  auto channel = grpc::CreateChannel(s.target(), grpc::InsecureChannelCredentials());
+  grpc::GenericStub stub(channel);
+  grpc::CompletionQueue cq;
+  grpc::ClientContext c;
+  auto step = [&](int tag) {
+    void* got = nullptr;
+    bool ok = false;
+    EXPECT_TRUE(cq.Next(&got, &ok));
+    EXPECT_EQ(got, reinterpret_cast<void*>(static_cast<std::intptr_t>(tag)));
+    return ok;
+  };
+  auto tag = [](int t) { return reinterpret_cast<void*>(static_cast<std::intptr_t>(t)); };
+  auto call = stub.PrepareCall(
+      &c, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  call->StartCall(tag(1));
+  ASSERT_TRUE(step(1));
+  vfreg::test::reflection::ServerReflectionRequest req;
+  req.set_list_services("");
+  const std::string bytes = req.SerializeAsString();
+  grpc::Slice slice(bytes);
+  grpc::ByteBuffer out(&slice, 1);
+  call->Write(out, tag(2));
+  ASSERT_TRUE(step(2));
+  call->WritesDone(tag(3));
+  ASSERT_TRUE(step(3));
+  grpc::ByteBuffer in;
+  call->Read(&in, tag(4));
+  ASSERT_TRUE(step(4));
+  std::vector<grpc::Slice> slices;
+  ASSERT_TRUE(in.Dump(&slices).ok());
+  std::string raw;
+  for (const auto& sl : slices) raw.append(reinterpret_cast<const char*>(sl.begin()), sl.size());
+  vfreg::test::reflection::ServerReflectionResponse res;
+  ASSERT_TRUE(res.ParseFromString(raw));
+  std::set<std::string> names;
+  for (const auto& svc : res.list_services_response().service()) names.insert(svc.name());
+  EXPECT_TRUE(names.count("vfreg.v1.Registration"));
+  EXPECT_TRUE(names.count("vfreg.v1.Fixtures"));
+  EXPECT_TRUE(names.count("grpc.health.v1.Health"));
+  grpc::Status status;
+  call->Finish(&status, tag(5));
+  step(5);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  cq.Shutdown();
+  void* ignored;
+  bool ignored_ok;
+  while (cq.Next(&ignored, &ignored_ok)) {
+  }
+}
+
+TEST(Server, RegisterStreamsProgressInOrderThenTheResult) {
+  TestServer s;
+  const geometry::TriangleMesh blob = phantom::blob_mesh(3);
+  geometry::PointSet Y{blob.vertices, {}}, X{rotated(blob.vertices, 0.15, {4, -2, 7}), {}};
+  std::vector<registration::IterationInfo> seen;
+  registration::ModeOptions o;
+  o.mode = registration::Mode::rigid;
+  o.progress = [&](const registration::IterationInfo& i) {
+    seen.push_back(i);
+    return true;
+  };
+  const auto r = s.client().register_points(X, Y, o, /*correspondences=*/true);
+  ASSERT_GT(seen.size(), 3u);
+  // In order (an accelerated step counts as two iterations).
+  for (std::size_t i = 1; i < seen.size(); ++i) EXPECT_GT(seen[i].iteration, seen[i - 1].iteration);
+  EXPECT_EQ(r.stats.iterations, seen.back().iteration);
+  EXPECT_LT((r.moved - X.points).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_EQ(r.correspondences.index.size(), Y.size());
+  EXPECT_EQ(r.correspondences.reverse.size(), X.size());
+  EXPECT_EQ(r.stats.solver, "rigid");
+  // The transform came back whole: Apply on the server and locally both give T(Y).
+  EXPECT_LT((s.client().apply(r.transform, Y.points) - r.moved).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((r.transform.apply(Y.points) - r.moved).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(Server, NonrigidThroughTheServerEqualsInProcess) {
+  TestServer s;
+  const geometry::TriangleMesh blob = phantom::blob_mesh(3);
+  geometry::PointSet Y{blob.vertices, {}}, X{phantom::bend_blob(blob.vertices), {}};
+  registration::ModeOptions o;
+  o.backend = registration::Backend::serial;
+  const auto local = registration::register_by_mode(X, Y, o);
+  const auto remote = s.client().register_points(X, Y, o);
+  EXPECT_EQ(remote.stats.iterations, local.stats.iterations);
+  EXPECT_EQ(remote.transform.kind(), local.transform.kind());
+  EXPECT_LT((remote.moved - local.moved).cwiseAbs().maxCoeff(), 1e-6);
+  const geometry::Points z = blob.vertices.topRows(50) * 1.1;
+  EXPECT_LT((s.client().apply(remote.transform, z) - local.transform.apply(z)).cwiseAbs().maxCoeff(),
+            1e-6);
+}
+
+TEST(Server, ClientCancelStopsTheJobAndFreesTheSlot) {
+  TestServer s([](ServerConfig& c) { c.max_jobs = 1; });
+  SlowJob job;
+  int calls = 0;
+  job.options.progress = [&](const registration::IterationInfo&) { return ++calls < 3; };
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(code_of([&] { s.client().register_points(job.fixed, job.moving, job.options); }),
+            grpc::StatusCode::CANCELLED);
+  EXPECT_TRUE(eventually([&] { return s.server->counters().running == 0; }));
+  EXPECT_EQ(s.server->counters().cancelled, 1);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 5s);
+  // The slot is free: a quick job runs at once.
+  SlowJob quick;
+  quick.options.max_iterations = 5;
+  EXPECT_EQ(s.client().register_points(quick.fixed, quick.moving, quick.options).stats.iterations,
+            5);
+}
+
+TEST(Server, DeadlineStopsTheJob) {
+  TestServer s;
+  SlowJob job;
+  auto o = s.options();
+  o.job_timeout_s = 0.3;
+  client::Client c(o);
+  EXPECT_EQ(code_of([&] { c.register_points(job.fixed, job.moving, job.options); }),
+            grpc::StatusCode::DEADLINE_EXCEEDED);
+  EXPECT_TRUE(eventually([&] { return s.server->counters().running == 0; }, 3s));
+}
+
+TEST(Server, FullQueueAnswersResourceExhaustedAtOnce) {
+  TestServer s([](ServerConfig& c) {
+    c.max_jobs = 1;
+    c.queue_length = 1;
+  });
+  SlowJob job;
+  std::atomic<bool> stop{false};
+  job.options.progress = [&](const registration::IterationInfo&) { return !stop.load(); };
+  std::vector<std::thread> busy;
+  for (int i = 0; i < 2; ++i)
+    busy.emplace_back([&] { code_of([&] { s.client().register_points(job.fixed, job.moving, job.options); }); });
+  ASSERT_TRUE(eventually([&] {
+    const auto c = s.server->counters();
+    return c.running == 1 && c.queued == 1;
+  }));
+  const auto t0 = std::chrono::steady_clock::now();
+  SlowJob third;
+  third.options.max_iterations = 2;
+  const std::string what = message_of([&] { s.client().register_points(third.fixed, third.moving, third.options); });
+  EXPECT_EQ(code_of([&] { s.client().register_points(third.fixed, third.moving, third.options); }),
+            grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_NE(what.find("busy"), std::string::npos) << what;
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, 2s);
+  EXPECT_GE(s.server->counters().rejected, 2);
+  stop = true;
+  for (auto& t : busy) t.join();
+  EXPECT_TRUE(eventually([&] { return s.server->counters().running == 0; }));
+}
+
+TEST(Server, BadInputGetsTheRightCodeNamingTheField) {
+  TestServer s([](ServerConfig& c) { c.max_message_mb = 1; });
+  auto c = s.client();
+  const geometry::PointSet some{phantom::blob_mesh(2).vertices, {}};
+  registration::ModeOptions o;
+  auto reg = [&](const geometry::PointSet& X, const geometry::PointSet& Y) {
+    return message_of([&] { c.register_points(X, Y, o); });
+  };
+  EXPECT_NE(reg({}, some).find("fixed: no points"), std::string::npos);
+  EXPECT_NE(reg(some, {}).find("moving: no points"), std::string::npos);
+  geometry::PointSet nan = some;
+  nan.points(7, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_NE(reg(nan, some).find("fixed: point 7 is not finite"), std::string::npos);
+  EXPECT_EQ(code_of([&] { c.register_points(nan, some, o); }), grpc::StatusCode::INVALID_ARGUMENT);
+  o.w = 1.5;
+  EXPECT_NE(reg(some, some).find("options.w must be in [0, 1)"), std::string::npos);
+  o = {};
+  o.rank = 100000;
+  EXPECT_NE(reg(some, some).find("options.rank"), std::string::npos);
+  o = {};
+  // 2 MB of points against a 1 MiB limit.
+  const geometry::PointSet big{Eigen::MatrixXd::Random(90000, 3), {}};
+  EXPECT_EQ(code_of([&] { c.register_points(big, some, o); }),
+            grpc::StatusCode::RESOURCE_EXHAUSTED);
+  // Raw messages no client library would send.
+  auto stub = v1::Registration::NewStub(grpc::CreateChannel(s.target(), grpc::InsecureChannelCredentials()));
+  {
+    v1::RegisterRequest req;
+    for (double v : {1.0, 2.0, 3.0, 4.0}) req.mutable_fixed()->add_xyz(v);
+    wire::to_proto(some, req.mutable_moving());
+    grpc::ClientContext ctx;
+    auto reader = stub->Register(&ctx, req);
+    v1::RegisterEvent e;
+    EXPECT_FALSE(reader->Read(&e));
+    const auto st = reader->Finish();
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_NE(st.error_message().find("not a multiple of 3"), std::string::npos);
+  }
+  {
+    v1::ApplyRequest req;
+    req.mutable_transform()->add_stages()->mutable_rigid()->add_rotation(1.0);
+    v1::ApplyResponse res;
+    grpc::ClientContext ctx;
+    const auto st = stub->Apply(&ctx, req, &res);
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_NE(st.error_message().find("transform.stages[0].rotation"), std::string::npos);
+  }
+  // Unknown models, bad names, a mesh with a face past its vertices.
+  EXPECT_EQ(code_of([&] { c.get_fixture("nope"); }), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(code_of([&] { c.model_info("nope"); }), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(code_of([&] { c.update_fixture("nope", some); }), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(code_of([&] { c.delete_model("nope"); }), grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(code_of([&] { c.watch_fixture("nope", 0, [](const auto&) { return true; }); }),
+            grpc::StatusCode::NOT_FOUND);
+  EXPECT_EQ(code_of([&] { c.model_info("../etc"); }), grpc::StatusCode::INVALID_ARGUMENT);
+  auto fstub = v1::Fixtures::NewStub(grpc::CreateChannel(s.target(), grpc::InsecureChannelCredentials()));
+  {
+    v1::CreateModelRequest req;
+    req.set_name("m");
+    for (double v : {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0}) req.mutable_mesh()->add_vertices(v);
+    for (std::uint32_t f : {0u, 1u, 3u}) req.mutable_mesh()->add_faces(f);
+    grpc::ClientContext ctx;
+    auto reader = fstub->CreateModel(&ctx, req);
+    v1::ModelEvent e;
+    while (reader->Read(&e)) {
+    }
+    const auto st = reader->Finish();
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_NE(st.error_message().find("mesh.faces: face 0 indexes vertex 3 of 3"), std::string::npos)
+        << st.error_message();
+  }
+  EXPECT_TRUE(c.list_models().empty());  // nothing was stored by any of it
+  EXPECT_EQ(s.server->counters().accepted, 0);  // and no job was queued for bad input
+}
+
+// The model workflow on a small phantom: create, list, get, update, get versions, watch, delete.
+class ServerFixtures : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    phantom::PhantomOptions o;
+    o.cell_mm = 2.0;
+    o.laser_points = 4000;
+    ph_ = new phantom::Phantom(phantom::make_phantom(o));
+  }
+  static void TearDownTestSuite() { delete ph_; }
+  static fixture::ModelOptions model_options() {
+    fixture::ModelOptions o;
+    o.sample_spacing_mm = 2.0;
+    return o;
+  }
+  static phantom::Phantom* ph_;
+};
+phantom::Phantom* ServerFixtures::ph_ = nullptr;
+
+TEST_F(ServerFixtures, EveryCallOfTheModelWorkflow) {
+  TestServer s;
+  auto c = s.client();
+  int progress = 0;
+  auto mo = model_options();
+  mo.dreg.progress = [&](const registration::IterationInfo&) { return ++progress > 0; };
+  const auto created = c.create_model("liver", ph_->model, ph_->curve_digitized, &ph_->laser_scan, mo);
+  EXPECT_GT(progress, 0);
+  ASSERT_TRUE(created.laser_stats.has_value());
+  EXPECT_EQ(created.info.name, "liver");
+  EXPECT_EQ(created.info.versions, 0);
+  EXPECT_EQ(code_of([&] { c.create_model("liver", ph_->model, ph_->curve_digitized, nullptr, mo); }),
+            grpc::StatusCode::ALREADY_EXISTS);
+  ASSERT_EQ(c.list_models().size(), 1u);
+  const fixture::AprioriModel m = c.model("liver");
+  EXPECT_EQ(static_cast<std::size_t>(m.points.size()), created.info.points);
+  EXPECT_EQ(m.mesh.face_count(), ph_->model.face_count());
+  EXPECT_LT(fixture::curve_error(m.curve, ph_->curve_model).rms, 0.5);
+
+  const fixture::FixtureVersion v1 = c.update_fixture("liver", ph_->exploration);
+  EXPECT_EQ(v1.version, 1);
+  EXPECT_LT(fixture::curve_error(v1.curve, ph_->curve_deformed).rms, 1.0);  // ε_o, eq. 5
+  EXPECT_EQ(v1.mesh.face_count(), ph_->model.face_count());
+  EXPECT_EQ(v1.correspondences.index.size(), m.points.size());
+  const fixture::FixtureVersion again = c.get_fixture("liver", 1);
+  EXPECT_EQ(again.curve, v1.curve);  // exact: doubles travel as doubles
+  EXPECT_EQ(again.mesh.vertices, v1.mesh.vertices);
+  EXPECT_EQ(c.update_fixture("liver", ph_->exploration).version, 2);
+  EXPECT_EQ(c.get_fixture("liver").version, 2);
+  EXPECT_EQ(c.get_fixture("liver", 1).curve, v1.curve);
+  EXPECT_EQ(c.model_info("liver").versions, 2);
+  EXPECT_EQ(code_of([&] { c.get_fixture("liver", 3); }), grpc::StatusCode::NOT_FOUND);
+  c.delete_model("liver");
+  EXPECT_EQ(code_of([&] { c.model_info("liver"); }), grpc::StatusCode::NOT_FOUND);
+  EXPECT_TRUE(c.list_models().empty());
+}
+
+TEST_F(ServerFixtures, AWatcherReceivesAVersionAnotherClientMakes) {
+  TestServer s;
+  s.client().create_model("m", ph_->model, ph_->curve_digitized, &ph_->laser_scan, model_options());
+  std::atomic<bool> stop{false};
+  std::vector<fixture::FixtureVersion> got;
+  std::mutex mutex;
+  client::WatchOptions w;
+  w.stop = &stop;
+  std::thread watcher([&] {
+    client::Client c(s.options());
+    c.watch_fixture("m", 0, [&](const fixture::FixtureVersion& v) {
+      std::lock_guard lock(mutex);
+      got.push_back(v);
+      return true;
+    }, w);
+  });
+  ASSERT_TRUE(eventually([&] { return s.server->watchers() == 1; }));
+  const auto made = s.client().update_fixture("m", ph_->exploration);
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard lock(mutex);
+    return !got.empty();
+  }));
+  {
+    std::lock_guard lock(mutex);
+    EXPECT_EQ(got[0].version, 1);
+    EXPECT_EQ(got[0].curve, made.curve);
+  }
+  stop = true;
+  watcher.join();
+  // The server notices the client leaving and closes its end.
+  EXPECT_TRUE(eventually([&] { return s.server->watchers() == 0; }));
+}
+
+TEST_F(ServerFixtures, AWatcherReconnectsAcrossARestartAndResumes) {
+  auto dir = testing::fresh_dir("restart");
+  auto s = std::make_unique<TestServer>(nullptr, dir);
+  const int port = s->server->port();
+  s->client().create_model("m", ph_->model, ph_->curve_digitized, &ph_->laser_scan, model_options());
+  s->client().update_fixture("m", ph_->exploration);
+  std::atomic<bool> stop{false};
+  std::vector<int> versions;
+  std::mutex mutex;
+  client::WatchOptions w;
+  w.stop = &stop;
+  w.reconnect_delay_s = 0.1;
+  std::thread watcher([&] {
+    client::Client c(s->options());
+    c.watch_fixture("m", 0, [&](const fixture::FixtureVersion& v) {
+      std::lock_guard lock(mutex);
+      versions.push_back(v.version);
+      return true;
+    }, w);
+  });
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard lock(mutex);
+    return versions.size() == 1;
+  }));
+  s.reset();  // the server goes away; the watcher keeps trying
+  std::this_thread::sleep_for(300ms);
+  s = std::make_unique<TestServer>(
+      [&](ServerConfig& c) { c.listen = "127.0.0.1:" + std::to_string(port); }, dir);
+  s->client().update_fixture("m", ph_->exploration);
+  ASSERT_TRUE(eventually([&] {
+    std::lock_guard lock(mutex);
+    return versions.size() == 2;
+  }, 10s));
+  stop = true;
+  watcher.join();
+  EXPECT_EQ(versions, (std::vector<int>{1, 2}));  // each once, in order, none lost
+  s.reset();
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace vfreg::service
