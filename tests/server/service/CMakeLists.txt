@@ -10,3 +10,8 @@ vfreg_add_test(service_test SOURCES scheduler_test.cpp config_test.cpp wire_test
                LIBS vfreg::service vfreg::wire vfreg::phantom)
 vfreg_add_test(server_test SOURCES server_test.cpp
                LIBS vfreg::service vfreg::client vfreg::wire vfreg::phantom vfreg_reflection_client)
+vfreg_add_test(security_test SOURCES security_test.cpp
+               LIBS vfreg::service vfreg::client vfreg::phantom)
+vfreg_add_test(crash_test SOURCES crash_test.cpp LIBS vfreg::client vfreg::service vfreg::phantom)
+target_compile_definitions(crash_test PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>")
+add_dependencies(crash_test vfreg-server)

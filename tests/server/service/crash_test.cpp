@@ -1,0 +1,93 @@
+// kill -9 the real vfreg-server while it writes fixture versions, restart it, and check that
+// every completed version is intact and no half-written one is visible; a corrupt model file is
+// set aside at restart, never fatal. Also SIGTERM ends it cleanly.
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "server_process.hpp"
+#include "test_server.hpp"
+#include "vfreg/phantom/phantom.hpp"
+
+namespace vfreg::service {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::ServerProcess;
+
+client::Client client_of(const ServerProcess& p) {
+  client::ClientOptions o;
+  o.target = p.target();
+  o.retries = 0;
+  return client::Client(o);
+}
+
+TEST(Crash, KillDuringUpdatesLosesNothingAndShowsNothingTorn) {
+  const fs::path root = testing::fresh_dir("crash");
+  const fs::path data = root / "data";
+  phantom::PhantomOptions po;
+  po.cell_mm = 2.0;
+  po.laser_points = 4000;
+  const phantom::Phantom ph = phantom::make_phantom(po);
+  fixture::ModelOptions mo;
+  mo.sample_spacing_mm = 2.0;
+
+  auto server = std::make_unique<ServerProcess>(data);
+  ASSERT_GT(server->port(), 0);
+  client_of(*server).create_model("m", ph.model, ph.curve_digitized, &ph.laser_scan, mo);
+  const auto t0 = std::chrono::steady_clock::now();
+  const fixture::FixtureVersion first = client_of(*server).update_fixture("m", ph.exploration);
+  const double update_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_EQ(first.version, 1);
+
+  int completed = 1;  // versions the client saw finish
+  for (const double at : {0.3, 0.8, 0.95, 1.0, 1.05}) {
+    std::atomic<bool> finished{false};
+    std::thread update([&] {
+      try {
+        client_of(*server).update_fixture("m", ph.exploration);
+        finished = true;
+      } catch (const client::ClientError&) {
+      }
+    });
+    std::this_thread::sleep_for(std::chrono::duration<double>(at * update_s));
+    EXPECT_TRUE(WIFSIGNALED(server->stop(SIGKILL)));
+    update.join();
+    completed += finished ? 1 : 0;
+
+    server = std::make_unique<ServerProcess>(data);
+    ASSERT_GT(server->port(), 0) << "the server did not come back after kill -9";
+    client::Client c = client_of(*server);
+    const int latest = c.model_info("m").versions;
+    EXPECT_GE(latest, completed);          // every version a client saw finish is there
+    EXPECT_LE(latest, completed + 1);      // plus at most the one whose reply the kill cut off
+    completed = latest;
+    for (int v = 1; v <= latest; ++v) {
+      const fixture::FixtureVersion got = c.get_fixture("m", v);  // loads whole, or throws
+      EXPECT_EQ(got.version, v);
+      EXPECT_EQ(got.curve.rows(), first.curve.rows());
+      EXPECT_EQ(got.mesh.face_count(), ph.model.face_count());
+    }
+    EXPECT_EQ(c.get_fixture("m", 1).curve, first.curve);
+    // Only whole versions in the store: what the killed writer left was swept away.
+    for (const auto& e : fs::directory_iterator(data / "models" / "m" / "versions"))
+      EXPECT_EQ(e.path().filename().string().size(), 6u) << e.path();
+  }
+
+  // A model whose model.json is garbage: set aside at listing, the server carries on.
+  EXPECT_EQ(WEXITSTATUS(server->stop(SIGTERM)), 0);  // a clean stop
+  fs::create_directories(data / "models" / "broken");
+  std::ofstream(data / "models" / "broken" / "model.json") << "{ not json";
+  server = std::make_unique<ServerProcess>(data);
+  ASSERT_GT(server->port(), 0);
+  const auto models = client_of(*server).list_models();
+  ASSERT_EQ(models.size(), 1u);
+  EXPECT_EQ(models[0].name, "m");
+  EXPECT_TRUE(fs::exists(data / "quarantine"));
+  server.reset();
+  fs::remove_all(root);
+}
+
+}  // namespace
+}  // namespace vfreg::service
