@@ -6,7 +6,7 @@
 
 #include <thread>
 
-#include "server_process.hpp"
+#include "support/server_process.hpp"
 #include "test_server.hpp"
 #include "vfreg/phantom/phantom.hpp"
 
@@ -33,7 +33,7 @@ TEST(Crash, KillDuringUpdatesLosesNothingAndShowsNothingTorn) {
   fixture::ModelOptions mo;
   mo.sample_spacing_mm = 2.0;
 
-  auto server = std::make_unique<ServerProcess>(data);
+  auto server = std::make_unique<ServerProcess>(data, std::vector<std::string>{"--threads", "1"});
   ASSERT_GT(server->port(), 0);
   client_of(*server).create_model("m", ph.model, ph.curve_digitized, &ph.laser_scan, mo);
   const auto t0 = std::chrono::steady_clock::now();
@@ -56,7 +56,7 @@ TEST(Crash, KillDuringUpdatesLosesNothingAndShowsNothingTorn) {
     update.join();
     completed += finished ? 1 : 0;
 
-    server = std::make_unique<ServerProcess>(data);
+    server = std::make_unique<ServerProcess>(data, std::vector<std::string>{"--threads", "1"});
     ASSERT_GT(server->port(), 0) << "the server did not come back after kill -9";
     client::Client c = client_of(*server);
     const int latest = c.model_info("m").versions;
@@ -79,7 +79,7 @@ TEST(Crash, KillDuringUpdatesLosesNothingAndShowsNothingTorn) {
   EXPECT_EQ(WEXITSTATUS(server->stop(SIGTERM)), 0);  // a clean stop
   fs::create_directories(data / "models" / "broken");
   std::ofstream(data / "models" / "broken" / "model.json") << "{ not json";
-  server = std::make_unique<ServerProcess>(data);
+  server = std::make_unique<ServerProcess>(data, std::vector<std::string>{"--threads", "1"});
   ASSERT_GT(server->port(), 0);
   const auto models = client_of(*server).list_models();
   ASSERT_EQ(models.size(), 1u);

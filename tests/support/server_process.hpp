@@ -23,8 +23,7 @@ class ServerProcess {
     std::filesystem::remove(port_file);
     std::vector<std::string> args = {VFREG_SERVER,       "--listen",    "127.0.0.1:0",
                                      "--data-dir",       data_dir.string(), "--port-file",
-                                     port_file,          "--log-level", "error",
-                                     "--threads",        "1"};
+                                     port_file,          "--log-level", "error"};
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = ::fork();
     if (pid_ == 0) {

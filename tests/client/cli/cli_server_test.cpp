@@ -1,0 +1,175 @@
+// `vfreg --server HOST:PORT ...` against the real vfreg-server binary: the same subcommands give
+// the same output as local mode; fixture watch prints a version another client makes; the exit
+// codes and the token.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <regex>
+#include <sstream>
+#include <thread>
+
+#include "support/server_process.hpp"
+#include "vfreg/geometry/io/io.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using vfreg::service::testing::ServerProcess;
+
+struct Outcome {
+  int code;
+  std::string out;
+};
+
+Outcome vfreg(const std::string& args, const fs::path& dir) {
+  const fs::path out = dir / "stdout.txt";
+  const std::string cmd =
+      "timeout 120 " + std::string(VFREG_CLI) + " " + args + " > " + out.string() + " 2>/dev/null";
+  const int status = std::system(cmd.c_str());
+  std::ifstream in(out);
+  std::stringstream s;
+  s << in.rdbuf();
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
+}
+
+// Numbers with a fraction rounded to 4 significant digits: the two modes sum in different
+// thread orders, and agree to far better than that.
+std::string rounded(const std::string& text) {
+  static const std::regex number(R"(-?\d+\.\d+(e[-+]?\d+)?)");
+  std::string out;
+  auto it = std::sregex_iterator(text.begin(), text.end(), number);
+  std::size_t last = 0;
+  for (; it != std::sregex_iterator(); ++it) {
+    out += text.substr(last, it->position() - last);
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.4g", std::stod(it->str()));
+    out += buf;
+    last = it->position() + it->length();
+  }
+  return out + text.substr(last);
+}
+
+class CliServer : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("vfreg_cli_server_" + std::to_string(::getpid()));
+    fs::create_directories(dir_);
+    ASSERT_EQ(vfreg("phantom --out-dir " + dir_.string() + " --seed 4", dir_).code, 0);
+    server_ = new ServerProcess(dir_ / "server_data", {"--threads", "2"});
+    ASSERT_GT(server_->port(), 0);
+  }
+  static void TearDownTestSuite() {
+    delete server_;
+    fs::remove_all(dir_);
+  }
+  static std::string p(const std::string& name) { return (dir_ / name).string(); }
+  static std::string remote() { return " --server " + server_->target(); }
+  static std::string local() { return " --store " + p("local_store"); }
+  static fs::path dir_;
+  static ServerProcess* server_;
+};
+fs::path CliServer::dir_;
+ServerProcess* CliServer::server_ = nullptr;
+
+TEST_F(CliServer, EverySubcommandPrintsWhatLocalModePrints) {
+  const std::string create = "model create liver --mesh " + p("model.stl") + " --laser-scan " +
+                             p("laser_scan.ply") + " --curve " + p("curve_digitized.mrk.json");
+  const Outcome lc = vfreg(create + local(), dir_), rc = vfreg(create + remote(), dir_);
+  ASSERT_EQ(lc.code, 0);
+  ASSERT_EQ(rc.code, 0);
+  EXPECT_EQ(rounded(rc.out), rounded(lc.out));
+  for (const char* cmd : {"model list", "model show liver"}) {
+    const Outcome l = vfreg(cmd + local(), dir_), r = vfreg(cmd + remote(), dir_);
+    EXPECT_EQ(r.code, l.code) << cmd;
+    EXPECT_EQ(rounded(r.out), rounded(l.out)) << cmd;
+  }
+  // The update's report: the same version, counts and result; times differ.
+  const std::string update = "fixture update liver --json --scan " + p("exploration.ply");
+  const Outcome lu = vfreg(update + " --out-curve " + p("l1.csv") + local(), dir_);
+  const Outcome ru = vfreg(update + " --out-curve " + p("r1.csv") + remote(), dir_);
+  ASSERT_EQ(lu.code, 0);
+  ASSERT_EQ(ru.code, 0) << ru.out;
+  const auto lj = nlohmann::json::parse(lu.out), rj = nlohmann::json::parse(ru.out);
+  for (const char* k : {"command", "model", "version", "curve_points", "points", "scan_points"})
+    EXPECT_EQ(rj[k], lj[k]) << k;
+  EXPECT_EQ(rj["stats"]["solver"], lj["stats"]["solver"]);
+  EXPECT_NEAR(rj["stats"]["iterations"].get<int>(), lj["stats"]["iterations"].get<int>(), 2);
+  const auto lcurve = vfreg::geometry::read_curve(p("l1.csv"));
+  const auto rcurve = vfreg::geometry::read_curve(p("r1.csv"));
+  ASSERT_EQ(rcurve.rows(), lcurve.rows());
+  EXPECT_LT((rcurve - lcurve).cwiseAbs().maxCoeff(), 1e-3);  // mm
+  const Outcome lg = vfreg("fixture get liver --version 1" + local(), dir_);
+  const Outcome rg = vfreg("fixture get liver --version 1" + remote(), dir_);
+  EXPECT_EQ(rg.code, 0);
+  EXPECT_EQ(rg.out, lg.out);
+  // register, with --apply through the server's Apply.
+  const std::string reg = "register --json --mode rigid --fixed " + p("exploration.ply") +
+                          " --moving " + p("model_points.ply") + " --apply " +
+                          p("curve_model.csv");
+  const Outcome lr = vfreg(reg + " --out " + p("lm.ply") + " --apply-out " + p("la.csv") + local(), dir_);
+  const Outcome rr = vfreg(reg + " --out " + p("rm.ply") + " --apply-out " + p("ra.csv") + remote(), dir_);
+  ASSERT_EQ(lr.code, 0);
+  ASSERT_EQ(rr.code, 0);
+  EXPECT_EQ(nlohmann::json::parse(rr.out)["stats"]["transform"],
+            nlohmann::json::parse(lr.out)["stats"]["transform"]);
+  EXPECT_LT((vfreg::geometry::read_curve(p("ra.csv")) - vfreg::geometry::read_curve(p("la.csv")))
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-3);
+  // Exit codes match too.
+  for (const char* cmd : {"model show nosuch", "fixture get liver --version 9",
+                          "model create ../x --mesh a.stl --curve c.csv"}) {
+    EXPECT_EQ(vfreg(cmd + remote(), dir_).code, vfreg(cmd + local(), dir_).code) << cmd;
+  }
+  EXPECT_EQ(vfreg("model show nosuch" + remote(), dir_).code, 3);
+  EXPECT_EQ(vfreg("health" + remote(), dir_).code, 0);
+  EXPECT_EQ(vfreg("model delete liver" + remote(), dir_).code, 0);
+  EXPECT_EQ(vfreg("model show liver" + remote(), dir_).code, 3);
+}
+
+TEST_F(CliServer, WatchPrintsAVersionAnotherClientMakes) {
+  ASSERT_EQ(vfreg("model create w --mesh " + p("model.stl") + " --curve " + p("curve_model.csv") +
+                      remote(),
+                  dir_)
+                .code,
+            0);
+  const fs::path watch_out = dir_ / "watch.txt";
+  std::thread watcher([&] {
+    const std::string cmd = "timeout 120 " + std::string(VFREG_CLI) + remote() +
+                            " fixture watch w --count 1 --json > " + watch_out.string();
+    EXPECT_EQ(std::system(cmd.c_str()), 0);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  fs::path other = dir_ / "other";
+  fs::create_directories(other);
+  EXPECT_EQ(vfreg("fixture update w --scan " + p("exploration.ply") + remote(), other).code, 0);
+  watcher.join();
+  std::ifstream in(watch_out);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  const auto j = nlohmann::json::parse(line);
+  EXPECT_EQ(j["command"], "fixture watch");
+  EXPECT_EQ(j["model"], "w");
+  EXPECT_EQ(j["version"], 1);
+}
+
+TEST(CliServerToken, TheTokenFileIsSentAndAWrongOneIsAUsageError) {
+  const fs::path dir = fs::temp_directory_path() / ("vfreg_cli_token_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  std::ofstream(dir / "token") << "sesame\n";
+  std::ofstream(dir / "wrong") << "open\n";
+  ServerProcess server(dir / "data", {"--token-file", (dir / "token").string()});
+  ASSERT_GT(server.port(), 0);
+  const std::string at = " --server " + server.target();
+  EXPECT_EQ(vfreg("model list" + at, dir).code, 2);
+  EXPECT_EQ(vfreg("model list" + at + " --token-file " + (dir / "wrong").string(), dir).code, 2);
+  EXPECT_EQ(vfreg("model list" + at + " --token-file " + (dir / "token").string(), dir).code, 0);
+  EXPECT_EQ(vfreg("health" + at, dir).code, 0);
+  fs::remove_all(dir);
+}
+
+}  // namespace
