@@ -43,7 +43,7 @@ double Job::seconds_queued() const {
   return std::chrono::duration<double>(end - submitted_).count();
 }
 
-void Job::run(tbb::task_arena& arena) {
+std::exception_ptr Job::run(tbb::task_arena& arena) {
   {
     std::lock_guard lock(mutex_);
     started_ = true;
@@ -55,7 +55,7 @@ void Job::run(tbb::task_arena& arena) {
   } catch (...) {
     error = std::current_exception();
   }
-  finish(error);
+  return error;
 }
 
 void Job::finish(std::exception_ptr error) {
@@ -111,16 +111,20 @@ void Scheduler::worker() {
       }
       running_.push_back(job);
     }
-    job->run(*arena_);
-    std::lock_guard lock(mutex_);
-    running_.erase(std::find(running_.begin(), running_.end(), job));
-    if (job->cancelled()) {
-      ++counters_.cancelled;
-    } else if (job->error()) {
-      ++counters_.failed;
-    } else {
-      ++counters_.finished;
+    const std::exception_ptr error = job->run(*arena_);
+    {
+      // Counted before the owner hears of the end, so that what it reads next is up to date.
+      std::lock_guard lock(mutex_);
+      running_.erase(std::find(running_.begin(), running_.end(), job));
+      if (job->cancelled()) {
+        ++counters_.cancelled;
+      } else if (error) {
+        ++counters_.failed;
+      } else {
+        ++counters_.finished;
+      }
     }
+    job->finish(error);
   }
 }
 

@@ -40,7 +40,7 @@ class Job {
  private:
   friend class Scheduler;
   explicit Job(Work work);
-  void run(tbb::task_arena& arena);
+  std::exception_ptr run(tbb::task_arena& arena);  // the work's exception, if any
   void finish(std::exception_ptr error);
 
   Work work_;
