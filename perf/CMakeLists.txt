@@ -13,3 +13,13 @@ target_link_libraries(phantom_accuracy PRIVATE vfreg::registration vfreg::phanto
 
 add_executable(table1 table1.cpp)
 target_link_libraries(table1 PRIVATE vfreg::fixture vfreg::phantom vfreg::warnings)
+
+add_executable(server_overhead server_overhead.cpp)
+target_link_libraries(server_overhead PRIVATE vfreg::service vfreg::client vfreg::wire vfreg::phantom
+                                              vfreg::warnings)
+
+add_executable(server_load server_load.cpp)
+target_link_libraries(server_load PRIVATE vfreg::client vfreg::phantom vfreg::warnings)
+target_include_directories(server_load PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/server_process.hpp
+target_compile_definitions(server_load PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>")
+add_dependencies(server_load vfreg-server)

@@ -1,5 +1,5 @@
 #pragma once
-// vfreg-server as a child process (the real binary), for tests that kill it.
+// vfreg-server as a child process (the real binary), for tests that kill it and the load run.
 
 #include <signal.h>
 #include <sys/wait.h>
@@ -43,6 +43,7 @@ class ServerProcess {
   ~ServerProcess() { stop(SIGTERM); }
 
   int port() const { return port_; }
+  pid_t pid() const { return pid_; }
   std::string target() const { return "127.0.0.1:" + std::to_string(port_); }
   // Sends `signal` and reaps the process; returns its wait status.
   int stop(int signal) {
