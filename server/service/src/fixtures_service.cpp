@@ -1,5 +1,7 @@
 #include "fixtures_service.hpp"
 
+#include <spdlog/spdlog.h>
+
 #include "streamed_job.hpp"
 #include "vfreg/fixture/update.hpp"
 
@@ -144,7 +146,9 @@ grpc::Status FixturesService::ListModels(grpc::ServerContext* context,
     std::vector<fixture::ModelInfo> models;
     {
       std::lock_guard lock(write_mutex_);  // listing may set corrupt models aside
-      models = store_.list();
+      std::vector<std::string> aside;
+      models = store_.list(&aside);
+      for (const auto& a : aside) spdlog::error("model store: {}", a);
     }
     for (const auto& i : models) wire::to_proto(i, response->add_models());
   } catch (...) {

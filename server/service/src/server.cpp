@@ -64,6 +64,10 @@ Server::Server(const ServerConfig& c) {
     throw ConfigError(std::string("--data-dir: ") + e.what());
   }
   if (!c.token_file.empty()) impl_->security.token = read_token(c.token_file);
+  // Check the store once at start: what cannot be read is logged and set aside now.
+  std::vector<std::string> aside;
+  const std::size_t models = impl_->store.list(&aside).size();
+  for (const auto& a : aside) spdlog::error("model store: {}", a);
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder b;
@@ -83,8 +87,8 @@ Server::Server(const ServerConfig& c) {
   if (!impl_->server || impl_->port == 0)
     throw ConfigError("--listen " + c.listen + ": cannot listen there (in use, or not an address)");
   for (const char* s : kServices) impl_->server->GetHealthCheckService()->SetServingStatus(s, true);
-  spdlog::info("vfreg-server listening on {} (port {}), data {}, {} thread(s), {} job(s), queue {}{}{}",
-               c.listen, impl_->port, c.data_dir, c.threads, c.max_jobs, c.queue_length,
+  spdlog::info("vfreg-server listening on {} (port {}), data {} ({} models), {} thread(s), {} job(s), queue {}{}{}",
+               c.listen, impl_->port, c.data_dir, models, c.threads, c.max_jobs, c.queue_length,
                c.tls_cert.empty() ? ", plain text" : (c.client_ca.empty() ? ", TLS" : ", mutual TLS"),
                impl_->security.token.empty() ? "" : ", bearer token");
   if (c.tls_cert.empty() && !is_loopback(c.listen))

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sstream>
 #include <thread>
 
 #include "support/server_process.hpp"
@@ -85,8 +86,41 @@ TEST(Crash, KillDuringUpdatesLosesNothingAndShowsNothingTorn) {
   ASSERT_EQ(models.size(), 1u);
   EXPECT_EQ(models[0].name, "m");
   EXPECT_TRUE(fs::exists(data / "quarantine"));
+  EXPECT_FALSE(fs::exists(data / "models" / "broken"));
   server.reset();
   fs::remove_all(root);
+}
+
+// The binary refuses a bad configuration before it listens, naming the option.
+TEST(ServerMain, RefusesBadConfigurationWithExitCode2) {
+  const fs::path dir = testing::fresh_dir("main");
+  auto run = [&](const std::string& args) {
+    const std::string cmd = std::string(VFREG_SERVER) + " --data-dir " + (dir / "d").string() +
+                            " " + args + " > " + (dir / "out").string() + " 2>&1";
+    const int status = std::system(cmd.c_str());
+    std::ifstream in(dir / "out");
+    std::stringstream s;
+    s << in.rdbuf();
+    return std::make_pair(WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str());
+  };
+  auto [code, out] = run("--listen 0.0.0.0:0");
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(out.find("not a loopback address"), std::string::npos) << out;
+  std::ofstream(dir / "bad.toml") << "max_jobs = 0\n";
+  std::tie(code, out) = run("--config " + (dir / "bad.toml").string());
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(out.find("--max-jobs"), std::string::npos) << out;
+  std::ofstream(dir / "typo.toml") << "max_job = 2\n";
+  std::tie(code, out) = run("--config " + (dir / "typo.toml").string());
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(out.find("unknown key 'max_job'"), std::string::npos) << out;
+  // A flag given on the command line wins over the file.
+  std::tie(code, out) = run("--config " + (dir / "bad.toml").string() + " --max-jobs 1 --listen nowhere");
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(out.find("'nowhere' is not HOST:PORT"), std::string::npos) << out;
+  EXPECT_EQ(run("--threads x").first, 2);
+  EXPECT_EQ(run("--help").first, 0);
+  fs::remove_all(dir);
 }
 
 }  // namespace
