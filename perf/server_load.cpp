@@ -55,8 +55,8 @@ int main(int argc, char** argv) {
   const std::string queue = argc > 3 ? argv[3] : "8";
   const Eigen::Index points = argc > 4 ? std::atol(argv[4]) : 500;
 
-  const auto dir = std::filesystem::temp_directory_path() /
-                   ("vfreg_load_" + std::to_string(::getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("vfreg_load_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   service::testing::ServerProcess server(dir / "data",
                                          {"--max-jobs", "1", "--queue-length", queue});
@@ -65,10 +65,11 @@ int main(int argc, char** argv) {
     return 1;
   }
   const geometry::TriangleMesh mesh = phantom::blob_mesh(5);
-  geometry::PointSet Y{geometry::sample_surface(mesh, {.count = points, .seed = 1,
-                                                       .method = geometry::SamplingMethod::random})
-                           .points,
-                       {}};
+  geometry::PointSet Y{
+      geometry::sample_surface(
+          mesh, {.count = points, .seed = 1, .method = geometry::SamplingMethod::random})
+          .points,
+      {}};
   geometry::PointSet X{phantom::bend_blob(Y.points), {}};
   registration::ModeOptions o;  // DReg defaults: a small but whole nonrigid registration
 

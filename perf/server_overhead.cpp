@@ -37,10 +37,11 @@ int main(int argc, char** argv) {
   const Eigen::Index M = argc > 1 ? std::atol(argv[1]) : 20000;
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
   const geometry::TriangleMesh mesh = phantom::blob_mesh(6);
-  geometry::PointSet Y{geometry::sample_surface(
-                           mesh, {.count = M, .seed = 1, .method = geometry::SamplingMethod::random})
-                           .points,
-                       {}};
+  geometry::PointSet Y{
+      geometry::sample_surface(mesh,
+                               {.count = M, .seed = 1, .method = geometry::SamplingMethod::random})
+          .points,
+      {}};
   geometry::PointSet X{phantom::bend_blob(Y.points), {}};
   std::mt19937 rng(2);
   std::normal_distribution<double> noise(0.0, 0.3);

@@ -23,7 +23,8 @@ sigset_t stop_signals() {
 
 int main(int argc, char** argv) {
   using vfreg::service::ServerConfig;
-  CLI::App app{"vfreg-server: Coherent Point Drift registration and virtual-fixture updates over gRPC"};
+  CLI::App app{
+      "vfreg-server: Coherent Point Drift registration and virtual-fixture updates over gRPC"};
   ServerConfig c;
   std::string config_file;
   app.add_option("--config", config_file, "TOML file with any of these options (flags win)")

@@ -18,8 +18,9 @@ std::string store_path(const GlobalOptions& g) {
 
 void require_model_name(const std::string& name) {
   if (!fixture::valid_model_name(name))
-    throw Failure{kUsage, "model name '" + name +
-                              "': use 1-64 letters, digits, '_', '-' or '.', not starting with '.'"};
+    throw Failure{kUsage,
+                  "model name '" + name +
+                      "': use 1-64 letters, digits, '_', '-' or '.', not starting with '.'"};
 }
 
 void emit(const GlobalOptions& g, const nlohmann::json& report, const std::string& summary) {

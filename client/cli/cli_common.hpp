@@ -16,10 +16,10 @@ enum ExitCode : int {
 };
 
 struct GlobalOptions {
-  bool json = false;   // print the report to stdout as JSON
-  bool quiet = false;  // nothing but errors
-  std::string store;   // model store directory (local mode)
-  std::string server;  // HOST:PORT of a vfreg-server; empty: local mode
+  bool json = false;       // print the report to stdout as JSON
+  bool quiet = false;      // nothing but errors
+  std::string store;       // model store directory (local mode)
+  std::string server;      // HOST:PORT of a vfreg-server; empty: local mode
   std::string token_file;  // bearer token for a secured server
   std::string tls_ca;      // CA (PEM) of a TLS server
 };

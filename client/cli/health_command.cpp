@@ -20,8 +20,7 @@ Run add_health(CLI::App& app, const GlobalOptions& global) {
       throw Failure{e.code() == grpc::StatusCode::INVALID_ARGUMENT ? kUsage : kServerUnreachable,
                     "server " + global.server + ": " + e.what()};
     }
-    emit(global,
-         {{"command", "health"}, {"server", global.server}, {"serving", serving}},
+    emit(global, {{"command", "health"}, {"server", global.server}, {"serving", serving}},
          global.server + (serving ? ": SERVING\n" : ": NOT SERVING\n"));
     return serving ? kOk : kServerUnreachable;
   };

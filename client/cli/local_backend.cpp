@@ -40,8 +40,7 @@ class LocalBackend final : public Backend {
   }
 
   client::ModelCreated create_model(const std::string& name, const geometry::TriangleMesh& mesh,
-                                    const geometry::Points& curve,
-                                    const geometry::PointSet* laser,
+                                    const geometry::Points& curve, const geometry::PointSet* laser,
                                     const fixture::ModelOptions& o) override {
     fixture::ModelStore& s = store();
     try {

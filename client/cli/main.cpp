@@ -23,8 +23,8 @@ int main(int argc, char** argv) {
   app.add_option("--token-file", global.token_file, "Bearer token for a secured server");
   app.add_option("--tls-ca", global.tls_ca, "CA certificate (PEM) of a TLS server");
   const std::vector<Run> commands = {add_register(app, global), add_model(app, global),
-                                     add_fixture(app, global), add_phantom(app, global),
-                                     add_eval(app, global),    add_health(app, global)};
+                                     add_fixture(app, global),  add_phantom(app, global),
+                                     add_eval(app, global),     add_health(app, global)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -46,8 +46,7 @@ class RemoteBackend final : public Backend {
     return call(server_, [&] { return client_.apply(t, z); });
   }
   client::ModelCreated create_model(const std::string& name, const geometry::TriangleMesh& mesh,
-                                    const geometry::Points& curve,
-                                    const geometry::PointSet* laser,
+                                    const geometry::Points& curve, const geometry::PointSet* laser,
                                     const fixture::ModelOptions& o) override {
     return call(server_, [&] { return client_.create_model(name, mesh, curve, laser, o); });
   }

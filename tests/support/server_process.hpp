@@ -19,11 +19,12 @@ class ServerProcess {
   // Starts VFREG_SERVER on 127.0.0.1:0 with `data_dir`; waits for its port file.
   explicit ServerProcess(const std::filesystem::path& data_dir,
                          std::vector<std::string> extra = {}) {
-    const std::string port_file = (data_dir.parent_path() / (data_dir.filename().string() + ".port")).string();
+    const std::string port_file =
+        (data_dir.parent_path() / (data_dir.filename().string() + ".port")).string();
     std::filesystem::remove(port_file);
-    std::vector<std::string> args = {VFREG_SERVER,       "--listen",    "127.0.0.1:0",
-                                     "--data-dir",       data_dir.string(), "--port-file",
-                                     port_file,          "--log-level", "error"};
+    std::vector<std::string> args = {VFREG_SERVER, "--listen",        "127.0.0.1:0",
+                                     "--data-dir", data_dir.string(), "--port-file",
+                                     port_file,    "--log-level",     "error"};
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = ::fork();
     if (pid_ == 0) {

@@ -192,8 +192,7 @@ geometry::Points Client::apply(const registration::Transform& t, const geometry:
 }
 
 ModelCreated Client::create_model(const std::string& name, const geometry::TriangleMesh& mesh,
-                                  const geometry::Points& curve,
-                                  const geometry::PointSet* laser,
+                                  const geometry::Points& curve, const geometry::PointSet* laser,
                                   const fixture::ModelOptions& o) {
   v1::CreateModelRequest req;
   req.set_name(name);
@@ -216,7 +215,8 @@ ModelCreated Client::create_model(const std::string& name, const geometry::Trian
         if (e.has_progress())
           return !o.dreg.progress || o.dreg.progress(wire::from_proto(e.progress()));
         out.info = wire::from_proto(e.created().info());
-        if (e.created().has_laser_stats()) out.laser_stats = wire::from_proto(e.created().laser_stats());
+        if (e.created().has_laser_stats())
+          out.laser_stats = wire::from_proto(e.created().laser_stats());
         got = true;
         return true;
       });
@@ -315,7 +315,8 @@ int Client::watch_fixture(const std::string& name, int after_version,
     std::thread canceller;
     if (w.stop) {
       canceller = std::thread([&] {
-        while (!done.load() && !stopped()) std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        while (!done.load() && !stopped())
+          std::this_thread::sleep_for(std::chrono::milliseconds(200));
         if (!done.load()) c.TryCancel();
       });
     }
@@ -331,8 +332,7 @@ int Client::watch_fixture(const std::string& name, int after_version,
     done.store(true);
     if (canceller.joinable()) canceller.join();
     if (!keep_going || stopped()) break;
-    if (s.error_code() != grpc::StatusCode::UNAVAILABLE &&
-        s.error_code() != grpc::StatusCode::OK)
+    if (s.error_code() != grpc::StatusCode::UNAVAILABLE && s.error_code() != grpc::StatusCode::OK)
       fail(s, "WatchFixture");
     std::this_thread::sleep_for(std::chrono::duration<double>(w.reconnect_delay_s));
   }

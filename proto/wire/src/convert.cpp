@@ -86,8 +86,7 @@ geometry::TriangleMesh from_proto(const v1::Mesh& m, const std::string& field,
   for (int i = 0; i < m.faces_size(); ++i) {
     if (m.faces(i) >= static_cast<std::uint32_t>(mesh.vertices.rows()))
       throw WireError(field + ".faces: face " + std::to_string(i / 3) + " indexes vertex " +
-                      std::to_string(m.faces(i)) + " of " +
-                      std::to_string(mesh.vertices.rows()));
+                      std::to_string(m.faces(i)) + " of " + std::to_string(mesh.vertices.rows()));
     mesh.faces.data()[i] = static_cast<std::int32_t>(m.faces(i));
   }
   geometry::compute_normals(mesh);
@@ -155,7 +154,9 @@ void to_proto(const geometry::PointSet& set, v1::PointSet* m) {
   if (set.has_normals()) put_rows(set.normals, m->mutable_normals());
 }
 
-void to_proto(const Points& points, v1::PointSet* m) { put_rows(points, m->mutable_xyz()); }
+void to_proto(const Points& points, v1::PointSet* m) {
+  put_rows(points, m->mutable_xyz());
+}
 
 void to_proto(const geometry::TriangleMesh& mesh, v1::Mesh* m) {
   put_rows(mesh.vertices, m->mutable_vertices());
@@ -164,7 +165,9 @@ void to_proto(const geometry::TriangleMesh& mesh, v1::Mesh* m) {
     m->add_faces(static_cast<std::uint32_t>(mesh.faces.data()[i]));
 }
 
-void to_proto(const Points& curve, v1::Curve* m) { put_rows(curve, m->mutable_xyz()); }
+void to_proto(const Points& curve, v1::Curve* m) {
+  put_rows(curve, m->mutable_xyz());
+}
 
 void to_proto(const registration::Transform& t, v1::Transform* m) {
   for (const auto& stage : t.stages()) {

@@ -35,8 +35,8 @@ RegistrationResult register_by_mode(const PointSet& X, const PointSet& Y, const 
     return register_deformable(X, Y, o);
   }
   CommonOptions c;
-  c.w = a.w, c.max_iterations = a.max_iterations, c.tolerance = a.tolerance,
-  c.backend = a.backend, c.progress = a.progress;
+  c.w = a.w, c.max_iterations = a.max_iterations, c.tolerance = a.tolerance, c.backend = a.backend,
+  c.progress = a.progress;
   if (a.mode == Mode::rigid) {
     RigidOptions o;
     static_cast<CommonOptions&>(o) = c;

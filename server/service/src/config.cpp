@@ -1,10 +1,10 @@
 #include "vfreg/service/config.hpp"
 
+#include <toml++/toml.h>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <thread>
-#include <toml++/toml.h>
 
 namespace vfreg::service {
 namespace {
@@ -14,10 +14,12 @@ void take(const toml::table& t, const char* key, T& out) {
   const toml::node* n = t.get(key);
   if (!n) return;
   if constexpr (std::is_same_v<T, bool>) {
-    if (!n->is_boolean()) throw ConfigError(std::string("config: '") + key + "' must be true/false");
+    if (!n->is_boolean())
+      throw ConfigError(std::string("config: '") + key + "' must be true/false");
     out = n->as_boolean()->get();
   } else if constexpr (std::is_integral_v<T>) {
-    if (!n->is_integer()) throw ConfigError(std::string("config: '") + key + "' must be an integer");
+    if (!n->is_integer())
+      throw ConfigError(std::string("config: '") + key + "' must be an integer");
     out = static_cast<T>(n->as_integer()->get());
   } else {
     if (!n->is_string()) throw ConfigError(std::string("config: '") + key + "' must be a string");
@@ -49,13 +51,15 @@ void load_toml(const std::string& path, ServerConfig& c) {
     throw ConfigError("--config: " + path + ": " + std::string(e.description()) + " at line " +
                       std::to_string(e.source().begin.line));
   }
-  static const char* known[] = {"listen",  "data_dir",   "threads", "max_jobs", "queue_length",
-                                "max_message_mb", "log_level", "tls_cert", "tls_key", "client_ca",
-                                "token_file", "insecure", "port_file"};
+  static const char* known[] = {"listen",       "data_dir",       "threads",    "max_jobs",
+                                "queue_length", "max_message_mb", "log_level",  "tls_cert",
+                                "tls_key",      "client_ca",      "token_file", "insecure",
+                                "port_file"};
   for (const auto& [key, value] : t) {
     bool ok = false;
     for (const char* k : known) ok = ok || key.str() == k;
-    if (!ok) throw ConfigError("--config: " + path + ": unknown key '" + std::string(key.str()) + "'");
+    if (!ok)
+      throw ConfigError("--config: " + path + ": unknown key '" + std::string(key.str()) + "'");
   }
   take(t, "listen", c.listen);
   take(t, "data_dir", c.data_dir);
@@ -81,7 +85,8 @@ void finalize(ServerConfig& c) {
   if (c.listen.find(':') == std::string::npos)
     throw ConfigError("--listen: '" + c.listen + "' is not HOST:PORT");
   if (c.threads < 0) throw ConfigError("--threads: must be >= 0");
-  if (c.threads == 0) c.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
+  if (c.threads == 0)
+    c.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
   if (c.max_jobs < 1) throw ConfigError("--max-jobs: must be >= 1");
   if (c.queue_length < 0) throw ConfigError("--queue-length: must be >= 0");
   if (c.max_message_mb < 1 || c.max_message_mb > 2047)

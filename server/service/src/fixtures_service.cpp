@@ -67,7 +67,8 @@ grpc::Status FixturesService::CreateModel(grpc::ServerContext* context,
     st->curve = wire::from_proto(request->curve_digitized(), "curve_digitized", limits_);
     st->laser = wire::from_proto(request->laser_scan(), "laser_scan", limits_);
     const auto& o = request->options();
-    if (o.degree() < 0 || o.degree() > 30) throw wire::WireError("options.degree: must be in [1, 30]");
+    if (o.degree() < 0 || o.degree() > 30)
+      throw wire::WireError("options.degree: must be in [1, 30]");
     if (o.degree() != 0) st->options.degree = o.degree();
     if (o.curve_spacing_mm() < 0.0) throw wire::WireError("options.curve_spacing_mm: must be > 0");
     if (o.curve_spacing_mm() > 0.0) st->options.curve_spacing_mm = o.curve_spacing_mm();
@@ -86,7 +87,9 @@ grpc::Status FixturesService::CreateModel(grpc::ServerContext* context,
       if (e.kind() != fixture::StoreError::Kind::not_found) throw;
       exists = false;
     }
-    if (exists) throw fixture::StoreError(fixture::StoreError::Kind::exists, "model '" + name + "' exists already");
+    if (exists)
+      throw fixture::StoreError(fixture::StoreError::Kind::exists,
+                                "model '" + name + "' exists already");
   } catch (...) {
     return call.finish(status_of(std::current_exception()));
   }
@@ -111,7 +114,8 @@ grpc::Status FixturesService::CreateModel(grpc::ServerContext* context,
   if (!status.ok()) return call.finish(status);
   v1::ModelEvent event;
   wire::to_proto(st->info, event.mutable_created()->mutable_info());
-  if (st->laser_stats) wire::to_proto(*st->laser_stats, event.mutable_created()->mutable_laser_stats());
+  if (st->laser_stats)
+    wire::to_proto(*st->laser_stats, event.mutable_created()->mutable_laser_stats());
   call.sent(event.ByteSizeLong());
   writer->Write(event);
   return call.finish(grpc::Status::OK);
@@ -264,8 +268,7 @@ grpc::Status FixturesService::WatchFixture(grpc::ServerContext* context,
         v1::FixtureVersion m;
         wire::to_proto(name, store_.version(name, v), &m);
         call.sent(m.ByteSizeLong());
-        if (!writer->Write(m))
-          return call.finish({grpc::StatusCode::CANCELLED, "client left"});
+        if (!writer->Write(m)) return call.finish({grpc::StatusCode::CANCELLED, "client left"});
         last = v;
       }
       // Wake on a change, on shutdown, or every second to notice a client that has left.

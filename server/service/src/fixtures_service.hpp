@@ -29,8 +29,7 @@ class FixturesService final : public v1::Fixtures::Service {
                           v1::ListModelsResponse* response) override;
   grpc::Status DeleteModel(grpc::ServerContext* context, const v1::DeleteModelRequest* request,
                            v1::DeleteModelResponse* response) override;
-  grpc::Status UpdateFixture(grpc::ServerContext* context,
-                             const v1::UpdateFixtureRequest* request,
+  grpc::Status UpdateFixture(grpc::ServerContext* context, const v1::UpdateFixtureRequest* request,
                              grpc::ServerWriter<v1::FixtureEvent>* writer) override;
   grpc::Status GetFixture(grpc::ServerContext* context, const v1::GetFixtureRequest* request,
                           v1::FixtureVersion* response) override;

@@ -70,10 +70,13 @@ void Job::finish(std::exception_ptr error) {
 
 Scheduler::Scheduler(const SchedulerOptions& options)
     : options_(options), arena_(std::make_unique<tbb::task_arena>(std::max(1, options.threads))) {
-  for (int i = 0; i < std::max(1, options_.max_jobs); ++i) workers_.emplace_back([this] { worker(); });
+  for (int i = 0; i < std::max(1, options_.max_jobs); ++i)
+    workers_.emplace_back([this] { worker(); });
 }
 
-Scheduler::~Scheduler() { shutdown(); }
+Scheduler::~Scheduler() {
+  shutdown();
+}
 
 std::shared_ptr<Job> Scheduler::submit(Job::Work work) {
   std::shared_ptr<Job> job(new Job(std::move(work)));
@@ -92,7 +95,9 @@ std::shared_ptr<Job> Scheduler::submit(Job::Work work) {
   return job;
 }
 
-void Scheduler::run_in_arena(const std::function<void()>& f) { arena_->execute(f); }
+void Scheduler::run_in_arena(const std::function<void()>& f) {
+  arena_->execute(f);
+}
 
 void Scheduler::worker() {
   for (;;) {

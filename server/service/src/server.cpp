@@ -27,8 +27,7 @@ std::shared_ptr<grpc::ServerCredentials> credentials(const ServerConfig& c) {
   grpc::SslServerCredentialsOptions o(
       c.client_ca.empty() ? GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE
                           : GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY);
-  o.pem_key_cert_pairs.push_back(
-      {slurp(c.tls_key, "--tls-key"), slurp(c.tls_cert, "--tls-cert")});
+  o.pem_key_cert_pairs.push_back({slurp(c.tls_key, "--tls-key"), slurp(c.tls_cert, "--tls-cert")});
   if (!c.client_ca.empty()) o.pem_root_certs = slurp(c.client_ca, "--client-ca");
   return grpc::SslServerCredentials(o);
 }
@@ -87,19 +86,27 @@ Server::Server(const ServerConfig& c) {
   if (!impl_->server || impl_->port == 0)
     throw ConfigError("--listen " + c.listen + ": cannot listen there (in use, or not an address)");
   for (const char* s : kServices) impl_->server->GetHealthCheckService()->SetServingStatus(s, true);
-  spdlog::info("vfreg-server listening on {} (port {}), data {} ({} models), {} thread(s), {} job(s), queue {}{}{}",
-               c.listen, impl_->port, c.data_dir, models, c.threads, c.max_jobs, c.queue_length,
-               c.tls_cert.empty() ? ", plain text" : (c.client_ca.empty() ? ", TLS" : ", mutual TLS"),
-               impl_->security.token.empty() ? "" : ", bearer token");
+  spdlog::info(
+      "vfreg-server listening on {} (port {}), data {} ({} models), {} thread(s), {} job(s), queue "
+      "{}{}{}",
+      c.listen, impl_->port, c.data_dir, models, c.threads, c.max_jobs, c.queue_length,
+      c.tls_cert.empty() ? ", plain text" : (c.client_ca.empty() ? ", TLS" : ", mutual TLS"),
+      impl_->security.token.empty() ? "" : ", bearer token");
   if (c.tls_cert.empty() && !is_loopback(c.listen))
     spdlog::warn("--insecure: serving {} in plain text, reachable from other machines", c.listen);
 }
 
-Server::~Server() { shutdown(); }
+Server::~Server() {
+  shutdown();
+}
 
-int Server::port() const { return impl_->port; }
+int Server::port() const {
+  return impl_->port;
+}
 
-void Server::wait() { impl_->server->Wait(); }
+void Server::wait() {
+  impl_->server->Wait();
+}
 
 void Server::shutdown() {
   {
@@ -107,15 +114,20 @@ void Server::shutdown() {
     if (impl_->down) return;
     impl_->down = true;
   }
-  for (const char* s : kServices) impl_->server->GetHealthCheckService()->SetServingStatus(s, false);
+  for (const char* s : kServices)
+    impl_->server->GetHealthCheckService()->SetServingStatus(s, false);
   impl_->fixtures.stop();
   impl_->scheduler.shutdown();
   impl_->server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(5));
   spdlog::info("vfreg-server stopped");
 }
 
-SchedulerCounters Server::counters() const { return impl_->scheduler.counters(); }
+SchedulerCounters Server::counters() const {
+  return impl_->scheduler.counters();
+}
 
-int Server::watchers() const { return impl_->fixtures.watchers(); }
+int Server::watchers() const {
+  return impl_->fixtures.watchers();
+}
 
 }  // namespace vfreg::service

@@ -108,10 +108,11 @@ TEST_F(CliServer, EverySubcommandPrintsWhatLocalModePrints) {
   EXPECT_EQ(rg.out, lg.out);
   // register, with --apply through the server's Apply.
   const std::string reg = "register --json --mode rigid --fixed " + p("exploration.ply") +
-                          " --moving " + p("model_points.ply") + " --apply " +
-                          p("curve_model.csv");
-  const Outcome lr = vfreg(reg + " --out " + p("lm.ply") + " --apply-out " + p("la.csv") + local(), dir_);
-  const Outcome rr = vfreg(reg + " --out " + p("rm.ply") + " --apply-out " + p("ra.csv") + remote(), dir_);
+                          " --moving " + p("model_points.ply") + " --apply " + p("curve_model.csv");
+  const Outcome lr =
+      vfreg(reg + " --out " + p("lm.ply") + " --apply-out " + p("la.csv") + local(), dir_);
+  const Outcome rr =
+      vfreg(reg + " --out " + p("rm.ply") + " --apply-out " + p("ra.csv") + remote(), dir_);
   ASSERT_EQ(lr.code, 0);
   ASSERT_EQ(rr.code, 0);
   EXPECT_EQ(nlohmann::json::parse(rr.out)["stats"]["transform"],
@@ -158,7 +159,8 @@ TEST_F(CliServer, WatchPrintsAVersionAnotherClientMakes) {
 }
 
 TEST(CliServerToken, TheTokenFileIsSentAndAWrongOneIsAUsageError) {
-  const fs::path dir = fs::temp_directory_path() / ("vfreg_cli_token_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("vfreg_cli_token_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   std::ofstream(dir / "token") << "sesame\n";
   std::ofstream(dir / "wrong") << "open\n";

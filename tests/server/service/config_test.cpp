@@ -26,8 +26,9 @@ struct Files {
 TEST(Config, TomlOverlaysTheDefaults) {
   Files f;
   ServerConfig c;
-  load_toml(f.write("a.toml", "listen = \"127.0.0.1:6000\"\nmax_jobs = 2\nqueue_length = 3\n"
-                              "log_level = \"debug\"\ninsecure = false\n"),
+  load_toml(f.write("a.toml",
+                    "listen = \"127.0.0.1:6000\"\nmax_jobs = 2\nqueue_length = 3\n"
+                    "log_level = \"debug\"\ninsecure = false\n"),
             c);
   EXPECT_EQ(c.listen, "127.0.0.1:6000");
   EXPECT_EQ(c.max_jobs, 2);

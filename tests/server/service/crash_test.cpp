@@ -39,7 +39,8 @@ TEST(Crash, KillDuringUpdatesLosesNothingAndShowsNothingTorn) {
   client_of(*server).create_model("m", ph.model, ph.curve_digitized, &ph.laser_scan, mo);
   const auto t0 = std::chrono::steady_clock::now();
   const fixture::FixtureVersion first = client_of(*server).update_fixture("m", ph.exploration);
-  const double update_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double update_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   ASSERT_EQ(first.version, 1);
 
   int completed = 1;  // versions the client saw finish
@@ -61,8 +62,8 @@ TEST(Crash, KillDuringUpdatesLosesNothingAndShowsNothingTorn) {
     ASSERT_GT(server->port(), 0) << "the server did not come back after kill -9";
     client::Client c = client_of(*server);
     const int latest = c.model_info("m").versions;
-    EXPECT_GE(latest, completed);          // every version a client saw finish is there
-    EXPECT_LE(latest, completed + 1);      // plus at most the one whose reply the kill cut off
+    EXPECT_GE(latest, completed);      // every version a client saw finish is there
+    EXPECT_LE(latest, completed + 1);  // plus at most the one whose reply the kill cut off
     completed = latest;
     for (int v = 1; v <= latest; ++v) {
       const fixture::FixtureVersion got = c.get_fixture("m", v);  // loads whole, or throws
@@ -115,7 +116,8 @@ TEST(ServerMain, RefusesBadConfigurationWithExitCode2) {
   EXPECT_EQ(code, 2);
   EXPECT_NE(out.find("unknown key 'max_job'"), std::string::npos) << out;
   // A flag given on the command line wins over the file.
-  std::tie(code, out) = run("--config " + (dir / "bad.toml").string() + " --max-jobs 1 --listen nowhere");
+  std::tie(code, out) =
+      run("--config " + (dir / "bad.toml").string() + " --max-jobs 1 --listen nowhere");
   EXPECT_EQ(code, 2);
   EXPECT_NE(out.find("'nowhere' is not HOST:PORT"), std::string::npos) << out;
   EXPECT_EQ(run("--threads x").first, 2);

@@ -33,7 +33,8 @@ TEST(Security, TokenIsRequiredOnEveryCallButHealth) {
   auto right = s.options();
   right.token = "correct-horse";
   EXPECT_TRUE(client::Client(none).health());  // health needs no token
-  EXPECT_EQ(code_of([&] { client::Client(none).list_models(); }), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(code_of([&] { client::Client(none).list_models(); }),
+            grpc::StatusCode::UNAUTHENTICATED);
   EXPECT_EQ(code_of([&] { client::Client(wrong).list_models(); }),
             grpc::StatusCode::UNAUTHENTICATED);
   const geometry::PointSet p{phantom::blob_mesh(1).vertices, {}};
@@ -56,13 +57,20 @@ class Tls : public ::testing::Test {
     const std::string d = dir_.string();
     const std::string key = " -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes";
     const std::string script =
-        "cd " + d + " && "
-        "openssl req -x509" + key + " -keyout ca.key -out ca.pem -days 2 -subj /CN=vfreg-test-ca && "
-        "openssl req" + key + " -keyout server.key -out server.csr -subj /CN=localhost && "
+        "cd " + d +
+        " && "
+        "openssl req -x509" +
+        key +
+        " -keyout ca.key -out ca.pem -days 2 -subj /CN=vfreg-test-ca && "
+        "openssl req" +
+        key +
+        " -keyout server.key -out server.csr -subj /CN=localhost && "
         "printf 'subjectAltName=IP:127.0.0.1,DNS:localhost' > san.ext && "
         "openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial -out server.pem "
         "-days 2 -extfile san.ext && "
-        "openssl req" + key + " -keyout client.key -out client.csr -subj /CN=vfreg-client && "
+        "openssl req" +
+        key +
+        " -keyout client.key -out client.csr -subj /CN=vfreg-client && "
         "openssl x509 -req -in client.csr -CA ca.pem -CAkey ca.key -CAcreateserial -out client.pem "
         "-days 2";
     ok_ = std::system(("(" + script + ") > " + d + "/openssl.log 2>&1").c_str()) == 0;

@@ -6,8 +6,8 @@
 #include <chrono>
 #include <thread>
 
-#include "grpc/health/v1/health.grpc.pb.h"
 #include <grpcpp/generic/generic_stub.h>
+#include "grpc/health/v1/health.grpc.pb.h"
 
 #include "reflection_client.pb.h"
 #include "test_server.hpp"
@@ -26,8 +26,8 @@ using namespace std::chrono_literals;
 namespace v1 = ::vfreg::v1;
 
 geometry::Points rotated(const geometry::Points& p, double angle, const geometry::Vec3& t) {
-  const geometry::Mat3 R = Eigen::AngleAxisd(angle, geometry::Vec3(0.3, -0.5, 0.8).normalized())
-                               .toRotationMatrix();
+  const geometry::Mat3 R =
+      Eigen::AngleAxisd(angle, geometry::Vec3(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
   return (p * R.transpose()).rowwise() + t.transpose();
 }
 
@@ -76,8 +76,8 @@ TEST(Server, HealthAndReflectionAnswer) {
     return ok;
   };
   auto tag = [](int t) { return reinterpret_cast<void*>(static_cast<std::intptr_t>(t)); };
-  auto call = stub.PrepareCall(
-      &c, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  auto call =
+      stub.PrepareCall(&c, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
   call->StartCall(tag(1));
   ASSERT_TRUE(step(1));
   vfreg::test::reflection::ServerReflectionRequest req;
@@ -151,8 +151,9 @@ TEST(Server, NonrigidThroughTheServerEqualsInProcess) {
   EXPECT_EQ(remote.transform.kind(), local.transform.kind());
   EXPECT_LT((remote.moved - local.moved).cwiseAbs().maxCoeff(), 1e-6);
   const geometry::Points z = blob.vertices.topRows(50) * 1.1;
-  EXPECT_LT((s.client().apply(remote.transform, z) - local.transform.apply(z)).cwiseAbs().maxCoeff(),
-            1e-6);
+  EXPECT_LT(
+      (s.client().apply(remote.transform, z) - local.transform.apply(z)).cwiseAbs().maxCoeff(),
+      1e-6);
 }
 
 TEST(Server, ClientCancelStopsTheJobAndFreesTheSlot) {
@@ -194,7 +195,8 @@ TEST(Server, FullQueueAnswersResourceExhaustedAtOnce) {
   job.options.progress = [&](const registration::IterationInfo&) { return !stop.load(); };
   std::vector<std::thread> busy;
   for (int i = 0; i < 2; ++i)
-    busy.emplace_back([&] { code_of([&] { s.client().register_points(job.fixed, job.moving, job.options); }); });
+    busy.emplace_back(
+        [&] { code_of([&] { s.client().register_points(job.fixed, job.moving, job.options); }); });
   ASSERT_TRUE(eventually([&] {
     const auto c = s.server->counters();
     return c.running == 1 && c.queued == 1;
@@ -202,7 +204,8 @@ TEST(Server, FullQueueAnswersResourceExhaustedAtOnce) {
   const auto t0 = std::chrono::steady_clock::now();
   SlowJob third;
   third.options.max_iterations = 2;
-  const std::string what = message_of([&] { s.client().register_points(third.fixed, third.moving, third.options); });
+  const std::string what =
+      message_of([&] { s.client().register_points(third.fixed, third.moving, third.options); });
   EXPECT_EQ(code_of([&] { s.client().register_points(third.fixed, third.moving, third.options); }),
             grpc::StatusCode::RESOURCE_EXHAUSTED);
   EXPECT_NE(what.find("busy"), std::string::npos) << what;
@@ -238,7 +241,8 @@ TEST(Server, BadInputGetsTheRightCodeNamingTheField) {
   EXPECT_EQ(code_of([&] { c.register_points(big, some, o); }),
             grpc::StatusCode::RESOURCE_EXHAUSTED);
   // Raw messages no client library would send.
-  auto stub = v1::Registration::NewStub(grpc::CreateChannel(s.target(), grpc::InsecureChannelCredentials()));
+  auto stub = v1::Registration::NewStub(
+      grpc::CreateChannel(s.target(), grpc::InsecureChannelCredentials()));
   {
     v1::RegisterRequest req;
     for (double v : {1.0, 2.0, 3.0, 4.0}) req.mutable_fixed()->add_xyz(v);
@@ -268,11 +272,13 @@ TEST(Server, BadInputGetsTheRightCodeNamingTheField) {
   EXPECT_EQ(code_of([&] { c.watch_fixture("nope", 0, [](const auto&) { return true; }); }),
             grpc::StatusCode::NOT_FOUND);
   EXPECT_EQ(code_of([&] { c.model_info("../etc"); }), grpc::StatusCode::INVALID_ARGUMENT);
-  auto fstub = v1::Fixtures::NewStub(grpc::CreateChannel(s.target(), grpc::InsecureChannelCredentials()));
+  auto fstub =
+      v1::Fixtures::NewStub(grpc::CreateChannel(s.target(), grpc::InsecureChannelCredentials()));
   {
     v1::CreateModelRequest req;
     req.set_name("m");
-    for (double v : {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0}) req.mutable_mesh()->add_vertices(v);
+    for (double v : {0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0})
+      req.mutable_mesh()->add_vertices(v);
     for (std::uint32_t f : {0u, 1u, 3u}) req.mutable_mesh()->add_faces(f);
     grpc::ClientContext ctx;
     auto reader = fstub->CreateModel(&ctx, req);
@@ -281,10 +287,11 @@ TEST(Server, BadInputGetsTheRightCodeNamingTheField) {
     }
     const auto st = reader->Finish();
     EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-    EXPECT_NE(st.error_message().find("mesh.faces: face 0 indexes vertex 3 of 3"), std::string::npos)
+    EXPECT_NE(st.error_message().find("mesh.faces: face 0 indexes vertex 3 of 3"),
+              std::string::npos)
         << st.error_message();
   }
-  EXPECT_TRUE(c.list_models().empty());  // nothing was stored by any of it
+  EXPECT_TRUE(c.list_models().empty());         // nothing was stored by any of it
   EXPECT_EQ(s.server->counters().accepted, 0);  // and no job was queued for bad input
 }
 
@@ -313,13 +320,15 @@ TEST_F(ServerFixtures, EveryCallOfTheModelWorkflow) {
   int progress = 0;
   auto mo = model_options();
   mo.dreg.progress = [&](const registration::IterationInfo&) { return ++progress > 0; };
-  const auto created = c.create_model("liver", ph_->model, ph_->curve_digitized, &ph_->laser_scan, mo);
+  const auto created =
+      c.create_model("liver", ph_->model, ph_->curve_digitized, &ph_->laser_scan, mo);
   EXPECT_GT(progress, 0);
   ASSERT_TRUE(created.laser_stats.has_value());
   EXPECT_EQ(created.info.name, "liver");
   EXPECT_EQ(created.info.versions, 0);
-  EXPECT_EQ(code_of([&] { c.create_model("liver", ph_->model, ph_->curve_digitized, nullptr, mo); }),
-            grpc::StatusCode::ALREADY_EXISTS);
+  EXPECT_EQ(
+      code_of([&] { c.create_model("liver", ph_->model, ph_->curve_digitized, nullptr, mo); }),
+      grpc::StatusCode::ALREADY_EXISTS);
   ASSERT_EQ(c.list_models().size(), 1u);
   const fixture::AprioriModel m = c.model("liver");
   EXPECT_EQ(static_cast<std::size_t>(m.points.size()), created.info.points);
@@ -354,11 +363,14 @@ TEST_F(ServerFixtures, AWatcherReceivesAVersionAnotherClientMakes) {
   w.stop = &stop;
   std::thread watcher([&] {
     client::Client c(s.options());
-    c.watch_fixture("m", 0, [&](const fixture::FixtureVersion& v) {
-      std::lock_guard lock(mutex);
-      got.push_back(v);
-      return true;
-    }, w);
+    c.watch_fixture(
+        "m", 0,
+        [&](const fixture::FixtureVersion& v) {
+          std::lock_guard lock(mutex);
+          got.push_back(v);
+          return true;
+        },
+        w);
   });
   ASSERT_TRUE(eventually([&] { return s.server->watchers() == 1; }));
   const auto made = s.client().update_fixture("m", ph_->exploration);
@@ -381,7 +393,8 @@ TEST_F(ServerFixtures, AWatcherReconnectsAcrossARestartAndResumes) {
   auto dir = testing::fresh_dir("restart");
   auto s = std::make_unique<TestServer>(nullptr, dir);
   const int port = s->server->port();
-  s->client().create_model("m", ph_->model, ph_->curve_digitized, &ph_->laser_scan, model_options());
+  s->client().create_model("m", ph_->model, ph_->curve_digitized, &ph_->laser_scan,
+                           model_options());
   s->client().update_fixture("m", ph_->exploration);
   std::atomic<bool> stop{false};
   std::vector<int> versions;
@@ -391,11 +404,14 @@ TEST_F(ServerFixtures, AWatcherReconnectsAcrossARestartAndResumes) {
   w.reconnect_delay_s = 0.1;
   std::thread watcher([&] {
     client::Client c(s->options());
-    c.watch_fixture("m", 0, [&](const fixture::FixtureVersion& v) {
-      std::lock_guard lock(mutex);
-      versions.push_back(v.version);
-      return true;
-    }, w);
+    c.watch_fixture(
+        "m", 0,
+        [&](const fixture::FixtureVersion& v) {
+          std::lock_guard lock(mutex);
+          versions.push_back(v.version);
+          return true;
+        },
+        w);
   });
   ASSERT_TRUE(eventually([&] {
     std::lock_guard lock(mutex);
@@ -406,10 +422,12 @@ TEST_F(ServerFixtures, AWatcherReconnectsAcrossARestartAndResumes) {
   s = std::make_unique<TestServer>(
       [&](ServerConfig& c) { c.listen = "127.0.0.1:" + std::to_string(port); }, dir);
   s->client().update_fixture("m", ph_->exploration);
-  ASSERT_TRUE(eventually([&] {
-    std::lock_guard lock(mutex);
-    return versions.size() == 2;
-  }, 10s));
+  ASSERT_TRUE(eventually(
+      [&] {
+        std::lock_guard lock(mutex);
+        return versions.size() == 2;
+      },
+      10s));
   stop = true;
   watcher.join();
   EXPECT_EQ(versions, (std::vector<int>{1, 2}));  // each once, in order, none lost

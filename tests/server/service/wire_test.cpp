@@ -36,8 +36,8 @@ TEST(Wire, PointSetsAndMeshesRoundTripExactly) {
 TEST(Wire, EveryTransformKindRoundTripsAndAppliesTheSame) {
   const geometry::TriangleMesh blob = phantom::blob_mesh(2);
   const geometry::PointSet Y{blob.vertices, {}}, X{phantom::bend_blob(blob.vertices), {}};
-  for (auto mode : {registration::Mode::rigid, registration::Mode::affine,
-                    registration::Mode::nonrigid}) {
+  for (auto mode :
+       {registration::Mode::rigid, registration::Mode::affine, registration::Mode::nonrigid}) {
     registration::ModeOptions o;
     o.mode = mode;
     const auto r = registration::register_by_mode(X, Y, o);

@@ -23,10 +23,10 @@ namespace vfreg::client {
 struct ClientOptions {
   std::string target = "127.0.0.1:50051";  // HOST:PORT
   std::string token;                       // bearer token, sent with every call
-  std::string tls_ca;      // CA file (PEM): use TLS and check the server against it
-  std::string tls_cert;    // client certificate (PEM) for mutual TLS
-  std::string tls_key;     // its key
-  std::string tls_server_name;  // override of the name checked in the server's certificate
+  std::string tls_ca;                      // CA file (PEM): use TLS and check the server against it
+  std::string tls_cert;                    // client certificate (PEM) for mutual TLS
+  std::string tls_key;                     // its key
+  std::string tls_server_name;   // override of the name checked in the server's certificate
   double call_timeout_s = 30.0;  // unary calls
   double job_timeout_s = 0.0;    // Register, CreateModel, UpdateFixture; 0: no deadline
   int retries = 3;               // extra attempts on UNAVAILABLE (idempotent calls)
@@ -50,7 +50,7 @@ struct ModelCreated {
 };
 
 struct WatchOptions {
-  double reconnect_delay_s = 0.5;          // pause before reconnecting after a lost stream
+  double reconnect_delay_s = 0.5;           // pause before reconnecting after a lost stream
   const std::atomic<bool>* stop = nullptr;  // set it to end the watch (checked every ~0.2 s)
 };
 

@@ -4,6 +4,7 @@
 // further submission refused at once. A job's owner can cancel it at any time: a queued job never
 // starts, a running one sees cancelled() and stops at its next progress check.
 
+#include <tbb/task_arena.h>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -12,7 +13,6 @@
 #include <functional>
 #include <memory>
 #include <mutex>
-#include <tbb/task_arena.h>
 #include <thread>
 #include <vector>
 
