@@ -36,6 +36,7 @@ add_subdirectory(geometry)
 add_subdirectory(proto)
 add_subdirectory(server)
 add_subdirectory(client/lib)
+add_subdirectory(robot)
 add_subdirectory(client/cli)
 
 if(VFREG_TESTS)

@@ -1,11 +1,12 @@
 include(GoogleTest)
 
-# vfreg_add_test(name SOURCES ... LIBS ...): one GoogleTest executable, its cases registered in ctest.
+# vfreg_add_test(name SOURCES ... LIBS ... [LABELS ...]): one GoogleTest executable, its cases
+# registered in ctest (with the labels, e.g. `ctest -L robot`).
 function(vfreg_add_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS;LABELS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main GTest::gmock vfreg::warnings)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300 LABELS "${T_LABELS}")
 endfunction()
 
 # Test-only helpers: allocation counting (replaces global new) and shared fixtures.
@@ -19,3 +20,4 @@ add_subdirectory(server/registration)
 add_subdirectory(server/fixture)
 add_subdirectory(client/cli)
 add_subdirectory(server/service)
+add_subdirectory(robot)

@@ -1,0 +1,29 @@
+#pragma once
+// The slave (dVRK PSM, the Cartesian stage, or sims of them) in CRTK terms: read → update →
+// write, every call real-time safe. A backend takes the commands its Capabilities name and
+// answers Status::not_supported to the others.
+
+#include "vfreg/robot/hw/types.hpp"
+
+namespace vfreg::robot {
+
+class SlaveArm {
+ public:
+  virtual ~SlaveArm() = default;
+  virtual Capabilities capabilities() const = 0;
+
+  virtual void read(double time) = 0;
+  virtual Pose measured_cp() const = 0;   // T_base_tip (encoders: what the robot believes)
+  virtual Twist measured_cv() const = 0;  // base frame
+  virtual JointState measured_js() const = 0;
+  virtual OperatingState operating_state() const = 0;
+
+  virtual Status servo_cp(const Pose& goal) { (void)goal; return Status::not_supported; }
+  virtual Status servo_cv(const Twist& velocity) { (void)velocity; return Status::not_supported; }
+  virtual Status servo_jp(const JointVector& goal) { (void)goal; return Status::not_supported; }
+  // A wrench the tip applies to the environment, base frame (force-controlled axes).
+  virtual Status servo_cf(const Wrench& wrench) { (void)wrench; return Status::not_supported; }
+  virtual void write(double time) = 0;
+};
+
+}  // namespace vfreg::robot

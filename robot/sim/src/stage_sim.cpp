@@ -1,0 +1,88 @@
+#include "vfreg/robot/sim/stage_sim.hpp"
+
+#include <cmath>
+
+#include "vfreg/robot/control/projection.hpp"
+
+namespace vfreg::robot {
+
+SimStage::SimStage(const StageSimOptions& o) : o_(o), x_(o.initial) {}
+
+Capabilities SimStage::capabilities() const {
+  Capabilities c;
+  c.rate_hz = o_.rate_hz;
+  c.has_orientation = false;
+  c.servo_cv = c.servo_cf = true;
+  return c;
+}
+
+Pose SimStage::measured_cp() const {
+  Pose T = Pose::Identity();
+  T.translation() = x_;
+  return T;
+}
+
+Twist SimStage::measured_cv() const {
+  Twist t;
+  t.linear = v_;
+  return t;
+}
+
+JointState SimStage::measured_js() const {
+  JointState s;
+  s.count = 3;
+  s.position.head<3>() = x_;
+  s.velocity.head<3>() = v_;
+  return s;
+}
+
+Status SimStage::servo_cv(const Twist& t) {
+  if (!t.linear.allFinite()) return Status::invalid;
+  v_cmd_ = t.linear;
+  return Status::ok;
+}
+
+Status SimStage::servo_cf(const Wrench& w) {
+  if (!w.force.allFinite()) return Status::invalid;
+  f_cmd_ = w.force;
+  return Status::ok;
+}
+
+void SimStage::step() {
+  const double dt = 1.0 / o_.rate_hz;
+  // LLC (Fig. 5): the force command's direction is force controlled, the rest velocity
+  // controlled, with the model's mass and friction compensated.
+  const Mat3 Omega = force_projection(f_cmd_);
+  const Mat3 Omega_bar = Mat3::Identity() - Omega;
+  Vec3 friction_model;
+  for (int i = 0; i < 3; ++i)
+    friction_model[i] = o_.viscous_N_s_m[i] * v_[i] +
+                        (std::abs(v_cmd_[i]) > o_.stiction_speed_m_s
+                             ? o_.coulomb_N[i] * (v_cmd_[i] > 0 ? 1.0 : -1.0)
+                             : 0.0);
+  const Vec3 motion =
+      o_.mass_kg.cwiseProduct(o_.velocity_gain_1_s * (Omega_bar * v_cmd_ - Omega_bar * v_)) +
+      Omega_bar * friction_model;
+  const Vec3 force = Omega * (f_cmd_ - o_.force_damping_N_s_m * v_);
+  Vec3 u = motion + force;
+  const double un = u.norm();
+  if (un > o_.max_force_N) u *= o_.max_force_N / un;
+  // Plant: per axis m·a = u + f_ext − b·v − Coulomb, sticking when slow and under the breakaway.
+  for (int i = 0; i < 3; ++i) {
+    const double drive = u[i] + external_[i] - o_.viscous_N_s_m[i] * v_[i];
+    if (std::abs(v_[i]) < o_.stiction_speed_m_s && std::abs(drive) <= o_.coulomb_N[i]) {
+      v_[i] = 0.0;
+      continue;
+    }
+    const double sign = std::abs(v_[i]) >= o_.stiction_speed_m_s ? (v_[i] > 0 ? 1.0 : -1.0)
+                                                                  : (drive > 0 ? 1.0 : -1.0);
+    const double a = (drive - o_.coulomb_N[i] * sign) / o_.mass_kg[i];
+    const double v_next = v_[i] + a * dt;
+    // Friction cannot reverse the motion: it stops it.
+    v_[i] = (v_[i] != 0.0 && v_next * v_[i] < 0.0 && std::abs(drive) <= o_.coulomb_N[i]) ? 0.0
+                                                                                         : v_next;
+  }
+  x_ += v_ * dt;
+}
+
+}  // namespace vfreg::robot
