@@ -56,14 +56,16 @@ Record run_stage(double seconds) {
     sensor.read(t);
     stage.read(t);
     const Vec3 x = stage.measured_cp().translation();
-    const ContactEstimate& e = estimator.update(sensor.measured_cf().wrench.force, x, stage.measured_cv().linear);
+    const ContactEstimate& e =
+        estimator.update(sensor.measured_cf().wrench.force, x, stage.measured_cv().linear);
     if (i % 2 == 0) {  // MLC at 500 Hz: P_XY at 1 mm/s, Z from the robot (section 3.3)
       HybridCommand cmd;
       cmd.x_des = Vec3(start.x() + speed * t, start.y(), x.z());
       cmd.x_dot_ff = Vec3(speed, 0.0, 0.0);
       cmd.n = e.in_contact ? e.normal : Vec3::UnitZ();
       cmd.force_N = kForce;
-      const CartesianMlcOutput out = mlc.update(cmd, x, sensor.measured_cf().wrench.force, e.in_contact, 2 * dt);
+      const CartesianMlcOutput out =
+          mlc.update(cmd, x, sensor.measured_cf().wrench.force, e.in_contact, 2 * dt);
       Twist v;
       v.linear = out.velocity;
       Wrench w;
@@ -128,7 +130,8 @@ Record run_psm(double seconds, double lateral_stiffness = 0.0, double* tip_error
     sensor.read(t);
     psm.read(t);
     const Pose T = psm.measured_cp();
-    const ContactEstimate& e = estimator.update(sensor.measured_cf().wrench.force, T.translation(), psm.measured_cv().linear);
+    const ContactEstimate& e = estimator.update(sensor.measured_cf().wrench.force, T.translation(),
+                                                psm.measured_cv().linear);
     if (i % 2 == 0) {
       PsmAdmittanceInput in;
       in.command.x_des = start + direction * speed * t;

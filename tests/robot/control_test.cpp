@@ -27,9 +27,9 @@ TEST(Algorithm1, EachComponentUsesTheGainsOfItsErrorSign) {
   const ImpedanceSpec s = gains();
   // e = (+0.01, −0.02, +0.03), v = (0.1, 0.2, −0.3), {C} = base frame.
   const Vec3 f = vf_force(s, Vec3(0.01, -0.02, 0.03), Vec3(0.1, 0.2, -0.3));
-  EXPECT_NEAR(f.x(), 0.1 + -100 * 0.01 + -1 * 0.1, 1e-12);    // + side
-  EXPECT_NEAR(f.y(), 0.5 + -500 * -0.02 + -5 * 0.2, 1e-12);   // − side
-  EXPECT_NEAR(f.z(), 0.3 + -300 * 0.03 + -3 * -0.3, 1e-12);   // + side
+  EXPECT_NEAR(f.x(), 0.1 + -100 * 0.01 + -1 * 0.1, 1e-12);   // + side
+  EXPECT_NEAR(f.y(), 0.5 + -500 * -0.02 + -5 * 0.2, 1e-12);  // − side
+  EXPECT_NEAR(f.z(), 0.3 + -300 * 0.03 + -3 * -0.3, 1e-12);  // + side
   // e_i = 0 takes the − side (Algorithm 1: "if e_i ≤ 0").
   EXPECT_NEAR(vf_force(s, Vec3::Zero(), Vec3::Zero()).x(), 0.4, 1e-12);
 }
@@ -63,10 +63,10 @@ TEST(Projections, IdempotentComplementaryAndKeepN) {
   N << 1, 0.2, 0.5, -1, 0.1, 0.3;
   const Mat3 O1 = force_projection<3, 1>(n), O2 = force_projection<3, 2>(N);
   for (const Mat3& O : {O1, O2}) {
-    EXPECT_TRUE((O * O).isApprox(O, 1e-12));                  // idempotent
-    EXPECT_TRUE(O.isApprox(O.transpose(), 1e-12));            // orthogonal projection
+    EXPECT_TRUE((O * O).isApprox(O, 1e-12));        // idempotent
+    EXPECT_TRUE(O.isApprox(O.transpose(), 1e-12));  // orthogonal projection
     const Mat3 Ob = Mat3::Identity() - O;
-    EXPECT_LT((O * Ob).norm(), 1e-12);                        // complementary
+    EXPECT_LT((O * Ob).norm(), 1e-12);  // complementary
   }
   EXPECT_TRUE((O1 * n).isApprox(n, 1e-12));  // Ω·N = N
   EXPECT_TRUE((O2 * N).isApprox(N, 1e-12));
@@ -81,7 +81,8 @@ TEST(VfFrames, SurfaceFollowingOnAPlane) {
   geometry::HeightFieldOptions o;
   o.size_x = o.size_y = 0.1;
   o.cells_x = o.cells_y = 10;
-  const geometry::MeshClosestPoint plane(geometry::make_height_field([](double, double) { return 0.0; }, o));
+  const geometry::MeshClosestPoint plane(
+      geometry::make_height_field([](double, double) { return 0.0; }, o));
   SurfaceFollowingOptions so;
   so.stiffness_N_m = 1000.0;
   const ImpedanceSpec s = surface_following(plane, Vec3(0.01, 0.02, -0.002), so);
@@ -101,10 +102,10 @@ TEST(VfFrames, SurfaceFollowingOnASphere) {
   const Vec3 p = dir * 0.048;  // 2 mm inside
   const ImpedanceSpec s = surface_following(sphere, p);
   ASSERT_TRUE(s.enabled);
-  EXPECT_LT((s.p_c - dir * 0.05).norm(), 2e-4);     // on the (faceted) sphere
-  EXPECT_GT(s.R_c.col(2).dot(dir), 0.999);         // Z = the outward normal
+  EXPECT_LT((s.p_c - dir * 0.05).norm(), 2e-4);  // on the (faceted) sphere
+  EXPECT_GT(s.R_c.col(2).dot(dir), 0.999);       // Z = the outward normal
   const Vec3 f = vf_force(s, p, Vec3::Zero());
-  EXPECT_GT(f.dot(dir), 1.0);                      // out of the sphere
+  EXPECT_GT(f.dot(dir), 1.0);  // out of the sphere
   EXPECT_LT((f - f.dot(dir) * dir).norm(), 0.05 * f.norm());
 }
 
@@ -112,7 +113,8 @@ TEST(VfFrames, CurveFollowingHoldsTheProbeOnTheCurve) {
   geometry::HeightFieldOptions o;
   o.size_x = o.size_y = 0.1;
   o.cells_x = o.cells_y = 10;
-  const geometry::MeshClosestPoint plane(geometry::make_height_field([](double, double) { return 0.0; }, o));
+  const geometry::MeshClosestPoint plane(
+      geometry::make_height_field([](double, double) { return 0.0; }, o));
   geometry::Points curve(11, 3);
   for (int i = 0; i < 11; ++i) curve.row(i) << -0.04 + 0.008 * i, 0.0, 0.0;  // along x
   CurveFollowingOptions co;
@@ -121,12 +123,13 @@ TEST(VfFrames, CurveFollowingHoldsTheProbeOnTheCurve) {
   const Vec3 p(0.01, 0.002, 0.0);  // 2 mm to the +y side
   const ImpedanceSpec s = curve_following(plane, curve, p, co);
   ASSERT_TRUE(s.enabled);
-  EXPECT_TRUE(s.R_c.col(0).isApprox(Vec3::UnitX(), 1e-9));  // X: tangent
-  EXPECT_TRUE(s.R_c.col(2).isApprox(Vec3::UnitZ(), 1e-9));  // Z: surface normal
-  EXPECT_TRUE(s.R_c.col(1).isApprox(Vec3::UnitY(), 1e-9));  // Y = Z × X
+  EXPECT_TRUE(s.R_c.col(0).isApprox(Vec3::UnitX(), 1e-9));                     // X: tangent
+  EXPECT_TRUE(s.R_c.col(2).isApprox(Vec3::UnitZ(), 1e-9));                     // Z: surface normal
+  EXPECT_TRUE(s.R_c.col(1).isApprox(Vec3::UnitY(), 1e-9));                     // Y = Z × X
   EXPECT_TRUE(vf_force(s, p, Vec3::Zero()).isApprox(Vec3(0, -1.0, 0), 1e-9));  // back to the curve
   EXPECT_TRUE(vf_force(s, Vec3(0.01, -0.002, 0), Vec3::Zero()).isApprox(Vec3(0, 1.0, 0), 1e-9));
-  EXPECT_NEAR(vf_force(s, Vec3(0.02, 0.0, 0.0), Vec3(0.05, 0, 0)).norm(), 0.0, 1e-12);  // free along
+  EXPECT_NEAR(vf_force(s, Vec3(0.02, 0.0, 0.0), Vec3(0.05, 0, 0)).norm(), 0.0,
+              1e-12);                                                               // free along
   EXPECT_FALSE(curve_following(plane, curve, Vec3(0.01, 0.006, 0.0), co).enabled);  // too far
   EXPECT_FALSE(curve_following(plane, curve.topRows(1), p, co).enabled);
 }

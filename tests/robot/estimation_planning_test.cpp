@@ -42,7 +42,7 @@ TEST(ContactEstimator, ContactHasHysteresisAndFrictionCompensationRemovesDrag) {
   };
   EXPECT_FALSE(feed(Vec3(0, 0, 0.1), Vec3::Zero(), 30).in_contact);  // under contact_on
   EXPECT_TRUE(feed(Vec3(0, 0, 0.2), Vec3::Zero(), 30).in_contact);
-  EXPECT_TRUE(feed(Vec3(0, 0, 0.1), Vec3::Zero(), 30).in_contact);   // above contact_off: stays
+  EXPECT_TRUE(feed(Vec3(0, 0, 0.1), Vec3::Zero(), 30).in_contact);  // above contact_off: stays
   EXPECT_FALSE(feed(Vec3(0, 0, 0.05), Vec3::Zero(), 30).in_contact);
   // Friction drags against the motion (+x): tilts the raw estimate, not the compensated one.
   const Vec3 sensed(-0.3, 0.0, 1.0);  // 1 N normal + 0.3 N drag
@@ -81,13 +81,15 @@ TEST(Raster, CoversThePolygonAtTheSpacingAtConstantSpeed) {
     const Eigen::Vector2d p(u(rng), u(rng));
     bool in = true;
     for (Eigen::Index j = 0; j < plan.polygon.rows(); ++j) {
-      const Eigen::Vector2d a = plan.polygon.row(j), b = plan.polygon.row((j + 1) % plan.polygon.rows());
+      const Eigen::Vector2d a = plan.polygon.row(j),
+                            b = plan.polygon.row((j + 1) % plan.polygon.rows());
       in = in && ((b - a).x() * (p - a).y() - (b - a).y() * (p - a).x()) >= 0.0;
     }
     if (!in) continue;
     ++inside;
     double best = 1e9;
-    for (double t = 0.0; t <= plan.duration(); t += 0.05) best = std::min(best, (plan.at(t) - p).norm());
+    for (double t = 0.0; t <= plan.duration(); t += 0.05)
+      best = std::min(best, (plan.at(t) - p).norm());
     EXPECT_LE(best, o.line_spacing_m / 2 + 1e-4) << p.transpose();
   }
   EXPECT_GT(inside, 300);

@@ -14,7 +14,8 @@ inline geometry::TriangleMesh plane_through(const Vec3& center, const Vec3& norm
   o.size_x = o.size_y = size;
   o.cells_x = o.cells_y = 12;
   geometry::TriangleMesh m = geometry::make_height_field([](double, double) { return 0.0; }, o);
-  const Mat3 R = Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), normal.normalized()).toRotationMatrix();
+  const Mat3 R =
+      Eigen::Quaterniond::FromTwoVectors(Vec3::UnitZ(), normal.normalized()).toRotationMatrix();
   m.vertices = (m.vertices * R.transpose()).rowwise() + center.transpose();
   geometry::compute_normals(m);
   return m;

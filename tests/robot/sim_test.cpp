@@ -115,7 +115,8 @@ TEST(SimForceSensor, NoiseBiasAndQuantizationAtTheSensorsLevels) {
   const Vec3 mean = sum / n;
   const Vec3 sd = (sum2 / n - mean.cwiseProduct(mean)).cwiseSqrt();
   EXPECT_LT((mean - (truth.force + o.force_bias_N)).norm(), 0.003);
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(sd[k], std::hypot(o.force_noise_N, o.force_resolution_N / std::sqrt(12.0)), 0.003);
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(sd[k], std::hypot(o.force_noise_N, o.force_resolution_N / std::sqrt(12.0)), 0.003);
   EXPECT_DOUBLE_EQ(a.measured_cf().time, (n - 1) * 1e-3);
 }
 
@@ -123,7 +124,7 @@ TEST(PhantomContact, SpringDamperNormalForceAndCoulombFriction) {
   ContactOptions o;
   o.friction = 0.3;
   const PhantomContact plane(testing::plane_through(Vec3::Zero(), Vec3::UnitZ()), o);
-  EXPECT_FALSE(plane.contact(Vec3(0, 0, 0.004), Vec3::Zero()).touching);  // 1 mm clear
+  EXPECT_FALSE(plane.contact(Vec3(0, 0, 0.004), Vec3::Zero()).touching);              // 1 mm clear
   const ContactState s = plane.contact(Vec3(0.01, 0, 0.002), Vec3(0.01, 0, -0.001));  // 1 mm in
   ASSERT_TRUE(s.touching);
   const double fn = 500.0 * 0.001 + 2.0 * 0.001;
@@ -166,10 +167,47 @@ TEST(SimStage, VelocityLoopTracksDespiteFriction) {
 
 // The user study without people: an operator meaning to trace a VF curve aims 1.5 mm beside it
 // (a perception bias) and trembles; the curve VF pulls the hand onto the curve.
+TEST(OperatingState, DisabledArmsRefuseCommandsAndGoSafe) {
+  SimMtm mtm;
+  Wrench w;
+  w.force = Vec3(1, 0, 0);
+  mtm.servo_cf(w);
+  mtm.disable();
+  EXPECT_EQ(mtm.operating_state(), OperatingState::disabled);
+  EXPECT_EQ(mtm.servo_cf(w), Status::not_ready);
+  EXPECT_EQ(mtm.servo_ci(ImpedanceSpec{}), Status::not_ready);
+  mtm.step(Vec3::Zero());
+  EXPECT_EQ(mtm.rendered_force(), Vec3::Zero());  // no force on the hand
+  mtm.enable();
+  EXPECT_EQ(mtm.servo_cf(w), Status::ok);
+
+  SimPsm psm;
+  JointVector goal = JointVector::Zero();
+  goal.head<6>() << 0.5, 0.3, 0.15, 0, 0, 0;
+  psm.servo_jp(goal);
+  for (int i = 0; i < 20; ++i) psm.step();
+  psm.disable();
+  EXPECT_EQ(psm.servo_jp(goal), Status::not_ready);
+  const Vec6 held = psm.q();
+  for (int i = 0; i < 2000; ++i) psm.step();
+  EXPECT_LT((psm.q() - held).norm(), 0.02);  // braked to a stop near where it was
+
+  SimStage stage;
+  Pose target = Pose::Identity();
+  target.translation() = Vec3(0.01, -0.005, 0.002);
+  ASSERT_EQ(stage.servo_cp(target), Status::ok);
+  for (int i = 0; i < 3000; ++i) stage.step();
+  EXPECT_LT((stage.position() - target.translation()).norm(), 1e-5);  // position-controlled
+  stage.disable();
+  EXPECT_EQ(stage.servo_cv(Twist{}), Status::not_ready);
+  EXPECT_EQ(stage.servo_cp(target), Status::not_ready);
+}
+
 TEST(OperatorModel, ACurveFixtureCutsTheTracingError) {
   const geometry::MeshClosestPoint plane(testing::plane_through(Vec3::Zero(), Vec3::UnitZ()));
   geometry::Points curve(41, 3);
-  for (int i = 0; i < 41; ++i) curve.row(i) << -0.04 + 0.002 * i, 0.01 * std::sin(0.05 * i * 2), 0.0;
+  for (int i = 0; i < 41; ++i)
+    curve.row(i) << -0.04 + 0.002 * i, 0.01 * std::sin(0.05 * i * 2), 0.0;
   geometry::Points intended = curve;
   intended.col(1).array() += 0.0015;
   auto run = [&](bool with_vf) {
@@ -199,8 +237,8 @@ TEST(OperatorModel, ACurveFixtureCutsTheTracingError) {
     return std::sqrt(sum2 / n);
   };
   const double without = run(false), with = run(true);
-  EXPECT_GT(without, 0.0012);       // the bias shows without help
-  EXPECT_LT(with, 0.6 * without);   // the VF pulls the trace onto the curve
+  EXPECT_GT(without, 0.0012);      // the bias shows without help
+  EXPECT_LT(with, 0.6 * without);  // the VF pulls the trace onto the curve
   EXPECT_THROW(OperatorModel(curve.topRows(1)), std::invalid_argument);
 }
 

@@ -6,8 +6,8 @@
 
 namespace vfreg::robot {
 
-CartesianMlcOutput CartesianMlc::update(const HybridCommand& c, const Vec3& x,
-                                        const Vec3& f_sensed, bool in_contact, double dt) {
+CartesianMlcOutput CartesianMlc::update(const HybridCommand& c, const Vec3& x, const Vec3& f_sensed,
+                                        bool in_contact, double dt) {
   CartesianMlcOutput out;
   if (!c.x_des.allFinite() || !c.x_dot_ff.allFinite() || !c.n.allFinite() || !x.allFinite() ||
       !f_sensed.allFinite() || !(dt > 0.0))

@@ -10,7 +10,7 @@ Twist psm_admittance(const PsmAdmittanceInput& in, const PsmAdmittanceOptions& o
   const Vec3 x = in.T_base_tip.translation();
   if (!c.x_des.allFinite() || !c.x_dot_ff.allFinite() || !c.n.allFinite() || !x.allFinite() ||
       !in.f_sensed.allFinite())
-    return out;  // zero velocity: hold
+    return out;                                                             // zero velocity: hold
   const Vec3 x_dot_des = o.position_gain_1_s * (c.x_des - x) + c.x_dot_ff;  // resolved rates
   Vec3 x_dot = x_dot_des;
   if (c.n.squaredNorm() > 0.0) {

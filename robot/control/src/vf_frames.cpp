@@ -47,7 +47,7 @@ ImpedanceSpec curve_following(const geometry::MeshClosestPoint& surface,
   const Vec3 z = on_surface.normal.squaredNorm() > 0.5 ? on_surface.normal : Vec3::UnitZ();
   s.enabled = true;
   s.p_c = c.point;
-  s.R_c = frame_from(z, c.tangent);  // X along the tangent (free), Y = Z × X
+  s.R_c = frame_from(z, c.tangent);              // X along the tangent (free), Y = Z × X
   s.k_pos.y() = s.k_neg.y() = -o.stiffness_N_m;  // restoring on both sides of the curve
   s.b_pos.y() = s.b_neg.y() = -o.damping_N_s_m;
   return s;

@@ -32,8 +32,8 @@ const ContactEstimate& ContactEstimator::update(const Vec3& f_s, const Vec3& x_e
   e_.force_N = magnitude;
   e_.in_contact = e_.in_contact ? magnitude > o_.contact_off_N : magnitude > o_.contact_on_N;
   if (e_.in_contact) {
-    e_.normal = mean / magnitude;                      // n̂ = f̄_s / ‖f̄_s‖
-    e_.point = x_ee - e_.normal * o_.probe_radius_m;   // x_cont = x_EE − n̂·r
+    e_.normal = mean / magnitude;                     // n̂ = f̄_s / ‖f̄_s‖
+    e_.point = x_ee - e_.normal * o_.probe_radius_m;  // x_cont = x_EE − n̂·r
   }
   return e_;
 }

@@ -83,7 +83,8 @@ RasterPlan plan_raster(const geometry::Points& refs, const RasterOptions& o) {
   const double step = height / lines;
   std::vector<double> ys;
   for (int k = 0; k < lines; ++k) ys.push_back(slo.y() + (k + 0.5) * step);
-  if (std::abs(start.y() - shi.y()) < std::abs(start.y() - slo.y())) std::reverse(ys.begin(), ys.end());
+  if (std::abs(start.y() - shi.y()) < std::abs(start.y() - slo.y()))
+    std::reverse(ys.begin(), ys.end());
   std::vector<V2> path = {start};
   bool forward = std::abs(start.x() - slo.x()) <= std::abs(start.x() - shi.x());
   for (double y : ys) {

@@ -21,7 +21,7 @@ WristResult wrist_objective(const Mat3& R, const Vec3& normal, const Vec3& motio
   const Vec3 n = normal.normalized();
   const Vec3 z_g = R.col(2), x_g = R.col(0);
   const Vec3 ye = y_e(n, motion);
-  const Vec3 x_perp = x_g - x_g.dot(n) * n;  // Ω̄·x̂_g, eq. 1 with N = n̂
+  const Vec3 x_perp = x_g - x_g.dot(n) * n;    // Ω̄·x̂_g, eq. 1 with N = n̂
   r.objective = n.dot(-z_g) + ye.dot(x_perp);  // eq. 2
   r.gamma = std::acos(std::clamp(n.dot(-z_g), -1.0, 1.0));
   const double xp = x_perp.norm();

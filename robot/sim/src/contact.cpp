@@ -9,8 +9,9 @@ PhantomContact::PhantomContact(geometry::TriangleMesh mesh_m, const ContactOptio
     : surface_(std::move(mesh_m)), o_(o) {
   if (!(o.probe_radius_m > 0.0) || !(o.stiffness_N_m > 0.0) || o.damping_N_s_m < 0.0 ||
       o.friction < 0.0 || !(o.slip_speed_m_s > 0.0))
-    throw std::invalid_argument("PhantomContact: radius, stiffness and slip speed must be > 0, "
-                                "damping and friction >= 0");
+    throw std::invalid_argument(
+        "PhantomContact: radius, stiffness and slip speed must be > 0, "
+        "damping and friction >= 0");
 }
 
 geometry::TriangleMesh PhantomContact::deformed_mesh_m(const phantom::Phantom& ph) {

@@ -4,7 +4,9 @@
 
 namespace vfreg::robot {
 
-FtSensorOptions FtSensorOptions::nano17() { return {}; }
+FtSensorOptions FtSensorOptions::nano17() {
+  return {};
+}
 
 FtSensorOptions FtSensorOptions::gamma() {
   FtSensorOptions o;
@@ -25,8 +27,8 @@ void SimForceSensor::read(double time) {
   for (int i = 0; i < 3; ++i) {
     measured_.wrench.force[i] =
         sample(truth_.force[i], o_.force_bias_N[i], o_.force_noise_N, o_.force_resolution_N);
-    measured_.wrench.torque[i] = sample(truth_.torque[i], o_.torque_bias_Nm[i],
-                                        o_.torque_noise_Nm, o_.torque_resolution_Nm);
+    measured_.wrench.torque[i] =
+        sample(truth_.torque[i], o_.torque_bias_Nm[i], o_.torque_noise_Nm, o_.torque_resolution_Nm);
   }
   measured_.time = time;
 }

@@ -26,7 +26,15 @@ Twist SimMtm::measured_cv() const {
   return t;
 }
 
+void SimMtm::disable() {
+  state_ = OperatingState::disabled;
+  wrench_ = {};
+  spec_ = {};
+  impedance_mode_ = false;
+}
+
 Status SimMtm::servo_cf(const Wrench& w) {
+  if (state_ != OperatingState::enabled) return Status::not_ready;
   if (!w.force.allFinite() || !w.torque.allFinite()) return Status::invalid;
   wrench_ = w;
   impedance_mode_ = false;
@@ -34,6 +42,7 @@ Status SimMtm::servo_cf(const Wrench& w) {
 }
 
 Status SimMtm::servo_ci(const ImpedanceSpec& s) {
+  if (state_ != OperatingState::enabled) return Status::not_ready;
   if (!s.R_c.allFinite() || !s.p_c.allFinite() || !s.k_pos.allFinite() || !s.k_neg.allFinite() ||
       !s.b_pos.allFinite() || !s.b_neg.allFinite() || !s.a_pos.allFinite() || !s.a_neg.allFinite())
     return Status::invalid;
@@ -49,7 +58,8 @@ void SimMtm::step(const Vec3& hand) {
   const double n = f.norm();
   if (n > o_.max_force_N) f *= o_.max_force_N / n;
   rendered_ = f;
-  const Vec3 a = ((hand.allFinite() ? hand : Vec3::Zero()) + f - o_.damping_N_s_m * v_) / o_.mass_kg;
+  const Vec3 a =
+      ((hand.allFinite() ? hand : Vec3::Zero()) + f - o_.damping_N_s_m * v_) / o_.mass_kg;
   v_ += a * dt;  // semi-implicit Euler
   p_ += v_ * dt;
 }

@@ -33,7 +33,14 @@ JointState SimPsm::measured_js() const {
   return s;
 }
 
+void SimPsm::disable() {
+  state_ = OperatingState::disabled;
+  goal_ = setpoint_ = q_;  // hold here (the brakes' job on the real arm)
+  goal_velocity_.setZero();
+}
+
 Status SimPsm::servo_jp(const JointVector& goal) {
+  if (state_ != OperatingState::enabled) return Status::not_ready;
   const Vec6 g = goal.head<6>();
   if (!g.allFinite()) return Status::invalid;
   const Vec6 next = g.cwiseMax(k_.lower()).cwiseMin(k_.upper());  // never past the joint limits

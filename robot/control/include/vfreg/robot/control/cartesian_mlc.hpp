@@ -9,10 +9,10 @@
 namespace vfreg::robot {
 
 struct CartesianMlcOptions {
-  double position_gain_1_s = 5.0;   // ẋ_des = K·(x_des − x) + ẋ_ff
+  double position_gain_1_s = 5.0;  // ẋ_des = K·(x_des − x) + ẋ_ff
   double admittance_m_s_N = 0.005;  // ẋ_adm = −k·(f_des − n̂ᵀf_s)·n̂ (out of contact: approach)
-  double force_integral_1_s = 10.0; // ∫ of the force error added to the force command
-  double max_integral_N = 2.0;      // anti-windup
+  double force_integral_1_s = 10.0;  // ∫ of the force error added to the force command
+  double max_integral_N = 2.0;       // anti-windup
   double max_speed_m_s = 0.02;
 };
 

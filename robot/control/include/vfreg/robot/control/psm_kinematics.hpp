@@ -21,7 +21,7 @@ struct DhJoint {
 
 struct PsmKinematics {
   std::array<DhJoint, 6> joints;
-  Pose tool_tip;  // from the last DH frame to the tip (the table's tooltip offset)
+  Pose tool_tip;                 // from the last DH frame to the tip (the table's tooltip offset)
   Pose base = Pose::Identity();  // T_base_rcm
 
   static PsmKinematics large_needle_driver();

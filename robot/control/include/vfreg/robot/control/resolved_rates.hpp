@@ -19,9 +19,9 @@ struct ResolvedRateOptions {
 
 struct ResolvedRateResult {
   Vec6 q_dot = Vec6::Zero();
-  double damping = 0.0;     // λ used
-  int locked_joints = 0;    // joints held at a limit
-  double scale = 1.0;       // < 1 when the joint velocity limits scaled the motion down
+  double damping = 0.0;   // λ used
+  int locked_joints = 0;  // joints held at a limit
+  double scale = 1.0;     // < 1 when the joint velocity limits scaled the motion down
 };
 
 // q̇ with J·q̇ ≈ [v; ω] (base frame), for one cycle of length dt from q.

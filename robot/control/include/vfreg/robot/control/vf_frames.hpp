@@ -16,8 +16,8 @@ struct SurfaceFollowingOptions {
 
 struct CurveFollowingOptions {
   double activation_distance_m = 0.005;  // the curve VF renders only this close to the curve
-  double stiffness_N_m = 400.0;  // |k±| along Y (across the curve, in the tangent plane)
-  double damping_N_s_m = 3.0;    // |b±| along Y
+  double stiffness_N_m = 400.0;          // |k±| along Y (across the curve, in the tangent plane)
+  double damping_N_s_m = 3.0;            // |b±| along Y
 };
 
 // Fig. 7: origin the closest surface point, +Z its normal, k⁺ = 0 and a large negative k⁻ on Z

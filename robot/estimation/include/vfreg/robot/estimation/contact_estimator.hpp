@@ -12,19 +12,19 @@
 namespace vfreg::robot {
 
 struct ContactEstimatorOptions {
-  double probe_radius_m = 0.003;      // r of the ball probe
-  double contact_on_N = 0.15;         // contact starts above this force
-  double contact_off_N = 0.08;        // and ends below this one
-  bool friction_compensation = false; // remove the force component along the tip velocity
-  double min_speed_m_s = 1e-4;        // below it, no friction compensation
+  double probe_radius_m = 0.003;       // r of the ball probe
+  double contact_on_N = 0.15;          // contact starts above this force
+  double contact_off_N = 0.08;         // and ends below this one
+  bool friction_compensation = false;  // remove the force component along the tip velocity
+  double min_speed_m_s = 1e-4;         // below it, no friction compensation
 };
 
 struct ContactEstimate {
   bool in_contact = false;
-  Vec3 normal = Vec3::Zero();   // n̂, unit, out of the surface; zero until in contact
-  Vec3 point = Vec3::Zero();    // x_cont
-  double force_N = 0.0;         // ‖f̄_s‖
-  int samples = 0;              // in the average (≤ 30)
+  Vec3 normal = Vec3::Zero();  // n̂, unit, out of the surface; zero until in contact
+  Vec3 point = Vec3::Zero();   // x_cont
+  double force_N = 0.0;        // ‖f̄_s‖
+  int samples = 0;             // in the average (≤ 30)
 };
 
 class ContactEstimator {

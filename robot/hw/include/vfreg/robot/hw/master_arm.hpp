@@ -12,8 +12,8 @@ namespace vfreg::robot {
 // base frame and per-axis gains for the positive and negative side of each error component.
 struct ImpedanceSpec {
   bool enabled = false;
-  Mat3 R_c = Mat3::Identity();  // axes of {C} in the base frame
-  Vec3 p_c = Vec3::Zero();      // origin of {C}, m
+  Mat3 R_c = Mat3::Identity();                      // axes of {C} in the base frame
+  Vec3 p_c = Vec3::Zero();                          // origin of {C}, m
   Vec3 k_pos = Vec3::Zero(), k_neg = Vec3::Zero();  // stiffness, N/m
   Vec3 b_pos = Vec3::Zero(), b_neg = Vec3::Zero();  // damping, N·s/m
   Vec3 a_pos = Vec3::Zero(), a_neg = Vec3::Zero();  // force bias, N
@@ -24,10 +24,13 @@ class MasterArm {
   virtual ~MasterArm() = default;
   virtual Capabilities capabilities() const = 0;
 
-  virtual void read(double time) = 0;  // RT-safe
-  virtual Pose measured_cp() const = 0;  // T_base_tip
+  virtual void read(double time) = 0;     // RT-safe
+  virtual Pose measured_cp() const = 0;   // T_base_tip
   virtual Twist measured_cv() const = 0;  // in the base frame
   virtual OperatingState operating_state() const = 0;
+  // CRTK state commands. Disabled: servo_* answer not_ready and nothing is rendered.
+  virtual void enable() = 0;
+  virtual void disable() = 0;
 
   // A wrench on the operator's hand, base frame. RT-safe.
   virtual Status servo_cf(const Wrench& wrench) = 0;

@@ -17,12 +17,27 @@ class SlaveArm {
   virtual Twist measured_cv() const = 0;  // base frame
   virtual JointState measured_js() const = 0;
   virtual OperatingState operating_state() const = 0;
+  // CRTK state commands. Disabled: servo_* answer not_ready and the arm holds where it is.
+  virtual void enable() = 0;
+  virtual void disable() = 0;
 
-  virtual Status servo_cp(const Pose& goal) { (void)goal; return Status::not_supported; }
-  virtual Status servo_cv(const Twist& velocity) { (void)velocity; return Status::not_supported; }
-  virtual Status servo_jp(const JointVector& goal) { (void)goal; return Status::not_supported; }
+  virtual Status servo_cp(const Pose& goal) {
+    (void)goal;
+    return Status::not_supported;
+  }
+  virtual Status servo_cv(const Twist& velocity) {
+    (void)velocity;
+    return Status::not_supported;
+  }
+  virtual Status servo_jp(const JointVector& goal) {
+    (void)goal;
+    return Status::not_supported;
+  }
   // A wrench the tip applies to the environment, base frame (force-controlled axes).
-  virtual Status servo_cf(const Wrench& wrench) { (void)wrench; return Status::not_supported; }
+  virtual Status servo_cf(const Wrench& wrench) {
+    (void)wrench;
+    return Status::not_supported;
+  }
   virtual void write(double time) = 0;
 };
 

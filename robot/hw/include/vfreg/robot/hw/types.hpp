@@ -31,7 +31,7 @@ constexpr int kMaxJoints = 7;
 using JointVector = Eigen::Matrix<double, kMaxJoints, 1>;
 
 struct JointState {
-  int count = 0;  // joints in use (6 for the PSM)
+  int count = 0;                               // joints in use (6 for the PSM)
   JointVector position = JointVector::Zero();  // rad or m
   JointVector velocity = JointVector::Zero();
   JointVector effort = JointVector::Zero();
@@ -50,11 +50,13 @@ enum class Status {
 
 // What a backend can do.
 struct Capabilities {
-  double rate_hz = 1000.0;        // its low-level loop rate
-  bool has_orientation = true;    // false: positions only (the Cartesian stage, a 3-D device)
+  double rate_hz = 1000.0;      // its low-level loop rate
+  bool has_orientation = true;  // false: positions only (the Cartesian stage, a 3-D device)
   bool servo_cp = false, servo_cv = false, servo_jp = false, servo_cf = false, servo_ci = false;
 };
 
-inline bool finite(const Vec3& v) { return v.allFinite(); }
+inline bool finite(const Vec3& v) {
+  return v.allFinite();
+}
 
 }  // namespace vfreg::robot

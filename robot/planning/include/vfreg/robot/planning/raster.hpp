@@ -14,6 +14,9 @@ namespace vfreg::robot {
 struct RasterOptions {
   double line_spacing_m = 0.0025;
   double speed_m_s = 0.001;  // 1 mm/s for the Cartesian robot; 4 mm/s for the PSM
+
+  static RasterOptions cartesian() { return {}; }
+  static RasterOptions psm() { return {0.0025, 0.004}; }
 };
 
 using Points2 = Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>;

@@ -11,16 +11,16 @@ namespace vfreg::robot {
 
 struct WristOptimizerOptions {
   int iterations = 200;
-  double step = 0.5;               // gradient step in the null space of the position task
-  double position_gain = 1.0;      // pulls the tip back to p_des each step (fraction of error)
-  double limit_margin = 1e-3;      // rad / m inside each joint limit
+  double step = 0.5;           // gradient step in the null space of the position task
+  double position_gain = 1.0;  // pulls the tip back to p_des each step (fraction of error)
+  double limit_margin = 1e-3;  // rad / m inside each joint limit
 };
 
 struct WristResult {
   Vec6 q = Vec6::Zero();
-  double objective = 0.0;   // eq. 2, at most 2
-  double gamma = 0.0;       // rad, angle between ẑ_g and −n̂
-  double phi = 0.0;         // rad, angle between ŷ_e and x̂_g projected on the tangent plane
+  double objective = 0.0;  // eq. 2, at most 2
+  double gamma = 0.0;      // rad, angle between ẑ_g and −n̂
+  double phi = 0.0;        // rad, angle between ŷ_e and x̂_g projected on the tangent plane
   double position_error_m = 0.0;
 };
 

@@ -13,10 +13,10 @@ namespace vfreg::robot {
 
 struct ContactOptions {
   double probe_radius_m = 0.003;
-  double stiffness_N_m = 500.0;       // tissue-like silicone
+  double stiffness_N_m = 500.0;  // tissue-like silicone
   double damping_N_s_m = 2.0;
-  double friction = 0.0;              // Coulomb μ
-  double slip_speed_m_s = 1e-4;       // friction ramps in below this sliding speed (no chatter)
+  double friction = 0.0;         // Coulomb μ
+  double slip_speed_m_s = 1e-4;  // friction ramps in below this sliding speed (no chatter)
 };
 
 struct ContactState {

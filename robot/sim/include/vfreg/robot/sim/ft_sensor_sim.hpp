@@ -10,9 +10,9 @@ namespace vfreg::robot {
 
 struct FtSensorOptions {
   double rate_hz = 1000.0;
-  double force_resolution_N = 1.0 / 160.0;   // Nano17 (REFERENCE.md; unverified there)
+  double force_resolution_N = 1.0 / 160.0;  // Nano17 (REFERENCE.md; unverified there)
   double torque_resolution_Nm = 1.0 / 32000.0;
-  double force_noise_N = 1.0 / 160.0;         // white noise, one standard deviation per axis
+  double force_noise_N = 1.0 / 160.0;  // white noise, one standard deviation per axis
   double torque_noise_Nm = 1.0 / 32000.0;
   Vec3 force_bias_N = Vec3::Zero();
   Vec3 torque_bias_Nm = Vec3::Zero();

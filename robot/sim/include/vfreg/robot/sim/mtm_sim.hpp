@@ -10,10 +10,10 @@ namespace vfreg::robot {
 
 struct MtmSimOptions {
   double rate_hz = 1500.0;
-  double mass_kg = 0.25;           // apparent mass at the handle
-  double damping_N_s_m = 1.0;      // joint friction seen at the handle
-  double max_force_N = 10.0;       // the motors saturate
-  Vec3 initial = Vec3::Zero();     // m
+  double mass_kg = 0.25;        // apparent mass at the handle
+  double damping_N_s_m = 1.0;   // joint friction seen at the handle
+  double max_force_N = 10.0;    // the motors saturate
+  Vec3 initial = Vec3::Zero();  // m
 };
 
 class SimMtm final : public MasterArm {
@@ -24,13 +24,15 @@ class SimMtm final : public MasterArm {
   void read(double time) override { (void)time; }
   Pose measured_cp() const override;
   Twist measured_cv() const override;
-  OperatingState operating_state() const override { return OperatingState::enabled; }
+  OperatingState operating_state() const override { return state_; }
+  void enable() override { state_ = OperatingState::enabled; }
+  void disable() override;
   Status servo_cf(const Wrench& wrench) override;
   Status servo_ci(const ImpedanceSpec& spec) override;
   void write(double time) override { (void)time; }
 
   // --- simulation
-  void step(const Vec3& hand_force_N);  // one LLC period
+  void step(const Vec3& hand_force_N);               // one LLC period
   Vec3 rendered_force() const { return rendered_; }  // what the motors applied last period
   double dt() const { return 1.0 / o_.rate_hz; }
 
@@ -38,6 +40,7 @@ class SimMtm final : public MasterArm {
   MtmSimOptions o_;
   Vec3 p_, v_ = Vec3::Zero(), rendered_ = Vec3::Zero();
   bool impedance_mode_ = false;
+  OperatingState state_ = OperatingState::enabled;
   Wrench wrench_;
   ImpedanceSpec spec_;
 };

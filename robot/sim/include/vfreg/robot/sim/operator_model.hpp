@@ -13,11 +13,11 @@
 namespace vfreg::robot {
 
 struct OperatorOptions {
-  double speed_m_s = 0.005;        // along the intended path
-  double lag_s = 0.15;             // first-order lag of the aim behind the intention
-  double tremor_m = 1e-4;          // amplitude of the tremor
+  double speed_m_s = 0.005;  // along the intended path
+  double lag_s = 0.15;       // first-order lag of the aim behind the intention
+  double tremor_m = 1e-4;    // amplitude of the tremor
   double tremor_hz = 9.0;
-  double noise_m = 3e-5;           // white jitter of the aim
+  double noise_m = 3e-5;  // white jitter of the aim
   double hand_stiffness_N_m = 150.0;
   double hand_damping_N_s_m = 4.0;
   std::uint64_t seed = 1;

@@ -15,8 +15,8 @@ namespace vfreg::robot {
 struct PsmSimOptions {
   double rate_hz = 1000.0;
   double position_gain_1_s = 150.0;  // LLC: q̇ = K·(q_goal − q) + feed-forward
-  Vec6 max_velocity = (Vec6() << 1.5, 1.5, 0.2, 3.0, 3.0, 3.0).finished();       // rad/s, m/s
-  Vec6 max_acceleration = (Vec6() << 20, 20, 4, 40, 40, 40).finished();          // rad/s², m/s²
+  Vec6 max_velocity = (Vec6() << 1.5, 1.5, 0.2, 3.0, 3.0, 3.0).finished();  // rad/s, m/s
+  Vec6 max_acceleration = (Vec6() << 20, 20, 4, 40, 40, 40).finished();     // rad/s², m/s²
   double lateral_stiffness_N_m = 0.0;  // 0: rigid; e.g. 2000 for a slender shaft
   Vec6 initial = (Vec6() << 0.0, 0.0, 0.12, 0.0, 0.0, 0.0).finished();
 };
@@ -31,14 +31,16 @@ class SimPsm final : public SlaveArm {
   Pose measured_cp() const override { return measured_cp_; }
   Twist measured_cv() const override { return measured_cv_; }
   JointState measured_js() const override;
-  OperatingState operating_state() const override { return OperatingState::enabled; }
+  OperatingState operating_state() const override { return state_; }
+  void enable() override { state_ = OperatingState::enabled; }
+  void disable() override;
   Status servo_jp(const JointVector& goal) override;
   void write(double time) override { (void)time; }
 
   // --- simulation
-  void step();                                        // one LLC period
+  void step();                                             // one LLC period
   void apply_tip_force(const Vec3& f) { tip_force_ = f; }  // from the environment, base frame
-  Vec3 true_tip() const;                              // with the shaft's deflection
+  Vec3 true_tip() const;                                   // with the shaft's deflection
   Vec3 true_tip_velocity() const { return measured_cv_.linear; }
   const PsmKinematics& kinematics() const { return k_; }
   const Vec6& q() const { return q_; }
@@ -48,10 +50,11 @@ class SimPsm final : public SlaveArm {
   PsmSimOptions o_;
   PsmKinematics k_;
   Vec6 q_, q_dot_ = Vec6::Zero(), goal_;
-  Vec6 setpoint_;                        // the LLC's own setpoint, moving toward goal_
-  Vec6 goal_velocity_ = Vec6::Zero();    // goal change per second, from the goals' spacing
+  Vec6 setpoint_;                      // the LLC's own setpoint, moving toward goal_
+  Vec6 goal_velocity_ = Vec6::Zero();  // goal change per second, from the goals' spacing
   int steps_since_goal_ = 1;
   Vec3 tip_force_ = Vec3::Zero();
+  OperatingState state_ = OperatingState::enabled;
   Pose measured_cp_ = Pose::Identity();
   Twist measured_cv_;
 };

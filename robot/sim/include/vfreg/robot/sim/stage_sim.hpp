@@ -15,8 +15,10 @@ struct StageSimOptions {
   Vec3 viscous_N_s_m = Vec3::Constant(3.0);
   Vec3 coulomb_N = Vec3::Constant(0.15);
   double stiction_speed_m_s = 1e-5;
-  double velocity_gain_1_s = 60.0;     // LLC velocity loop: u = m·K·(v_cmd − v) + compensation
-  double force_damping_N_s_m = 40.0;   // active damping along the force-controlled direction
+  double velocity_gain_1_s = 60.0;  // LLC velocity loop: u = m·K·(v_cmd − v) + compensation
+  double position_gain_1_s = 10.0;  // servo_cp: v_cmd = K·(x_goal − x), capped
+  double max_speed_m_s = 0.05;
+  double force_damping_N_s_m = 40.0;  // active damping along the force-controlled direction
   double max_force_N = 20.0;
   Vec3 initial = Vec3::Zero();
 };
@@ -30,7 +32,10 @@ class SimStage final : public SlaveArm {
   Pose measured_cp() const override;
   Twist measured_cv() const override;
   JointState measured_js() const override;
-  OperatingState operating_state() const override { return OperatingState::enabled; }
+  OperatingState operating_state() const override { return state_; }
+  void enable() override { state_ = OperatingState::enabled; }
+  void disable() override;
+  Status servo_cp(const Pose& goal) override;  // a position goal: the velocity loop drives to it
   Status servo_cv(const Twist& velocity) override;
   Status servo_cf(const Wrench& wrench) override;
   void write(double time) override { (void)time; }
@@ -44,7 +49,11 @@ class SimStage final : public SlaveArm {
 
  private:
   StageSimOptions o_;
-  Vec3 x_, v_ = Vec3::Zero(), v_cmd_ = Vec3::Zero(), f_cmd_ = Vec3::Zero(), external_ = Vec3::Zero();
+  Vec3 x_, v_ = Vec3::Zero(), v_cmd_ = Vec3::Zero(), f_cmd_ = Vec3::Zero(),
+           external_ = Vec3::Zero();
+  Vec3 x_goal_ = Vec3::Zero();
+  bool position_mode_ = false;
+  OperatingState state_ = OperatingState::enabled;
 };
 
 }  // namespace vfreg::robot
