@@ -237,6 +237,8 @@ TEST(OperatorModel, ACurveFixtureCutsTheTracingError) {
     return std::sqrt(sum2 / n);
   };
   const double without = run(false), with = run(true);
+  std::printf("tracing error RMS: %.3f mm without the curve VF, %.3f mm with it\n", without * 1e3,
+              with * 1e3);
   EXPECT_GT(without, 0.0012);      // the bias shows without help
   EXPECT_LT(with, 0.6 * without);  // the VF pulls the trace onto the curve
   EXPECT_THROW(OperatorModel(curve.topRows(1)), std::invalid_argument);
