@@ -16,7 +16,7 @@ struct RegisterArgs {
   std::string fixed, moving, out, apply, apply_out, report;
   std::string mode = "nonrigid";
   std::string solver = "auto";
-  double w = 0.1, beta = 40.0, lambda = 10.0, tolerance = 1e-6;
+  double w = 0.1, beta = 20.0, lambda = 10.0, tolerance = 1e-6;  // DReg's defaults
   int max_iterations = 150, rank = 0;
 };
 

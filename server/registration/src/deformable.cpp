@@ -88,6 +88,12 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
   no.centroid_weights = cover;
   no.rigid_part = o.rigid_part;
   no.regularization_sigma2 = o.regularization_sigma_mm * o.regularization_sigma_mm;
+  no.tangential_weight = o.tangential_weight;
+  if (Y.has_normals() && no.tangential_weight < 1.0) {
+    // Y's normals turned with the rigid stage, into the frame of the set the nonrigid stage moves.
+    const auto& rs = std::get<RigidStage>(rigid.transform.stages().front());
+    no.moving_normals = rs.similarity.apply_to_normals(Y.normals);
+  }
   relay(no.progress);
   RegistrationResult r = register_nonrigid(X.points, rigid.moved, no);
   std::vector<Stage> stages = rigid.transform.stages();

@@ -30,6 +30,20 @@ std::unique_ptr<MotionField> make_motion_field(const Points& Y, const NonrigidOp
   if (Y.rows() <= o.dense_max_points) return make_dense(Y, gaussian, o.backend);
   return make_lowrank(Y, gaussian, o);
 }
+// PX with each centroid's pull PX_m − P1_m·T_m split along its normal n_m: the normal part kept,
+// the tangential part scaled by `alpha` (point-to-plane when 0). No division: finite as P1 → 0.
+Points plane_targets(const EStepResult& e, const Points& T, const Points& normals, double alpha) {
+  Points out(T.rows(), 3);
+  for (Eigen::Index m = 0; m < T.rows(); ++m) {
+    const Eigen::RowVector3d base = e.P1[m] * T.row(m);
+    const Eigen::RowVector3d pull = e.PX.row(m) - base;
+    const Eigen::RowVector3d n = normals.row(m);
+    const Eigen::RowVector3d along = n * pull.dot(n);
+    out.row(m) = base + along + alpha * (pull - along);
+  }
+  return out;
+}
+
 }  // namespace detail
 
 RegistrationResult register_nonrigid(const Points& X, const Points& Y, const NonrigidOptions& o) {
@@ -51,6 +65,14 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
   if (!(o.regularization_sigma2 >= 0.0) || !std::isfinite(o.regularization_sigma2)) {
     bad("register_nonrigid: regularization_sigma2 must be >= 0");
   }
+  if (!(o.tangential_weight >= 0.0 && o.tangential_weight <= 1.0))
+    bad("register_nonrigid: tangential_weight must be in [0, 1]");
+  if (o.moving_normals.rows() != 0 &&
+      (o.moving_normals.rows() != Y.rows() || !o.moving_normals.allFinite())) {
+    bad("register_nonrigid: " + std::to_string(o.moving_normals.rows()) + " moving normals for " +
+        std::to_string(Y.rows()) + " points, or not finite");
+  }
+  const bool to_planes = o.moving_normals.rows() != 0 && o.tangential_weight < 1.0;
 
   const detail::Frame frame = detail::make_frame(X, Y, o.normalize);
   const double scale2 = frame.normalization.scale * frame.normalization.scale;
@@ -69,10 +91,19 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
     stats.solver = field->name();
     stats.rank = field->rank();
     detail::Phase phase;
-    phase.mstep = [&, Yp](const Points& X, const EStepResult& e, Points& T, double& regularizer) {
+    const bool planes = to_planes && !coarse && Yp.rows() == Y.rows();
+    phase.mstep = [&, Yp, planes](const Points& X, const EStepResult& e, Points& T,
+                                  double& regularizer) {
       if (!with_similarity) {
         // Fig. 4: W from the solver at this σ², T = Y + G·W, then σ² from the weighted residuals.
-        field->solve(e, Yp, std::max(e.sigma2, reg_floor), o.lambda);
+        if (planes) {
+          EStepResult toward = e;
+          toward.PX = detail::plane_targets(e, Points(Yp + field->displacement()), o.moving_normals,
+                                    o.tangential_weight);
+          field->solve(toward, Yp, std::max(e.sigma2, reg_floor), o.lambda);
+        } else {
+          field->solve(e, Yp, std::max(e.sigma2, reg_floor), o.lambda);
+        }
         T = Yp + field->displacement();
       } else {
         // T(y) = S(y + v(y)) with only v penalized: the similarity by Procrustes against Y + v,
@@ -81,6 +112,7 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
         S = detail::procrustes(detail::moments(X, U, e), o.rigid_part == RigidPart::similarity).S;
         EStepResult back = e;
         back.PX = ((e.PX - e.P1 * S.t.transpose()) * S.R) / S.s;
+        if (planes) back.PX = detail::plane_targets(back, U, o.moving_normals, o.tangential_weight);
         field->solve(back, Yp, std::max(e.sigma2, reg_floor) / (S.s * S.s), o.lambda);
         T = S.apply(Points(Yp + field->displacement()));
       }

@@ -75,6 +75,52 @@ TEST(Deformable, ProgressNumbersBothStagesAndCancels) {
   EXPECT_EQ(r.stats.iterations, last);
 }
 
+// Scan lines 5 mm apart over a surface with a 3 mm bump pushed up: a narrow isotropic field drags
+// the model sideways onto the lines; point-to-plane pulls (tangential weight 0) bend it and leave
+// it in place.
+TEST(Deformable, PointToPlanePullsDoNotDragTheSurfaceOntoScanLines) {
+  geometry::PointSet Y;
+  const int n = 41;
+  Y.points.resize(n * n, 3);
+  Y.normals.resize(n * n, 3);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const double x = -20.0 + i, y = -20.0 + j;
+      Y.points.row(i * n + j) << x, y, 0.02 * x * y;  // a gentle saddle: no sliding symmetry
+      Y.normals.row(i * n + j) = Eigen::RowVector3d(-0.02 * y, -0.02 * x, 1.0).normalized();
+    }
+  geometry::PointSet X;
+  std::vector<Eigen::RowVector3d> rows;
+  for (double x = -20.0; x <= 20.0; x += 5.0)
+    for (double y = -20.0; y <= 20.0; y += 0.5)
+      rows.emplace_back(x, y, 0.02 * x * y + 3.0 * std::exp(-(x * x + y * y) / 128.0));
+  X.points.resize(static_cast<Eigen::Index>(rows.size()), 3);
+  for (std::size_t i = 0; i < rows.size(); ++i) X.points.row(static_cast<Eigen::Index>(i)) = rows[i];
+  auto sideways = [&](double tangential_weight) {
+    DeformableOptions o;
+    o.beta_mm = 6.0;
+    o.regularization_sigma_mm = 0.3;
+    o.lambda = 1.0;
+    o.tangential_weight = tangential_weight;
+    o.coverage_sigmas = 0.0;
+    const auto r = register_deformable(X, Y, o);
+    // The sideways motion a rigid shift does not explain: x displacement minus its mean.
+    const Eigen::VectorXd dx = r.moved.col(0) - Y.points.col(0);
+    return std::sqrt((dx.array() - dx.mean()).square().mean());
+  };
+  const double isotropic = sideways(1.0), planes = sideways(0.0);
+  std::printf("sideways x motion (RMS about its mean): isotropic %.3f mm, point-to-plane %.3f mm\n",
+              isotropic, planes);
+  EXPECT_GT(isotropic, 0.3);           // pulled toward the nearest line
+  EXPECT_LT(planes, 0.4 * isotropic);  // stays put in the plane
+  NonrigidOptions bad;
+  bad.tangential_weight = 1.5;
+  EXPECT_THROW(register_nonrigid(X.points, Y.points, bad), RegistrationError);
+  bad.tangential_weight = 0.0;
+  bad.moving_normals = Y.normals.topRows(5);
+  EXPECT_THROW(register_nonrigid(X.points, Y.points, bad), RegistrationError);
+}
+
 TEST(Deformable, RejectsBadOptions) {
   const Fixture f;
   DeformableOptions o;

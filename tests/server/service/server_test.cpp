@@ -147,13 +147,19 @@ TEST(Server, NonrigidThroughTheServerEqualsInProcess) {
   o.backend = registration::Backend::serial;
   const auto local = registration::register_by_mode(X, Y, o);
   const auto remote = s.client().register_points(X, Y, o);
-  EXPECT_EQ(remote.stats.iterations, local.stats.iterations);
+  // The server sums in TBB order, this run serially: the same run to rounding, which EM carries
+  // to a few µm on an 80 mm blob.
+  EXPECT_NEAR(remote.stats.iterations, local.stats.iterations, 2);
   EXPECT_EQ(remote.transform.kind(), local.transform.kind());
-  EXPECT_LT((remote.moved - local.moved).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((remote.moved - local.moved).cwiseAbs().maxCoeff(), 0.01);
   const geometry::Points z = blob.vertices.topRows(50) * 1.1;
   EXPECT_LT(
       (s.client().apply(remote.transform, z) - local.transform.apply(z)).cwiseAbs().maxCoeff(),
-      1e-6);
+      0.01);
+  // Apply itself is exact: the server warps z as the returned transform does here.
+  EXPECT_LT(
+      (s.client().apply(remote.transform, z) - remote.transform.apply(z)).cwiseAbs().maxCoeff(),
+      1e-12);
 }
 
 TEST(Server, ClientCancelStopsTheJobAndFreesTheSlot) {

@@ -15,7 +15,7 @@ struct ModeOptions {
   double w = 0.1;
   int max_iterations = 150;  // per stage
   double tolerance = 1e-6;
-  double beta_mm = 40.0;
+  double beta_mm = 20.0;  // DReg's default
   double lambda = 10.0;
   NonrigidSolver solver = NonrigidSolver::automatic;
   int rank = 0;

@@ -14,7 +14,7 @@ using geometry::PointSet;
 
 struct DeformableOptions {
   RigidOptions rigid;        // the pre-alignment stage
-  double beta_mm = 40.0;     // width of the motion field's Gaussian, caller's units (mm)
+  double beta_mm = 20.0;     // width of the motion field's Gaussian, caller's units (mm)
   double lambda = 10.0;      // smoothness weight of the motion field
   double w = 0.1;            // outlier weight of the nonrigid stage
   int max_iterations = 100;  // nonrigid iterations at most
@@ -28,6 +28,11 @@ struct DeformableOptions {
   double coverage_mm = 0.0;
   double unexplored_weight = 1e-3;
   RigidPart rigid_part = RigidPart::rigid;  // the nonrigid stage re-estimates a free rigid part
+  // Point-to-plane pull of the nonrigid stage where Y has normals (NonrigidOptions): the share of
+  // each centroid's tangential pull kept. 1: isotropic CPD. 0 with β = 20 mm took the phantom's
+  // 5 mm bend from ε_o 0.76 to 0.54 mm (β = 40 isotropic chases nothing but cannot bend enough;
+  // narrower isotropic fields chase the raster lines).
+  double tangential_weight = 0.0;
   NonrigidSolver solver = NonrigidSolver::automatic;
   int rank = 0;  // low-rank K; 0: automatic
   Backend backend = Backend::tbb;
