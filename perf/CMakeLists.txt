@@ -23,3 +23,8 @@ target_link_libraries(server_load PRIVATE vfreg::client vfreg::phantom vfreg::wa
 target_include_directories(server_load PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/server_process.hpp
 target_compile_definitions(server_load PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>")
 add_dependencies(server_load vfreg-server)
+
+add_executable(robot_bench robot_bench.cpp)
+target_link_libraries(robot_bench PRIVATE vfreg::robot_sim vfreg::robot_control vfreg::robot_estimation
+                                          vfreg::robot_planning vfreg::phantom benchmark::benchmark
+                                          vfreg::warnings)
