@@ -24,14 +24,14 @@ struct DeformableOptions {
   // coverage_mm, when > 0) are unexplored: their mixing weight drops to `unexplored_weight`, so
   // they follow the field instead of being pulled onto the scan's edge. coverage_sigmas = 0 and
   // coverage_mm = 0: every model point weighs the same.
-  double coverage_sigmas = 1.5;
+  double coverage_sigmas = 2.0;  // 1.5 before the point-to-plane pulls; 2.0 with them (RESULTS.md)
   double coverage_mm = 0.0;
   double unexplored_weight = 1e-3;
   RigidPart rigid_part = RigidPart::rigid;  // the nonrigid stage re-estimates a free rigid part
   // Point-to-plane pull of the nonrigid stage where Y has normals (NonrigidOptions): the share of
-  // each centroid's tangential pull kept. 1: isotropic CPD. 0 with β = 20 mm took the phantom's
-  // 5 mm bend from ε_o 0.76 to 0.54 mm (β = 40 isotropic chases nothing but cannot bend enough;
-  // narrower isotropic fields chase the raster lines).
+  // each centroid's tangential pull kept. 1: isotropic CPD. 0 with β = 20 mm and coverage at 2σ
+  // took the phantom's 5 mm bend from ε_o 0.77 to 0.43 mm (β = 40 isotropic chases nothing but
+  // cannot bend enough; narrower isotropic fields chase the raster lines).
   double tangential_weight = 0.0;
   NonrigidSolver solver = NonrigidSolver::automatic;
   int rank = 0;  // low-rank K; 0: automatic
