@@ -51,7 +51,7 @@ TEST(Deformable, DoesNotSlideOnThePhantom) {
   const auto textbook = register_nonrigid(f.ph.exploration.points, f.Pa.points, {});
   const auto rigid = register_rigid(f.ph.exploration.points, f.Pa.points, {});
   EXPECT_EQ(dreg.transform.kind(), "rigid+nonrigid+rigid");
-  EXPECT_LT(f.region_rms(dreg.transform), 1.0);  // measured 0.69 mm (perf/RESULTS.md)
+  EXPECT_LT(f.region_rms(dreg.transform), 1.0);  // measured 0.55 mm (perf/RESULTS.md)
   EXPECT_LT(f.region_rms(dreg.transform), f.region_rms(rigid.transform));
   EXPECT_LT(f.region_rms(dreg.transform), 0.4 * f.region_rms(textbook.transform));
   EXPECT_LT(f.curve_error(dreg.transform), f.curve_error(rigid.transform));
