@@ -31,14 +31,19 @@ std::unique_ptr<MotionField> make_motion_field(const Points& Y, const NonrigidOp
   return make_lowrank(Y, gaussian, o);
 }
 // PX with each centroid's pull PX_m − P1_m·T_m split along its normal n_m: the normal part kept,
-// the tangential part scaled by `alpha` (point-to-plane when 0). No division: finite as P1 → 0.
+// the tangential part scaled by `alpha` (point-to-plane when 0). No division by P1: finite as
+// P1 → 0. A (near) zero normal keeps the isotropic pull.
 Points plane_targets(const EStepResult& e, const Points& T, const Points& normals, double alpha) {
   Points out(T.rows(), 3);
   for (Eigen::Index m = 0; m < T.rows(); ++m) {
     const Eigen::RowVector3d base = e.P1[m] * T.row(m);
     const Eigen::RowVector3d pull = e.PX.row(m) - base;
     const Eigen::RowVector3d n = normals.row(m);
-    const Eigen::RowVector3d along = n * pull.dot(n);
+    if (n.squaredNorm() < 0.25) {  // no usable normal here: CPD's isotropic pull
+      out.row(m) = e.PX.row(m);
+      continue;
+    }
+    const Eigen::RowVector3d along = n * (pull.dot(n) / n.squaredNorm());
     out.row(m) = base + along + alpha * (pull - along);
   }
   return out;
@@ -99,7 +104,7 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
         if (planes) {
           EStepResult toward = e;
           toward.PX = detail::plane_targets(e, Points(Yp + field->displacement()), o.moving_normals,
-                                    o.tangential_weight);
+                                            o.tangential_weight);
           field->solve(toward, Yp, std::max(e.sigma2, reg_floor), o.lambda);
         } else {
           field->solve(e, Yp, std::max(e.sigma2, reg_floor), o.lambda);

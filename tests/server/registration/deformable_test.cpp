@@ -95,7 +95,8 @@ TEST(Deformable, PointToPlanePullsDoNotDragTheSurfaceOntoScanLines) {
     for (double y = -20.0; y <= 20.0; y += 0.5)
       rows.emplace_back(x, y, 0.02 * x * y + 3.0 * std::exp(-(x * x + y * y) / 128.0));
   X.points.resize(static_cast<Eigen::Index>(rows.size()), 3);
-  for (std::size_t i = 0; i < rows.size(); ++i) X.points.row(static_cast<Eigen::Index>(i)) = rows[i];
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    X.points.row(static_cast<Eigen::Index>(i)) = rows[i];
   auto sideways = [&](double tangential_weight) {
     DeformableOptions o;
     o.beta_mm = 6.0;
@@ -113,6 +114,21 @@ TEST(Deformable, PointToPlanePullsDoNotDragTheSurfaceOntoScanLines) {
               isotropic, planes);
   EXPECT_GT(isotropic, 0.3);           // pulled toward the nearest line
   EXPECT_LT(planes, 0.4 * isotropic);  // stays put in the plane
+  // Normals of any length work as their direction; zero normals fall back to isotropic pulls.
+  {
+    geometry::PointSet scaled = Y, none = Y;
+    scaled.normals *= 3.0;
+    none.normals.setZero();
+    DeformableOptions o;
+    o.beta_mm = 6.0;
+    const auto a = register_deformable(X, Y, o), b = register_deformable(X, scaled, o);
+    EXPECT_LT((a.moved - b.moved).cwiseAbs().maxCoeff(), 1e-4);  // mm: rounding only
+    o.tangential_weight = 1.0;
+    const auto iso = register_deformable(X, Y, o);
+    o.tangential_weight = 0.0;
+    const auto zero = register_deformable(X, none, o);
+    EXPECT_LT((zero.moved - iso.moved).cwiseAbs().maxCoeff(), 1e-4);
+  }
   NonrigidOptions bad;
   bad.tangential_weight = 1.5;
   EXPECT_THROW(register_nonrigid(X.points, Y.points, bad), RegistrationError);

@@ -84,7 +84,8 @@ struct NonrigidOptions : CommonOptions {
   // The M-step regularizes with λ·max(σ², this) (caller's units²). CPD's λσ² fades as σ shrinks to
   // the noise and lets the field chase noise and scan lines; a floor keeps it stiff. 0: textbook.
   double regularization_sigma2 = 0.0;
-  // Point-to-plane targets: with unit normals of Y (M rows, in Y's frame), each centroid's pull
+  // Point-to-plane targets: with normals of Y (M rows, in Y's frame; a zero row keeps that
+  // centroid isotropic), each centroid's pull
   // toward its data, x̄_m − T(y_m), keeps its normal part and `tangential_weight` of the rest, so
   // sparse scan lines pull the surface onto them without dragging it sideways. Used on the full
   // sets (the coarse levels stay isotropic). Empty normals or weight 1: CPD as published.
