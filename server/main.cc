@@ -2,6 +2,7 @@
 
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <thread>
@@ -43,28 +44,16 @@ int main(int argc, char** argv) {
   app.add_flag("--insecure", c.insecure, "Allow a non-loopback address without TLS");
   app.add_option("--port-file", c.port_file, "Write the bound port here once listening");
   try {
-    app.parse(argc, argv);
-    if (!config_file.empty()) {
-      ServerConfig from_file;
-      vfreg::service::load_toml(config_file, from_file);
-      // Flags given on the command line override the file.
-      auto keep = [&](const char* flag, auto& field, const auto& file_value) {
-        if (app.count(flag) == 0) field = file_value;
-      };
-      keep("--listen", c.listen, from_file.listen);
-      keep("--data-dir", c.data_dir, from_file.data_dir);
-      keep("--threads", c.threads, from_file.threads);
-      keep("--max-jobs", c.max_jobs, from_file.max_jobs);
-      keep("--queue-length", c.queue_length, from_file.queue_length);
-      keep("--max-message-mb", c.max_message_mb, from_file.max_message_mb);
-      keep("--log-level", c.log_level, from_file.log_level);
-      keep("--tls-cert", c.tls_cert, from_file.tls_cert);
-      keep("--tls-key", c.tls_key, from_file.tls_key);
-      keep("--client-ca", c.client_ca, from_file.client_ca);
-      keep("--token-file", c.token_file, from_file.token_file);
-      keep("--insecure", c.insecure, from_file.insecure);
-      keep("--port-file", c.port_file, from_file.port_file);
+    // The file first, so that flags given on the command line override it (CLI11 writes only the
+    // options it sees).
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a == "--config" && i + 1 < argc) config_file = argv[i + 1];
+      if (a.rfind("--config=", 0) == 0) config_file = a.substr(9);
     }
+    if (!config_file.empty() && std::filesystem::is_regular_file(config_file))
+      vfreg::service::load_toml(config_file, c);
+    app.parse(argc, argv);
     vfreg::service::finalize(c);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
