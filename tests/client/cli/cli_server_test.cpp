@@ -36,21 +36,28 @@ Outcome vfreg(const std::string& args, const fs::path& dir) {
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, s.str()};
 }
 
-// Numbers with a fraction rounded to 4 significant digits: the two modes sum in different
-// thread orders, and agree to far better than that.
-std::string rounded(const std::string& text) {
+// The same text but for numbers with a fraction, which may differ by 1e-3 relative: the two modes
+// sum in different thread orders. Integers (counts) must match exactly.
+::testing::AssertionResult same_output(const std::string& a, const std::string& b) {
   static const std::regex number(R"(-?\d+\.\d+(e[-+]?\d+)?)");
-  std::string out;
-  auto it = std::sregex_iterator(text.begin(), text.end(), number);
-  std::size_t last = 0;
-  for (; it != std::sregex_iterator(); ++it) {
-    out += text.substr(last, it->position() - last);
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.4g", std::stod(it->str()));
-    out += buf;
-    last = it->position() + it->length();
-  }
-  return out + text.substr(last);
+  auto split = [](const std::string& t, std::vector<double>& values) {
+    std::string skeleton;
+    std::size_t last = 0;
+    for (auto it = std::sregex_iterator(t.begin(), t.end(), number); it != std::sregex_iterator();
+         ++it) {
+      skeleton += t.substr(last, it->position() - last) + "#";
+      values.push_back(std::stod(it->str()));
+      last = it->position() + it->length();
+    }
+    return skeleton + t.substr(last);
+  };
+  std::vector<double> va, vb;
+  if (split(a, va) != split(b, vb) || va.size() != vb.size())
+    return ::testing::AssertionFailure() << "\n" << a << "\nvs\n" << b;
+  for (std::size_t i = 0; i < va.size(); ++i)
+    if (std::abs(va[i] - vb[i]) > 1e-3 * std::max(std::abs(va[i]), std::abs(vb[i])) + 1e-12)
+      return ::testing::AssertionFailure() << va[i] << " vs " << vb[i] << " in\n" << a;
+  return ::testing::AssertionSuccess();
 }
 
 class CliServer : public ::testing::Test {
@@ -81,11 +88,11 @@ TEST_F(CliServer, EverySubcommandPrintsWhatLocalModePrints) {
   const Outcome lc = vfreg(create + local(), dir_), rc = vfreg(create + remote(), dir_);
   ASSERT_EQ(lc.code, 0);
   ASSERT_EQ(rc.code, 0);
-  EXPECT_EQ(rounded(rc.out), rounded(lc.out));
+  EXPECT_TRUE(same_output(rc.out, lc.out));
   for (const char* cmd : {"model list", "model show liver"}) {
     const Outcome l = vfreg(cmd + local(), dir_), r = vfreg(cmd + remote(), dir_);
     EXPECT_EQ(r.code, l.code) << cmd;
-    EXPECT_EQ(rounded(r.out), rounded(l.out)) << cmd;
+    EXPECT_TRUE(same_output(r.out, l.out)) << cmd;
   }
   // The update's report: the same version, counts and result; times differ.
   const std::string update = "fixture update liver --json --scan " + p("exploration.ply");

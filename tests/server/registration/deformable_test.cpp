@@ -121,13 +121,14 @@ TEST(Deformable, PointToPlanePullsDoNotDragTheSurfaceOntoScanLines) {
     none.normals.setZero();
     DeformableOptions o;
     o.beta_mm = 6.0;
+    o.backend = Backend::serial;  // one summation order: the runs differ by rounding alone
     const auto a = register_deformable(X, Y, o), b = register_deformable(X, scaled, o);
-    EXPECT_LT((a.moved - b.moved).cwiseAbs().maxCoeff(), 1e-4);  // mm: rounding only
+    EXPECT_LT((a.moved - b.moved).cwiseAbs().maxCoeff(), 1e-6);  // mm
     o.tangential_weight = 1.0;
     const auto iso = register_deformable(X, Y, o);
     o.tangential_weight = 0.0;
     const auto zero = register_deformable(X, none, o);
-    EXPECT_LT((zero.moved - iso.moved).cwiseAbs().maxCoeff(), 1e-4);
+    EXPECT_LT((zero.moved - iso.moved).cwiseAbs().maxCoeff(), 1e-9);
   }
   NonrigidOptions bad;
   bad.tangential_weight = 1.5;
