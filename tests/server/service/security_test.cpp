@@ -12,16 +12,8 @@ namespace vfreg::service {
 namespace {
 
 namespace fs = std::filesystem;
+using testing::code_of;
 using testing::TestServer;
-
-grpc::StatusCode code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const client::ClientError& e) {
-    return e.code();
-  }
-  return grpc::StatusCode::OK;
-}
 
 TEST(Security, TokenIsRequiredOnEveryCallButHealth) {
   const fs::path dir = testing::fresh_dir("token");

@@ -20,6 +20,9 @@
 namespace vfreg::service {
 namespace {
 
+using testing::code_of;
+using testing::eventually;
+using testing::message_of;
 using testing::SlowJob;
 using testing::TestServer;
 using namespace std::chrono_literals;
@@ -29,34 +32,6 @@ geometry::Points rotated(const geometry::Points& p, double angle, const geometry
   const geometry::Mat3 R =
       Eigen::AngleAxisd(angle, geometry::Vec3(0.3, -0.5, 0.8).normalized()).toRotationMatrix();
   return (p * R.transpose()).rowwise() + t.transpose();
-}
-
-grpc::StatusCode code_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const client::ClientError& e) {
-    return e.code();
-  }
-  return grpc::StatusCode::OK;
-}
-
-std::string message_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    return e.what();
-  }
-  return "";
-}
-
-template <class Pred>
-bool eventually(Pred&& p, std::chrono::milliseconds limit = 5s) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (p()) return true;
-    std::this_thread::sleep_for(10ms);
-  }
-  return p();
 }
 
 TEST(Server, HealthAndReflectionAnswer) {

@@ -4,10 +4,12 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "vfreg/client/client.hpp"
 #include "vfreg/phantom/blob.hpp"
@@ -70,5 +72,36 @@ struct SlowJob {
     options.max_iterations = 100000;
   }
 };
+
+// The gRPC code a client call ends with (OK when it returns).
+inline grpc::StatusCode code_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const client::ClientError& e) {
+    return e.code();
+  }
+  return grpc::StatusCode::OK;
+}
+
+// What a call throws ("" when it returns).
+inline std::string message_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// Polls `p` until it holds or `limit` passes; its last answer.
+template <class Pred>
+bool eventually(Pred&& p, std::chrono::milliseconds limit = std::chrono::seconds(5)) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (p()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return p();
+}
 
 }  // namespace vfreg::service::testing
