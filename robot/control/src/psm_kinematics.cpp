@@ -41,7 +41,7 @@ Pose PsmKinematics::forward(const Vec6& q) const {
   return T * tool_tip;
 }
 
-Jacobian6 PsmKinematics::jacobian(const Vec6& q) const {
+Jacobian6 PsmKinematics::jacobian(const Vec6& q, Pose* T_base_tip) const {
   // Joint i moves along / about the Z axis of its own DH frame (modified DH: frame i sits at
   // joint i, after RotX·TransX of the link before it).
   std::array<Pose, 6> frames;
@@ -50,7 +50,9 @@ Jacobian6 PsmKinematics::jacobian(const Vec6& q) const {
     T = T * dh(joints[i], q[i]);
     frames[i] = T;
   }
-  const Vec3 p_tip = (T * tool_tip).translation();
+  const Pose tip = T * tool_tip;
+  if (T_base_tip) *T_base_tip = tip;
+  const Vec3 p_tip = tip.translation();
   Jacobian6 J;
   for (int i = 0; i < 6; ++i) {
     const Vec3 z = frames[i].linear().col(2);

@@ -36,8 +36,8 @@ WristResult optimize_wrist(const PsmKinematics& k, const Vec6& q0, const Vec3& p
   const Vec6 lo = k.lower().array() + o.limit_margin, hi = k.upper().array() - o.limit_margin;
   Vec6 q = q0.cwiseMax(lo).cwiseMin(hi);
   for (int it = 0; it < o.iterations; ++it) {
-    const Pose T = k.forward(q);
-    const Jacobian6 J = k.jacobian(q);
+    Pose T;
+    const Jacobian6 J = k.jacobian(q, &T);
     const Eigen::Matrix<double, 3, 6> Jp = J.topRows<3>();
     const Eigen::Matrix<double, 3, 6> Jw = J.bottomRows<3>();
     const Vec3 z_g = T.linear().col(2), x_g = T.linear().col(0);

@@ -7,7 +7,14 @@ namespace vfreg::robot {
 
 SimPsm::SimPsm(const PsmSimOptions& o, const PsmKinematics& k)
     : o_(o), k_(k), q_(o.initial), goal_(o.initial), setpoint_(o.initial) {
-  measured_cp_ = k_.forward(q_);
+  update_kinematics();
+  measured_cp_ = pose_;
+}
+
+void SimPsm::update_kinematics() {
+  const Vec6 v = k_.jacobian(q_, &pose_) * q_dot_;
+  velocity_.linear = v.head<3>();
+  velocity_.angular = v.tail<3>();
 }
 
 Capabilities SimPsm::capabilities() const {
@@ -19,10 +26,8 @@ Capabilities SimPsm::capabilities() const {
 }
 
 void SimPsm::read(double) {
-  measured_cp_ = k_.forward(q_);
-  const Vec6 v = k_.jacobian(q_) * q_dot_;
-  measured_cv_.linear = v.head<3>();
-  measured_cv_.angular = v.tail<3>();
+  measured_cp_ = pose_;
+  measured_cv_ = velocity_;
 }
 
 JointState SimPsm::measured_js() const {
@@ -76,10 +81,11 @@ void SimPsm::step() {
       q_dot_[i] = 0.0;
     }
   }
+  update_kinematics();
 }
 
 Vec3 SimPsm::true_tip() const {
-  const Pose T = k_.forward(q_);
+  const Pose& T = pose_;
   if (!(o_.lateral_stiffness_N_m > 0.0)) return T.translation();
   // The shaft runs from the RCM (origin of the base) to the wrist: only force across it bends it.
   const Vec3 axis = (T.translation() - k_.base.translation()).normalized();

@@ -29,7 +29,8 @@ struct PsmKinematics {
   // T_base_tip for q (6 joints).
   Pose forward(const Vec6& q) const;
   // J_base_tip: [v; ω] = J·q̇, the tip's linear velocity and angular velocity in the base frame.
-  Jacobian6 jacobian(const Vec6& q) const;
+  // The same chain gives the tip pose: pass T_base_tip to have it too, without a second pass.
+  Jacobian6 jacobian(const Vec6& q, Pose* T_base_tip = nullptr) const;
   Vec6 lower() const;
   Vec6 upper() const;
   bool within_limits(const Vec6& q, double margin = 0.0) const;

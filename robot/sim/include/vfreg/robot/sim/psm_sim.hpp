@@ -41,7 +41,7 @@ class SimPsm final : public SlaveArm {
   void step();                                             // one LLC period
   void apply_tip_force(const Vec3& f) { tip_force_ = f; }  // from the environment, base frame
   Vec3 true_tip() const;                                   // with the shaft's deflection
-  Vec3 true_tip_velocity() const { return measured_cv_.linear; }
+  Vec3 true_tip_velocity() const { return velocity_.linear; }
   const PsmKinematics& kinematics() const { return k_; }
   const Vec6& q() const { return q_; }
   double dt() const { return 1.0 / o_.rate_hz; }
@@ -55,8 +55,11 @@ class SimPsm final : public SlaveArm {
   int steps_since_goal_ = 1;
   Vec3 tip_force_ = Vec3::Zero();
   OperatingState state_ = OperatingState::enabled;
+  Pose pose_ = Pose::Identity();  // FK(q_), kept with q_ (one kinematics pass per step)
+  Twist velocity_;                // J(q_)·q̇
   Pose measured_cp_ = Pose::Identity();
   Twist measured_cv_;
+  void update_kinematics();
 };
 
 }  // namespace vfreg::robot
