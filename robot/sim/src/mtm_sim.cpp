@@ -15,15 +15,11 @@ Capabilities SimMtm::capabilities() const {
 }
 
 Pose SimMtm::measured_cp() const {
-  Pose T = Pose::Identity();
-  T.translation() = p_;
-  return T;
+  return position_pose(p_);
 }
 
 Twist SimMtm::measured_cv() const {
-  Twist t;
-  t.linear = v_;
-  return t;
+  return linear_twist(v_);
 }
 
 void SimMtm::disable() {

@@ -17,15 +17,11 @@ Capabilities SimStage::capabilities() const {
 }
 
 Pose SimStage::measured_cp() const {
-  Pose T = Pose::Identity();
-  T.translation() = x_;
-  return T;
+  return position_pose(x_);
 }
 
 Twist SimStage::measured_cv() const {
-  Twist t;
-  t.linear = v_;
-  return t;
+  return linear_twist(v_);
 }
 
 JointState SimStage::measured_js() const {

@@ -55,8 +55,14 @@ struct Capabilities {
   bool servo_cp = false, servo_cv = false, servo_jp = false, servo_cf = false, servo_ci = false;
 };
 
-inline bool finite(const Vec3& v) {
-  return v.allFinite();
+// What a positions-only backend (has_orientation = false) reports: identity rotation, no spin.
+inline Pose position_pose(const Vec3& p) {
+  Pose T = Pose::Identity();
+  T.translation() = p;
+  return T;
+}
+inline Twist linear_twist(const Vec3& v) {
+  return {v, Vec3::Zero()};
 }
 
 }  // namespace vfreg::robot
