@@ -1,7 +1,12 @@
-# The robot side (paper sections 2-3): interfaces, control laws, estimation, planning, simulators.
-# No threads and no gRPC here.
+# The robot side (paper sections 2-3): interfaces, control laws, estimation, planning, simulators,
+# the real-time executive, fixture snapshots, TeleOp, and the vfreg-robot process (app/). Only
+# app/ knows gRPC exists; none of it links the registration engine.
 add_subdirectory(hw)
 add_subdirectory(control)
 add_subdirectory(estimation)
 add_subdirectory(planning)
 add_subdirectory(sim)
+add_subdirectory(rt)
+add_subdirectory(model)
+add_subdirectory(teleop)
+add_subdirectory(app)

@@ -1,6 +1,12 @@
-# vfreg_wire: conversions between the wire messages and vfreg's types, with full validation.
+# vfreg_wire_geometry: point sets, meshes and curves between the wire and vfreg's types; all the
+# robot side needs. vfreg_wire: everything else (transforms, registration results, models,
+# fixture versions), for the server and the full client.
+add_library(vfreg_wire_geometry src/geometry.cpp)
+add_library(vfreg::wire_geometry ALIAS vfreg_wire_geometry)
+target_include_directories(vfreg_wire_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(vfreg_wire_geometry PUBLIC vfreg::proto vfreg::geometry PRIVATE vfreg::warnings)
+
 add_library(vfreg_wire src/convert.cpp)
 add_library(vfreg::wire ALIAS vfreg_wire)
-target_include_directories(vfreg_wire PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(vfreg_wire PUBLIC vfreg::proto vfreg::fixture vfreg::registration
-                                        vfreg::geometry PRIVATE vfreg::warnings)
+target_link_libraries(vfreg_wire PUBLIC vfreg::wire_geometry vfreg::fixture vfreg::registration
+                                 PRIVATE vfreg::warnings)

@@ -1,7 +1,5 @@
 #include "vfreg/client/client.hpp"
 
-#include <fstream>
-#include <sstream>
 #include <thread>
 
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -13,21 +11,6 @@ namespace vfreg::client {
 namespace {
 
 namespace v1 = ::vfreg::v1;
-using Clock = std::chrono::system_clock;
-
-std::string slurp(const std::string& path, const char* what) {
-  std::ifstream in(path);
-  if (!in)
-    throw ClientError(grpc::StatusCode::INVALID_ARGUMENT,
-                      std::string(what) + ": " + path + ": cannot read");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-[[noreturn]] void fail(const grpc::Status& s, const char* call) {
-  throw ClientError(s.error_code(), std::string(call) + ": " + s.error_message());
-}
 
 v1::Solver solver_of(registration::NonrigidSolver s) {
   switch (s) {
@@ -46,91 +29,26 @@ v1::Solver solver_of(registration::NonrigidSolver s) {
 }  // namespace
 
 struct Client::Impl {
-  ClientOptions o;
-  std::shared_ptr<grpc::Channel> channel;
-  std::unique_ptr<v1::Registration::Stub> registration;
-  std::unique_ptr<v1::Fixtures::Stub> fixtures;
-  std::unique_ptr<grpc::health::v1::Health::Stub> health;
-
-  void prepare(grpc::ClientContext& c, double timeout_s) const {
-    if (timeout_s > 0.0)
-      c.set_deadline(Clock::now() + std::chrono::milliseconds(static_cast<long>(timeout_s * 1e3)));
-    if (!o.token.empty()) c.AddMetadata("authorization", "Bearer " + o.token);
-  }
-
-  // A unary call, retried on UNAVAILABLE when `idempotent`.
+  explicit Impl(ClientOptions o) : channel(std::move(o)) {}
+  Channel channel;
+  std::unique_ptr<v1::Registration::Stub> registration =
+      v1::Registration::NewStub(channel.get());
+  std::unique_ptr<v1::Fixtures::Stub> fixtures = v1::Fixtures::NewStub(channel.get());
+  std::unique_ptr<grpc::health::v1::Health::Stub> health =
+      grpc::health::v1::Health::NewStub(channel.get());
+  void prepare(grpc::ClientContext& c, double timeout_s) const { channel.prepare(c, timeout_s); }
   template <class Call>
   void unary(const char* name, bool idempotent, Call&& call) const {
-    double pause = o.retry_backoff_s;
-    for (int attempt = 0;; ++attempt) {
-      grpc::ClientContext c;
-      prepare(c, o.call_timeout_s);
-      const grpc::Status s = call(c);
-      if (s.ok()) return;
-      if (!idempotent || s.error_code() != grpc::StatusCode::UNAVAILABLE || attempt >= o.retries)
-        fail(s, name);
-      std::this_thread::sleep_for(std::chrono::duration<double>(pause));
-      pause *= 2.0;
-    }
+    channel.unary(name, idempotent, std::forward<Call>(call));
   }
-
-  // A server-streaming job: progress events to `progress` (false cancels), the last event to
-  // `last`. Retried on UNAVAILABLE only if nothing had arrived.
   template <class Event, class Start, class OnEvent>
   void job(const char* name, bool idempotent, Start&& start, OnEvent&& on_event) const {
-    double pause = o.retry_backoff_s;
-    for (int attempt = 0;; ++attempt) {
-      grpc::ClientContext c;
-      prepare(c, o.job_timeout_s);
-      auto reader = start(c);
-      Event e;
-      bool any = false, cancelled = false;
-      while (reader->Read(&e)) {
-        any = true;
-        if (!cancelled && !on_event(e)) {
-          c.TryCancel();
-          cancelled = true;
-        }
-      }
-      const grpc::Status s = reader->Finish();
-      if (s.ok()) return;
-      if (cancelled)
-        throw ClientError(grpc::StatusCode::CANCELLED, std::string(name) + ": cancelled");
-      if (!idempotent || any || s.error_code() != grpc::StatusCode::UNAVAILABLE ||
-          attempt >= o.retries)
-        fail(s, name);
-      std::this_thread::sleep_for(std::chrono::duration<double>(pause));
-      pause *= 2.0;
-    }
+    channel.job<Event>(name, idempotent, std::forward<Start>(start),
+                       std::forward<OnEvent>(on_event));
   }
 };
 
-Client::Client(ClientOptions options) : impl_(std::make_unique<Impl>()) {
-  impl_->o = std::move(options);
-  const ClientOptions& o = impl_->o;
-  std::shared_ptr<grpc::ChannelCredentials> creds;
-  if (!o.tls_ca.empty() || !o.tls_cert.empty()) {
-    grpc::SslCredentialsOptions ssl;
-    if (!o.tls_ca.empty()) ssl.pem_root_certs = slurp(o.tls_ca, "--tls-ca");
-    if (!o.tls_cert.empty()) ssl.pem_cert_chain = slurp(o.tls_cert, "--tls-cert");
-    if (!o.tls_key.empty()) ssl.pem_private_key = slurp(o.tls_key, "--tls-key");
-    creds = grpc::SslCredentials(ssl);
-  } else {
-    creds = grpc::InsecureChannelCredentials();
-  }
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(o.max_message_mb * 1024 * 1024);
-  args.SetMaxSendMessageSize(o.max_message_mb * 1024 * 1024);
-  args.SetInt(GRPC_ARG_KEEPALIVE_TIME_MS, 60'000);
-  args.SetInt(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 20'000);
-  args.SetInt(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
-  args.SetInt(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
-  if (!o.tls_server_name.empty()) args.SetSslTargetNameOverride(o.tls_server_name);
-  impl_->channel = grpc::CreateCustomChannel(o.target, creds, args);
-  impl_->registration = v1::Registration::NewStub(impl_->channel);
-  impl_->fixtures = v1::Fixtures::NewStub(impl_->channel);
-  impl_->health = grpc::health::v1::Health::NewStub(impl_->channel);
-}
+Client::Client(ClientOptions options) : impl_(std::make_unique<Impl>(std::move(options))) {}
 
 Client::~Client() = default;
 

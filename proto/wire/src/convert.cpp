@@ -2,34 +2,12 @@
 
 #include <cmath>
 
+#include "rows.hpp"
+
 namespace vfreg::wire {
 namespace {
 
 using geometry::Points;
-
-template <class Field>
-Points rows_of(const Field& values, const std::string& field, const Limits& limits) {
-  if (values.size() % 3 != 0)
-    throw WireError(field + ": " + std::to_string(values.size()) +
-                    " values, not a multiple of 3 (x y z per point)");
-  const Eigen::Index n = values.size() / 3;
-  if (n > limits.max_points)
-    throw WireError(field + ": " + std::to_string(n) + " points, more than the limit of " +
-                    std::to_string(limits.max_points));
-  Points p(n, 3);
-  for (Eigen::Index i = 0; i < values.size(); ++i) {
-    if (!std::isfinite(values[static_cast<int>(i)]))
-      throw WireError(field + ": point " + std::to_string(i / 3) + " is not finite");
-    p.data()[i] = values[static_cast<int>(i)];
-  }
-  return p;
-}
-
-template <class Field>
-void put_rows(const Points& p, Field* out) {
-  out->Resize(static_cast<int>(p.size()), 0.0);
-  std::copy(p.data(), p.data() + p.size(), out->mutable_data());
-}
 
 template <class Field>
 geometry::Vec3 vec3(const Field& f, const std::string& field) {
@@ -59,43 +37,6 @@ void put_vec3(const geometry::Vec3& v, Field* out) {
 }
 
 }  // namespace
-
-geometry::PointSet from_proto(const v1::PointSet& m, const std::string& field,
-                              const Limits& limits) {
-  geometry::PointSet s;
-  s.points = rows_of(m.xyz(), field, limits);
-  if (m.normals_size() > 0) {
-    s.normals = rows_of(m.normals(), field + ".normals", limits);
-    if (s.normals.rows() != s.points.rows())
-      throw WireError(field + ".normals: " + std::to_string(s.normals.rows()) + " normals for " +
-                      std::to_string(s.points.rows()) + " points");
-  }
-  return s;
-}
-
-geometry::TriangleMesh from_proto(const v1::Mesh& m, const std::string& field,
-                                  const Limits& limits) {
-  geometry::TriangleMesh mesh;
-  mesh.vertices = rows_of(m.vertices(), field + ".vertices", limits);
-  if (m.faces_size() % 3 != 0)
-    throw WireError(field + ".faces: " + std::to_string(m.faces_size()) +
-                    " indices, not a multiple of 3");
-  if (m.faces_size() / 3 > 2 * limits.max_points)
-    throw WireError(field + ".faces: more faces than the limit");
-  mesh.faces.resize(m.faces_size() / 3, 3);
-  for (int i = 0; i < m.faces_size(); ++i) {
-    if (m.faces(i) >= static_cast<std::uint32_t>(mesh.vertices.rows()))
-      throw WireError(field + ".faces: face " + std::to_string(i / 3) + " indexes vertex " +
-                      std::to_string(m.faces(i)) + " of " + std::to_string(mesh.vertices.rows()));
-    mesh.faces.data()[i] = static_cast<std::int32_t>(m.faces(i));
-  }
-  geometry::compute_normals(mesh);
-  return mesh;
-}
-
-Points from_proto(const v1::Curve& m, const std::string& field, const Limits& limits) {
-  return rows_of(m.xyz(), field, limits);
-}
 
 registration::Transform from_proto(const v1::Transform& m, const std::string& field) {
   registration::Transform t;
@@ -147,26 +88,6 @@ registration::Transform from_proto(const v1::Transform& m, const std::string& fi
     }
   }
   return t;
-}
-
-void to_proto(const geometry::PointSet& set, v1::PointSet* m) {
-  put_rows(set.points, m->mutable_xyz());
-  if (set.has_normals()) put_rows(set.normals, m->mutable_normals());
-}
-
-void to_proto(const Points& points, v1::PointSet* m) {
-  put_rows(points, m->mutable_xyz());
-}
-
-void to_proto(const geometry::TriangleMesh& mesh, v1::Mesh* m) {
-  put_rows(mesh.vertices, m->mutable_vertices());
-  m->mutable_faces()->Reserve(static_cast<int>(mesh.faces.size()));
-  for (Eigen::Index i = 0; i < mesh.faces.size(); ++i)
-    m->add_faces(static_cast<std::uint32_t>(mesh.faces.data()[i]));
-}
-
-void to_proto(const Points& curve, v1::Curve* m) {
-  put_rows(curve, m->mutable_xyz());
 }
 
 void to_proto(const registration::Transform& t, v1::Transform* m) {

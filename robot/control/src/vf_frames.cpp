@@ -3,9 +3,7 @@
 #include "vfreg/geometry/polyline.hpp"
 
 namespace vfreg::robot {
-namespace {
 
-// A right-handed frame whose Z is `z`, X the part of `x_hint` orthogonal to it (or any).
 Mat3 frame_from(const Vec3& z, const Vec3& x_hint) {
   Vec3 x = x_hint - x_hint.dot(z) * z;
   if (x.squaredNorm() < 1e-12) x = z.unitOrthogonal();
@@ -16,8 +14,6 @@ Mat3 frame_from(const Vec3& z, const Vec3& x_hint) {
   R.col(2) = z;
   return R;
 }
-
-}  // namespace
 
 ImpedanceSpec surface_following(const geometry::MeshClosestPoint& surface, const Vec3& p,
                                 const SurfaceFollowingOptions& o) {

@@ -20,6 +20,7 @@ FtSensorOptions FtSensorOptions::gamma() {
 SimForceSensor::SimForceSensor(const FtSensorOptions& o) : o_(o), rng_(o.seed) {}
 
 void SimForceSensor::read(double time) {
+  if (stalled_) return;
   auto sample = [&](double truth, double bias, double noise, double resolution) {
     const double v = truth + bias + noise * unit_(rng_);
     return resolution > 0.0 ? resolution * std::round(v / resolution) : v;

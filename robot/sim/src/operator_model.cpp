@@ -19,23 +19,36 @@ OperatorModel::OperatorModel(geometry::Points path, const OperatorOptions& o)
   phase_ = Vec3(u(rng_), u(rng_), u(rng_));
 }
 
+double OperatorModel::progress_at(double t) const {
+  const double s = o_.slowdown_m > 0.0 ? progress_ : o_.speed_m_s * std::max(t, 0.0);
+  return std::min(s, path_length());
+}
+
 Vec3 OperatorModel::intended(double t) const {
-  const double s = std::min(o_.speed_m_s * std::max(t, 0.0), arc_[arc_.size() - 1]);
-  return geometry::point_at_arc_length(path_, arc_, s);
+  return geometry::point_at_arc_length(path_, arc_, progress_at(t));
 }
 
 bool OperatorModel::finished(double t) const {
-  return o_.speed_m_s * t >= arc_[arc_.size() - 1];
+  return (o_.slowdown_m > 0.0 ? progress_ : o_.speed_m_s * t) >= path_length();
 }
 
 Vec3 OperatorModel::hand_force(double t, const Vec3& handle, const Vec3& v) {
   const double dt = std::max(0.0, t - last_t_);
   last_t_ = t;
+  if (o_.slowdown_m > 0.0) {
+    const double d = (handle - intended(t)).norm();
+    progress_ += o_.speed_m_s * dt / (1.0 + d / o_.slowdown_m);
+  }
   aim_ += (intended(t) - aim_) * (1.0 - std::exp(-dt / o_.lag_s));  // the lag
+  if (o_.wander_m > 0.0 && dt > 0.0) {  // exact OU step
+    const double a = std::exp(-dt / o_.wander_tau_s);
+    const Vec3 kick(unit_(rng_), unit_(rng_), unit_(rng_));
+    wander_ = a * wander_ + o_.wander_m * std::sqrt(1.0 - a * a) * kick;
+  }
   const double w = 2.0 * 3.141592653589793 * o_.tremor_hz * t;
   const Vec3 tremor(std::sin(w + phase_.x()), std::sin(w + phase_.y()), std::sin(w + phase_.z()));
   const Vec3 jitter(unit_(rng_), unit_(rng_), unit_(rng_));
-  const Vec3 target = aim_ + o_.tremor_m * tremor + o_.noise_m * jitter;
+  const Vec3 target = aim_ + wander_ + o_.tremor_m * tremor + o_.noise_m * jitter;
   return o_.hand_stiffness_N_m * (target - handle) - o_.hand_damping_N_s_m * v;
 }
 

@@ -25,7 +25,9 @@ Capabilities SimPsm::capabilities() const {
   return c;
 }
 
-void SimPsm::read(double) {
+void SimPsm::read(double time) {
+  if (stalled_) return;
+  time_ = time;
   measured_cp_ = pose_;
   measured_cv_ = velocity_;
 }

@@ -5,44 +5,18 @@
 // and the server's message. watch_fixture reconnects by itself and resumes after the last version
 // it delivered.
 
-#include <grpcpp/grpcpp.h>
-
 #include <atomic>
 #include <functional>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "vfreg/client/channel.hpp"
 #include "vfreg/fixture/model_store.hpp"
 #include "vfreg/registration/by_mode.hpp"
 
 namespace vfreg::client {
-
-struct ClientOptions {
-  std::string target = "127.0.0.1:50051";  // HOST:PORT
-  std::string token;                       // bearer token, sent with every call
-  std::string tls_ca;                      // CA file (PEM): use TLS and check the server against it
-  std::string tls_cert;                    // client certificate (PEM) for mutual TLS
-  std::string tls_key;                     // its key
-  std::string tls_server_name;   // override of the name checked in the server's certificate
-  double call_timeout_s = 30.0;  // unary calls
-  double job_timeout_s = 0.0;    // Register, CreateModel, UpdateFixture; 0: no deadline
-  int retries = 3;               // extra attempts on UNAVAILABLE (idempotent calls)
-  double retry_backoff_s = 0.2;  // first pause; doubles each time
-  int max_message_mb = 256;
-};
-
-class ClientError : public std::runtime_error {
- public:
-  ClientError(grpc::StatusCode code, const std::string& what)
-      : std::runtime_error(what), code_(code) {}
-  grpc::StatusCode code() const { return code_; }
-
- private:
-  grpc::StatusCode code_;
-};
 
 struct ModelCreated {
   fixture::ModelInfo info;

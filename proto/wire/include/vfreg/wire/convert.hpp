@@ -10,33 +10,14 @@
 #include "vfreg/registration/result.hpp"
 #include "vfreg/v1/fixtures.pb.h"
 #include "vfreg/v1/registration.pb.h"
+#include "vfreg/wire/geometry.hpp"
 
 namespace vfreg::wire {
 
 namespace v1 = ::vfreg::v1;
 
-class WireError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
-
-struct Limits {
-  Eigen::Index max_points = 5'000'000;  // per point set, mesh or curve
-};
-
-// Geometry. `field` names the message field in errors ("fixed", "scan.normals", ...).
-geometry::PointSet from_proto(const v1::PointSet& m, const std::string& field,
-                              const Limits& limits = {});
-geometry::TriangleMesh from_proto(const v1::Mesh& m, const std::string& field,
-                                  const Limits& limits = {});
-geometry::Points from_proto(const v1::Curve& m, const std::string& field,
-                            const Limits& limits = {});
 registration::Transform from_proto(const v1::Transform& m, const std::string& field);
 
-void to_proto(const geometry::PointSet& set, v1::PointSet* m);
-void to_proto(const geometry::Points& points, v1::PointSet* m);
-void to_proto(const geometry::TriangleMesh& mesh, v1::Mesh* m);
-void to_proto(const geometry::Points& curve, v1::Curve* m);
 void to_proto(const registration::Transform& t, v1::Transform* m);
 
 // Registration results.

@@ -8,6 +8,9 @@
 
 namespace vfreg::robot {
 
+// A right-handed frame whose Z is `z` (unit), X the part of `x_hint` orthogonal to it (or any).
+Mat3 frame_from(const Vec3& z, const Vec3& x_hint);
+
 struct SurfaceFollowingOptions {
   double stiffness_N_m = 800.0;  // |k⁻| along the normal: resists pushing below the surface
   double damping_N_s_m = 5.0;    // |b⁻| along the normal

@@ -28,6 +28,9 @@ class MasterArm {
   virtual Pose measured_cp() const = 0;   // T_base_tip
   virtual Twist measured_cv() const = 0;  // in the base frame
   virtual OperatingState operating_state() const = 0;
+  // When the measured_* data were taken (s, the backend's clock); the loops see a device go
+  // stale when it stops advancing. 0: no data yet (CRTK's invalid).
+  virtual double measured_time() const = 0;
   // CRTK state commands. Disabled: servo_* answer not_ready and nothing is rendered.
   virtual void enable() = 0;
   virtual void disable() = 0;

@@ -17,6 +17,9 @@ class SlaveArm {
   virtual Twist measured_cv() const = 0;  // base frame
   virtual JointState measured_js() const = 0;
   virtual OperatingState operating_state() const = 0;
+  // When the measured_* data were taken (s, the backend's clock); the loops see a device go
+  // stale when it stops advancing. 0: no data yet (CRTK's invalid).
+  virtual double measured_time() const = 0;
   // CRTK state commands. Disabled: servo_* answer not_ready and the arm holds where it is.
   virtual void enable() = 0;
   virtual void disable() = 0;

@@ -30,6 +30,7 @@ class SimForceSensor final : public ForceSensor {
   void set_true_wrench(const Wrench& w) { truth_ = w; }
   void read(double time) override;
   StampedWrench measured_cf() const override { return measured_; }
+  void stall(bool stalled) { stalled_ = stalled; }  // read() stops sampling (a silent sensor)
 
  private:
   FtSensorOptions o_;
@@ -37,6 +38,7 @@ class SimForceSensor final : public ForceSensor {
   std::normal_distribution<double> unit_{0.0, 1.0};
   Wrench truth_;
   StampedWrench measured_;
+  bool stalled_ = false;
 };
 
 }  // namespace vfreg::robot

@@ -21,7 +21,10 @@ class SimMtm final : public MasterArm {
   explicit SimMtm(const MtmSimOptions& options = {});
 
   Capabilities capabilities() const override;
-  void read(double time) override { (void)time; }
+  void read(double time) override {
+    if (!stalled_) time_ = time;
+  }
+  double measured_time() const override { return time_; }
   Pose measured_cp() const override;
   Twist measured_cv() const override;
   OperatingState operating_state() const override { return state_; }
@@ -35,11 +38,13 @@ class SimMtm final : public MasterArm {
   void step(const Vec3& hand_force_N);               // one LLC period
   Vec3 rendered_force() const { return rendered_; }  // what the motors applied last period
   double dt() const { return 1.0 / o_.rate_hz; }
+  void stall(bool stalled) { stalled_ = stalled; }  // read() stops taking new data (a dead link)
 
  private:
   MtmSimOptions o_;
   Vec3 p_, v_ = Vec3::Zero(), rendered_ = Vec3::Zero();
-  bool impedance_mode_ = false;
+  bool impedance_mode_ = false, stalled_ = false;
+  double time_ = 0.0;
   OperatingState state_ = OperatingState::enabled;
   Wrench wrench_;
   ImpedanceSpec spec_;

@@ -20,6 +20,13 @@ struct OperatorOptions {
   double noise_m = 3e-5;  // white jitter of the aim
   double hand_stiffness_N_m = 150.0;
   double hand_damping_N_s_m = 4.0;
+  // A slow wander of the aim off the path (Ornstein-Uhlenbeck: this standard deviation, this
+  // correlation time): the drift a person's hand shows that a fixture can take out.
+  double wander_m = 0.0;
+  double wander_tau_s = 0.5;
+  // Speed-accuracy trade-off: the intention advances at speed / (1 + d / slowdown_m), d the
+  // handle's distance from the point meant; 0: it advances at `speed` whatever happens.
+  double slowdown_m = 0.0;
   std::uint64_t seed = 1;
 };
 
@@ -33,6 +40,7 @@ class OperatorModel {
   Vec3 intended(double t) const;  // the point of the path the operator means at t
   Vec3 aim() const { return aim_; }
   bool finished(double t) const;  // the intention has reached the path's end
+  double path_length() const { return arc_[arc_.size() - 1]; }
 
  private:
   geometry::Points path_;
@@ -42,7 +50,10 @@ class OperatorModel {
   std::normal_distribution<double> unit_{0.0, 1.0};
   Vec3 aim_;
   double last_t_ = 0.0;
+  double progress_ = 0.0;  // arc length meant, with slowdown_m > 0
   Vec3 phase_;
+  Vec3 wander_ = Vec3::Zero();
+  double progress_at(double t) const;
 };
 
 }  // namespace vfreg::robot

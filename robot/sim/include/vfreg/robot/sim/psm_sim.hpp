@@ -28,6 +28,7 @@ class SimPsm final : public SlaveArm {
 
   Capabilities capabilities() const override;
   void read(double time) override;
+  double measured_time() const override { return time_; }
   Pose measured_cp() const override { return measured_cp_; }
   Twist measured_cv() const override { return measured_cv_; }
   JointState measured_js() const override;
@@ -45,6 +46,7 @@ class SimPsm final : public SlaveArm {
   const PsmKinematics& kinematics() const { return k_; }
   const Vec6& q() const { return q_; }
   double dt() const { return 1.0 / o_.rate_hz; }
+  void stall(bool stalled) { stalled_ = stalled; }  // read() stops taking new data (a dead link)
 
  private:
   PsmSimOptions o_;
@@ -53,6 +55,8 @@ class SimPsm final : public SlaveArm {
   Vec6 setpoint_;                      // the LLC's own setpoint, moving toward goal_
   Vec6 goal_velocity_ = Vec6::Zero();  // goal change per second, from the goals' spacing
   int steps_since_goal_ = 1;
+  bool stalled_ = false;
+  double time_ = 0.0;
   Vec3 tip_force_ = Vec3::Zero();
   OperatingState state_ = OperatingState::enabled;
   Pose pose_ = Pose::Identity();  // FK(q_), kept with q_ (one kinematics pass per step)

@@ -28,7 +28,10 @@ class SimStage final : public SlaveArm {
   explicit SimStage(const StageSimOptions& options = {});
 
   Capabilities capabilities() const override;
-  void read(double time) override { (void)time; }
+  void read(double time) override {
+    if (!stalled_) time_ = time;
+  }
+  double measured_time() const override { return time_; }
   Pose measured_cp() const override;
   Twist measured_cv() const override;
   JointState measured_js() const override;
@@ -46,13 +49,15 @@ class SimStage final : public SlaveArm {
   Vec3 position() const { return x_; }
   Vec3 velocity() const { return v_; }
   double dt() const { return 1.0 / o_.rate_hz; }
+  void stall(bool stalled) { stalled_ = stalled; }  // read() stops taking new data (a dead link)
 
  private:
   StageSimOptions o_;
   Vec3 x_, v_ = Vec3::Zero(), v_cmd_ = Vec3::Zero(), f_cmd_ = Vec3::Zero(),
            external_ = Vec3::Zero();
   Vec3 x_goal_ = Vec3::Zero();
-  bool position_mode_ = false;
+  bool position_mode_ = false, stalled_ = false;
+  double time_ = 0.0;
   OperatingState state_ = OperatingState::enabled;
 };
 

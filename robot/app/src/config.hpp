@@ -1,0 +1,60 @@
+#pragma once
+// vfreg-robot's configuration: a TOML file (keys are the flags' names with '_') read first, then
+// the flags on top. Every value is validated with an error naming it (ConfigError: exit 2).
+
+#include <array>
+#include <stdexcept>
+#include <string>
+
+namespace vfreg::robot::app {
+
+class ConfigError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+struct OperatorConfig {
+  double speed_mm_s = 8.0;   // along the curve, in the slave's space
+  double lag_s = 0.15;
+  double tremor_mm = 0.15;   // at the master
+  double wander_mm = 4.0;    // slow drift at the master (OU standard deviation)
+  double wander_tau_s = 0.6;
+  double slowdown_mm = 10.0; // speed-accuracy trade-off, at the master
+  unsigned seed = 1;
+};
+
+struct RobotConfig {
+  std::string backend = "sim";        // sim | dvrk | cartesian
+  std::string slave = "psm";          // sim: psm | stage
+  std::string scenario = "explore";   // explore | trace | full | hold
+  std::string phantom;                // deformed tissue mesh (mm); empty: the generated phantom
+  std::string true_curve;             // the path the operator aims at (mm); empty: generated
+  double scan_spacing_mm = 5.0;
+  double scan_speed_mm_s = 10.0;
+  std::array<double, 4> scan_region_mm{0, 0, 0, 0};  // x0 y0 x1 y1 (phantom frame); 0s: bounds
+  double scan_margin_mm = 5.0;        // kept clear of the tissue's edge
+  double duration_s = 0.0;            // stop after this much loop time; 0: when the scenario ends
+  std::string out_scan, record, report, stats;
+  std::string server, model, token_file, tls_ca;
+  bool vf = true;
+  double force_N = 0.7;
+  double scale = 0.2;
+  double tissue_stiffness_N_m = 500.0;  // the simulated tissue
+  double stiffness_N_m = 0.0;           // what the robot assumes; 0: estimate on the approach
+  std::array<double, 3> placement_mm{0, 0, 0};  // extra offset of the tissue in the task frame
+  double placement_yaw_deg = 0.0;
+  bool realtime = true;               // ask for SCHED_FIFO, mlockall, affinity
+  double trace_trim_mm = 5.0;         // ends of the curve left out of the tracking RMS
+  double watch_backoff_s = 0.2;
+  double update_timeout_s = 120.0;    // `full`: how long to wait for the server's update
+  int stale_cycles = 20;              // device data unchanged this many cycles: FAULT
+  OperatorConfig op;
+  std::string log_level = "info";
+};
+
+// Reads `path` into `c` (unknown keys and wrong types are ConfigErrors naming the key).
+void load_toml(const std::string& path, RobotConfig& c);
+// Checks every value; throws ConfigError naming the first bad one.
+void validate(const RobotConfig& c);
+
+}  // namespace vfreg::robot::app

@@ -1,0 +1,316 @@
+#include "robot_process.hpp"
+
+#include <unistd.h>
+
+#include <sstream>
+#include <stdexcept>
+
+namespace vfreg::robot::app {
+namespace {
+
+int rt_cpu() {  // the last core for the loops; the server's arena keeps the others
+  const long n = ::sysconf(_SC_NPROCESSORS_ONLN);
+  return n > 1 ? static_cast<int>(n - 1) : -1;
+}
+
+rt::RtThreadOptions thread_options(const char* name, double rate, bool realtime, int priority) {
+  rt::RtThreadOptions t;
+  t.name = name;
+  t.rate_hz = rate;
+  t.realtime = realtime;
+  t.priority = priority;
+  t.cpu = realtime ? rt_cpu() : -1;
+  return t;
+}
+
+// Counts cycles in which a device's timestamp did not move; trips the latch past the limit.
+struct Freshness {
+  double last = -1.0;
+  int unchanged = 0;
+  bool check(double time, int limit) {
+    unchanged = time == last ? unchanged + 1 : 0;
+    last = time;
+    return unchanged < limit;
+  }
+};
+
+}  // namespace
+
+// The master's LLC at 1.5 kHz (sim): the operator's hand and the MTM's dynamics, which render
+// the last servo_ci with Algorithm 1 at this rate.
+struct RobotProcess::MasterLlc final : rt::CycleTask {
+  explicit MasterLlc(RobotProcess& p) : p(p) {}
+  RobotProcess& p;
+  void cycle(const rt::CycleContext& c) override {
+    const Vec3 x = p.mtm_.measured_cp().translation(), v = p.mtm_.measured_cv().linear;
+    Vec3 hand = Vec3::Zero();
+    if (OperatorModel* op = p.operator_.load(std::memory_order_acquire)) {
+      const double t = c.time_s - p.operator_t0_.load(std::memory_order_relaxed);
+      hand = op->hand_force(t, x, v);
+      if (op->finished(t)) p.operator_done_.store(true, std::memory_order_relaxed);
+    } else {
+      hand = 150.0 * (Vec3::Zero() - x) - 4.0 * v;  // a resting hand holds the handle still
+    }
+    p.mtm_.step(hand);
+  }
+};
+
+// The master's MLC at 500 Hz: state out to TeleOp, its impedance in to the device; zero force in
+// the safe state.
+struct RobotProcess::MasterMlc final : rt::CycleTask {
+  explicit MasterMlc(RobotProcess& p) : p(p) {}
+  RobotProcess& p;
+  Freshness fresh;
+  void cycle(const rt::CycleContext& c) override {
+    p.mtm_.read(c.time_s);
+    if (!fresh.check(p.mtm_.measured_time(), p.o_.stale_cycles))
+      p.fault_.trip(rt::FaultReason::stale_master, rt::monotonic_ns(), 1);
+    MasterState s;
+    s.p = p.mtm_.measured_cp().translation();
+    s.v = p.mtm_.measured_cv().linear;
+    s.force = p.mtm_.rendered_force();
+    s.time = c.time_s;
+    p.master_state_.write(s);
+    MasterCommand cmd;
+    p.master_cmd_.read(cmd);
+    if (p.fault_.tripped() || !cmd.spec.enabled) {
+      p.mtm_.servo_cf(Wrench{});
+    } else {
+      p.mtm_.servo_ci(cmd.spec);
+    }
+    p.mtm_.write(c.time_s);
+  }
+};
+
+// The slave's LLC at 1 kHz (sim): integrate the arm under its last command and the tissue's
+// force, sample the F/T sensor, read the arm.
+struct RobotProcess::SlaveLlc final : rt::CycleTask {
+  explicit SlaveLlc(RobotProcess& p) : p(p) {}
+  RobotProcess& p;
+  void cycle(const rt::CycleContext& c) override {
+    const Vec3 tip = p.psm_ ? p.psm_->true_tip() : p.stage_->position();
+    const Vec3 vel = p.psm_ ? p.psm_->true_tip_velocity() : p.stage_->velocity();
+    const ContactState contact = p.tissue_->contact(tip, vel);
+    if (p.psm_) {
+      p.psm_->apply_tip_force(contact.wrench.force);
+    } else {
+      p.stage_->apply_tip_force(contact.wrench.force);
+    }
+    p.sensor_.set_true_wrench(contact.wrench);
+    p.sensor_.read(c.time_s);
+    p.slave_->read(c.time_s);
+    p.slave_->write(c.time_s);
+    if (p.psm_) {
+      p.psm_->step();
+    } else {
+      p.stage_->step();
+    }
+  }
+};
+
+// Contact and normal estimation at 1 kHz (section 3.1), in the task frame.
+struct RobotProcess::ContactTask final : rt::CycleTask {
+  explicit ContactTask(RobotProcess& p) : p(p) {}
+  RobotProcess& p;
+  Freshness fresh;
+  void cycle(const rt::CycleContext& c) override {
+    const StampedWrench w = p.sensor_.measured_cf();
+    if (!fresh.check(w.time, p.o_.stale_cycles))
+      p.fault_.trip(rt::FaultReason::stale_sensor, rt::monotonic_ns(), 3);
+    SlaveState& s = p.slave_state_;
+    p.mlc_->measure(*p.slave_, &s.p, &s.v);
+    s.force = p.mlc_->to_task_vector(w.wrench.force);
+    s.contact = p.estimator_.update(s.force, s.p, s.v);
+    s.time = c.time_s;
+  }
+};
+
+// TeleOp at 500 Hz: one fixture snapshot for the whole cycle.
+struct RobotProcess::TeleOpTask final : rt::CycleTask {
+  explicit TeleOpTask(RobotProcess& p) : p(p) {}
+  RobotProcess& p;
+  void cycle(const rt::CycleContext& c) override {
+    Command cmd;
+    while (p.commands_.try_pop(cmd)) {
+      if (cmd.kind == Command::Kind::hold_at) {
+        p.teleop_.hold_at(cmd.point);
+      } else {
+        p.teleop_.request(cmd.behavior);
+      }
+    }
+    TeleOpInput in;
+    in.t = c.time_s;
+    in.dt = c.dt_s;
+    p.master_state_.read(in.master);
+    in.slave = p.slave_state_;
+    in.fault = p.fault_.tripped();
+    in.fixture = p.fixtures_.acquire(0);
+    const TeleOpOutput out = p.teleop_.update(in);
+    p.fixtures_.release(0);
+    p.master_cmd_.write(out.master);
+    p.slave_cmd_ = out.slave;
+    if (out.contact_recorded) p.contacts_.try_push(out.contact);
+    RecordSample r;
+    r.time = c.time_s;
+    r.master_p = in.master.p;
+    r.master_force = in.master.force;
+    r.slave_p = in.slave.p;
+    r.slave_cmd = out.slave.x_des;
+    r.slave_force = in.slave.force;
+    r.behavior = out.behavior;
+    r.fixture_version = out.fixture_version;
+    r.in_contact = in.slave.contact.in_contact;
+    r.fault = in.fault;
+    p.records_.try_push(r);
+    TeleOpStatus st;
+    st.behavior = out.behavior;
+    st.scan_phase = p.scan_ ? p.scan_->phase() : ScanPhase::idle;
+    st.fixture_version = out.fixture_version;
+    st.slave_p = in.slave.p;
+    st.in_contact = in.slave.contact.in_contact;
+    st.stiffness_N_m = p.scan_ ? p.scan_->stiffness_N_m() : 0.0;
+    st.stiffness_estimated = p.scan_ && p.scan_->stiffness_estimated();
+    st.time = c.time_s;
+    p.status_.write(st);
+  }
+};
+
+// The slave's MLC at 500 Hz.
+struct RobotProcess::SlaveMlcTask final : rt::CycleTask {
+  explicit SlaveMlcTask(RobotProcess& p) : p(p) {}
+  RobotProcess& p;
+  Freshness fresh;
+  void cycle(const rt::CycleContext& c) override {
+    if (!fresh.check(p.slave_->measured_time(), p.o_.stale_cycles))
+      p.fault_.trip(rt::FaultReason::stale_slave, rt::monotonic_ns(), 5);
+    p.mlc_->update(p.slave_cmd_, p.slave_state_, c.dt_s);
+  }
+};
+
+RobotProcess::RobotProcess(ProcessOptions options)
+    : o_(std::move(options)),
+      mtm_(),
+      sensor_(o_.psm ? FtSensorOptions::gamma() : FtSensorOptions::nano17()),
+      teleop_(o_.teleop),
+      estimator_([&] {
+        ContactEstimatorOptions e;
+        e.probe_radius_m = o_.contact.probe_radius_m;
+        return e;
+      }()),
+      master_thread_(thread_options("vfreg-master", 1500, o_.realtime, 80)),
+      slave_thread_(thread_options("vfreg-slave", 1000, o_.realtime, 80)),
+      baseline_thread_(thread_options("vfreg-baseline", 1000, o_.realtime, 80)) {
+  Pose T_base_task = Pose::Identity();
+  if (o_.psm) {
+    psm_ = std::make_unique<SimPsm>();
+    psm_->read(0.0);
+    // The task frame: at the tool's start, z back up the shaft (out of the tissue below it).
+    const Pose T0 = psm_->measured_cp();
+    const Vec3 z = -T0.linear().col(2);
+    Mat3 R;
+    R.col(2) = z;
+    R.col(0) = (Vec3::UnitX() - Vec3::UnitX().dot(z) * z).normalized();
+    R.col(1) = z.cross(R.col(0));
+    T_base_task.linear() = R;
+    T_base_task.translation() = T0.translation();
+    slave_ = psm_.get();
+    mlc_ = std::make_unique<PsmSlaveMlc>(*psm_, psm_->kinematics(), T_base_task);
+  } else {
+    stage_ = std::make_unique<SimStage>();
+    slave_ = stage_.get();
+    mlc_ = std::make_unique<StageSlaveMlc>(*stage_);
+  }
+  geometry::TriangleMesh base = o_.tissue_task_m;
+  base.vertices = (base.vertices * T_base_task.linear().transpose()).rowwise() +
+                  T_base_task.translation().transpose();
+  base.vertex_normals.resize(0, 3);
+  base.face_normals.resize(0, 3);
+  tissue_ = std::make_unique<PhantomContact>(std::move(base), o_.contact);
+  if (o_.plan) {
+    scan_ = std::make_unique<ScanController>(*o_.plan, o_.tissue_top_z_m, o_.scan);
+    teleop_.set_scan(scan_.get());
+  }
+  tasks_.push_back(std::make_unique<MasterLlc>(*this));
+  master_thread_.add(tasks_.back().get(), &master_llc_stats_, 1);
+  tasks_.push_back(std::make_unique<MasterMlc>(*this));
+  master_thread_.add(tasks_.back().get(), &master_mlc_stats_, 3);
+  tasks_.push_back(std::make_unique<SlaveLlc>(*this));
+  slave_thread_.add(tasks_.back().get(), &slave_llc_stats_, 1);
+  tasks_.push_back(std::make_unique<ContactTask>(*this));
+  slave_thread_.add(tasks_.back().get(), &contact_stats_, 1);
+  tasks_.push_back(std::make_unique<TeleOpTask>(*this));
+  slave_thread_.add(tasks_.back().get(), &teleop_stats_, 2);
+  tasks_.push_back(std::make_unique<SlaveMlcTask>(*this));
+  slave_thread_.add(tasks_.back().get(), &slave_mlc_stats_, 2);
+  baseline_thread_.add(&noop_, &baseline_stats_, 1);
+  watchdog_ = std::make_unique<rt::Watchdog>(
+      std::vector<const rt::LoopStats*>{&master_llc_stats_, &master_mlc_stats_, &slave_llc_stats_,
+                                        &contact_stats_, &teleop_stats_, &slave_mlc_stats_},
+      fault_, o_.watchdog);
+}
+
+RobotProcess::~RobotProcess() {
+  stop();
+}
+
+void RobotProcess::start() {
+  const std::int64_t t0 = rt::monotonic_ns() + 5'000'000;
+  started_ns_.store(t0);
+  master_thread_.start(t0);
+  slave_thread_.start(t0);
+  baseline_thread_.start(t0);
+  watchdog_->start();
+}
+
+void RobotProcess::stop() {
+  if (watchdog_) watchdog_->stop();
+  master_thread_.stop();
+  slave_thread_.stop();
+  baseline_thread_.stop();
+}
+
+void RobotProcess::start_operator(geometry::Points path_master, const OperatorOptions& o) {
+  if (operator_owned_) throw std::logic_error("start_operator: once per run");
+  operator_owned_ = std::make_unique<OperatorModel>(std::move(path_master), o);
+  operator_t0_.store(loop_time());
+  operator_.store(operator_owned_.get(), std::memory_order_release);
+}
+
+bool RobotProcess::operator_finished() const {
+  return operator_done_.load();
+}
+
+double RobotProcess::loop_time() const {
+  return static_cast<double>(master_mlc_stats_.cycles.load()) / 500.0;
+}
+
+void RobotProcess::drain(std::vector<ContactSample>* contacts, std::vector<RecordSample>* records) {
+  ContactSample c;
+  while (contacts_.try_pop(c))
+    if (contacts) contacts->push_back(c);
+  RecordSample r;
+  while (records_.try_pop(r))
+    if (records) records->push_back(r);
+}
+
+std::vector<RobotProcess::Loop> RobotProcess::loops() const {
+  auto* self = const_cast<RobotProcess*>(this);
+  return {{&self->master_llc_stats_, &master_thread_}, {&self->master_mlc_stats_, &master_thread_},
+          {&self->slave_llc_stats_, &slave_thread_},   {&self->contact_stats_, &slave_thread_},
+          {&self->teleop_stats_, &slave_thread_},      {&self->slave_mlc_stats_, &slave_thread_}};
+}
+
+std::string RobotProcess::grants() const {
+  std::ostringstream s;
+  const rt::ThreadGrants m = master_thread_.granted(), sl = slave_thread_.granted();
+  s << "SCHED_FIFO " << (m.fifo && sl.fifo ? "granted" : "refused (normal scheduling)")
+    << ", CPU affinity " << (m.affinity && sl.affinity ? "granted" : "not set");
+  return s.str();
+}
+
+void RobotProcess::stall_slave(bool s) {
+  if (psm_) psm_->stall(s);
+  if (stage_) stage_->stall(s);
+}
+
+}  // namespace vfreg::robot::app

@@ -1,0 +1,152 @@
+#pragma once
+// The running robot: the simulated devices (MTM with a simulated operator, PSM or Cartesian stage,
+// F/T sensor, the tissue's contact) behind the CRTK interfaces, and the loops at the paper's
+// rates on three real-time threads — master (LLC 1.5 kHz, MLC 500 Hz), slave (LLC 1 kHz, contact
+// estimation 1 kHz, TeleOp 500 Hz, MLC 500 Hz) and the bare 1 kHz baseline — plus the watchdog.
+// Everything between the loops and the rest of the process goes through latest-value buffers and
+// SPSC queues; the fixture through the FixtureSlot. The non-real-time methods below may allocate
+// and block; nothing in a cycle does.
+
+#include <atomic>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "vfreg/robot/model/fixture_slot.hpp"
+#include "vfreg/robot/rt/fault.hpp"
+#include "vfreg/robot/rt/latest_value.hpp"
+#include "vfreg/robot/rt/rt_thread.hpp"
+#include "vfreg/robot/rt/spsc_queue.hpp"
+#include "vfreg/robot/rt/watchdog.hpp"
+#include "vfreg/robot/sim/contact.hpp"
+#include "vfreg/robot/sim/ft_sensor_sim.hpp"
+#include "vfreg/robot/sim/mtm_sim.hpp"
+#include "vfreg/robot/sim/operator_model.hpp"
+#include "vfreg/robot/sim/psm_sim.hpp"
+#include "vfreg/robot/sim/stage_sim.hpp"
+#include "vfreg/robot/teleop/slave_mlc.hpp"
+#include "vfreg/robot/teleop/teleop.hpp"
+
+namespace vfreg::robot::app {
+
+struct ProcessOptions {
+  bool psm = true;                          // slave: PSM (else the Cartesian stage)
+  geometry::TriangleMesh tissue_task_m;     // the simulated tissue, task frame, m
+  ContactOptions contact;
+  TeleOpOptions teleop;
+  ScanOptions scan;
+  std::optional<RasterPlan> plan;           // the scan to run on Behavior::scan
+  double tissue_top_z_m = 0.0;
+  bool realtime = true;
+  int stale_cycles = 20;
+  rt::WatchdogOptions watchdog;
+};
+
+// What TeleOp tells the rest of the process each cycle.
+struct TeleOpStatus {
+  Behavior behavior = Behavior::hold;
+  ScanPhase scan_phase = ScanPhase::idle;
+  int fixture_version = -1;
+  Vec3 slave_p = Vec3::Zero();
+  bool in_contact = false;
+  double stiffness_N_m = 0.0;
+  bool stiffness_estimated = false;
+  double time = 0.0;
+};
+
+struct Command {
+  enum class Kind : std::uint8_t { behavior, hold_at } kind = Kind::behavior;
+  Behavior behavior = Behavior::hold;
+  Vec3 point = Vec3::Zero();
+};
+
+class RobotProcess {
+ public:
+  explicit RobotProcess(ProcessOptions options);
+  ~RobotProcess();
+
+  void start();
+  void stop();
+
+  // --- from the non-real-time side
+  bool send(const Command& c) { return commands_.try_push(c); }
+  TeleOpStatus status() { return status_.read(); }
+  // The operator starts tracing `path_master` (m, master frame) now. Once per run.
+  void start_operator(geometry::Points path_master, const OperatorOptions& o);
+  bool operator_finished() const;
+  FixtureSlot& fixtures() { return fixtures_; }
+  rt::FaultLatch& fault() { return fault_; }
+  double loop_time() const;  // seconds of loop time so far
+  // Drains what the loops produced since the last call.
+  void drain(std::vector<ContactSample>* contacts, std::vector<RecordSample>* records);
+  std::uint64_t dropped_samples() const { return contacts_.dropped() + records_.dropped(); }
+
+  // --- statistics
+  struct Loop {
+    rt::LoopStats* stats;
+    const rt::RtThread* thread;
+  };
+  std::vector<Loop> loops() const;
+  const rt::LoopStats& baseline() const { return baseline_stats_; }
+  std::string grants() const;  // what the system granted, for the log
+
+  // --- tests
+  void stall_slave(bool s);   // the slave arm stops delivering data
+  void freeze_slave_thread(bool f) { slave_thread_.freeze(f); }
+  const Pose& T_base_task() const { return mlc_->T_base_task(); }
+  SimPsm* psm() { return psm_.get(); }
+  SimStage* stage() { return stage_.get(); }
+  SimForceSensor& sensor() { return sensor_; }
+
+ private:
+  struct MasterLlc;
+  struct MasterMlc;
+  struct SlaveLlc;
+  struct ContactTask;
+  struct TeleOpTask;
+  struct SlaveMlcTask;
+  struct NoOp final : rt::CycleTask {
+    void cycle(const rt::CycleContext&) override {}
+  };
+
+  ProcessOptions o_;
+  // Devices (sim).
+  SimMtm mtm_;
+  std::unique_ptr<SimPsm> psm_;
+  std::unique_ptr<SimStage> stage_;
+  SlaveArm* slave_ = nullptr;
+  SimForceSensor sensor_;
+  std::unique_ptr<PhantomContact> tissue_;
+  std::unique_ptr<OperatorModel> operator_owned_;
+  std::atomic<OperatorModel*> operator_{nullptr};
+  std::atomic<double> operator_t0_{0.0};
+  std::atomic<bool> operator_done_{false};
+  // Control.
+  std::unique_ptr<ScanController> scan_;
+  TeleOp teleop_;
+  std::unique_ptr<SlaveMlc> mlc_;
+  ContactEstimator estimator_;
+  // Hand-over between loops and out of them.
+  rt::LatestValue<MasterState> master_state_;
+  rt::LatestValue<MasterCommand> master_cmd_;
+  rt::LatestValue<TeleOpStatus> status_;
+  rt::SpscQueue<Command, 64> commands_;
+  rt::SpscQueue<ContactSample, 16384> contacts_;
+  rt::SpscQueue<RecordSample, 16384> records_;
+  SlaveState slave_state_;   // slave thread only
+  SlaveCommand slave_cmd_;   // slave thread only
+  FixtureSlot fixtures_;
+  rt::FaultLatch fault_;
+  // Loops.
+  rt::LoopStats master_llc_stats_{"master_llc", 1500}, master_mlc_stats_{"master_mlc", 500},
+      slave_llc_stats_{"slave_llc", 1000}, contact_stats_{"contact", 1000},
+      teleop_stats_{"teleop", 500}, slave_mlc_stats_{"slave_mlc", 500},
+      baseline_stats_{"baseline", 1000};
+  std::vector<std::unique_ptr<rt::CycleTask>> tasks_;
+  NoOp noop_;
+  rt::RtThread master_thread_, slave_thread_, baseline_thread_;
+  std::unique_ptr<rt::Watchdog> watchdog_;
+  std::atomic<std::int64_t> started_ns_{0};
+};
+
+}  // namespace vfreg::robot::app

@@ -1,0 +1,362 @@
+#include "scenario.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "metrics.hpp"
+#include "recording.hpp"
+#include "robot_process.hpp"
+#include "server_link.hpp"
+#include "vfreg/geometry/io/io.hpp"
+#include "vfreg/phantom/phantom.hpp"
+#include "vfreg/robot/rt/cycle_guard.hpp"
+#include "vfreg/robot/rt/process_setup.hpp"
+
+namespace vfreg::robot::app {
+
+using nlohmann::json;
+
+namespace {
+
+struct InputError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct Tissue {
+  geometry::TriangleMesh mesh_mm;  // the deformed tissue the simulator touches (its own frame)
+  geometry::Points curve_mm;       // the true path on it (empty when unknown)
+};
+
+Tissue load_tissue(const RobotConfig& c) {
+  Tissue t;
+  try {
+    if (c.phantom.empty()) {
+      const phantom::Phantom ph = phantom::make_phantom();
+      t.mesh_mm = PhantomContact::deformed_mesh_m(ph);
+      t.mesh_mm.vertices *= 1e3;
+      t.curve_mm = ph.curve_deformed;
+    } else {
+      t.mesh_mm = geometry::read_mesh(c.phantom);
+    }
+    if (!c.true_curve.empty()) t.curve_mm = geometry::read_curve(c.true_curve);
+  } catch (const std::exception& e) {
+    throw InputError(e.what());
+  }
+  if (t.mesh_mm.face_count() == 0) throw InputError("--phantom: the mesh has no triangles");
+  geometry::compute_normals(t.mesh_mm);
+  return t;
+}
+
+// Default placement: the tissue's XY centre under the tool, its top a clearance below the probe.
+Placement place(const Tissue& t, const RobotConfig& c, double probe_radius_m) {
+  Placement p;
+  const double yaw = c.placement_yaw_deg * M_PI / 180.0;
+  p.R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
+  const geometry::Points v = (t.mesh_mm.vertices * 1e-3) * p.R.transpose();
+  const Vec3 lo = v.colwise().minCoeff().transpose(), hi = v.colwise().maxCoeff().transpose();
+  p.t = Vec3(-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, -hi.z() - probe_radius_m - 0.005) +
+        Vec3(c.placement_mm[0], c.placement_mm[1], c.placement_mm[2]) * 1e-3;
+  return p;
+}
+
+RasterPlan plan_scan(const Tissue& t, const Placement& p, const RobotConfig& c) {
+  double x0 = c.scan_region_mm[0], y0 = c.scan_region_mm[1], x1 = c.scan_region_mm[2],
+         y1 = c.scan_region_mm[3];
+  if (x1 <= x0) {  // default: the tissue's XY bounds less the margin
+    const Vec3 lo = t.mesh_mm.vertices.colwise().minCoeff().transpose();
+    const Vec3 hi = t.mesh_mm.vertices.colwise().maxCoeff().transpose();
+    x0 = lo.x() + c.scan_margin_mm, y0 = lo.y() + c.scan_margin_mm;
+    x1 = hi.x() - c.scan_margin_mm, y1 = hi.y() - c.scan_margin_mm;
+    if (x1 <= x0 || y1 <= y0) throw ConfigError("scan_margin: leaves no region to scan");
+  }
+  geometry::Points refs(4, 3);
+  const double z = t.mesh_mm.vertices.col(2).maxCoeff();
+  refs << x0, y0, z, x1, y0, z, x1, y1, z, x0, y1, z;
+  RasterOptions ro;
+  ro.line_spacing_m = c.scan_spacing_mm * 1e-3;
+  ro.speed_m_s = c.scan_speed_mm_s * 1e-3;
+  return plan_raster(p.to_task(refs), ro);
+}
+
+json loop_json(const rt::LoopStats& s) {
+  const rt::Percentiles l = s.lateness.percentiles(), k = s.compute.percentiles();
+  return {{"name", s.name},
+          {"rate_hz", s.rate_hz},
+          {"cycles", s.cycles.load()},
+          {"overruns", s.overruns.load()},
+          {"lateness_us", {{"p50", l.p50}, {"p99", l.p99}, {"p999", l.p999}, {"max", l.max}}},
+          {"compute_us", {{"p50", k.p50}, {"p99", k.p99}, {"p999", k.p999}, {"max", k.max}}}};
+}
+
+void write_json(const std::string& path, const json& j) {
+  std::ofstream out(path);
+  out << j.dump(2) << '\n';
+  if (!out) throw std::runtime_error(path + ": cannot write");
+}
+
+// Sleeps in small steps while draining the loops' output, until `done` or the time cap.
+template <class Done>
+bool run_until(RobotProcess& robot, double cap_s, std::vector<ContactSample>& contacts,
+               std::vector<RecordSample>& records, Done&& done) {
+  while (true) {
+    robot.drain(&contacts, &records);
+    if (done()) return true;
+    if (cap_s > 0.0 && robot.loop_time() >= cap_s) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+
+// The probe centre's path over the true curve: lifted one probe radius along the tissue normal.
+geometry::Points probe_path(const geometry::Points& curve_task, const geometry::MeshClosestPoint& s,
+                            double r) {
+  geometry::Points p = curve_task;
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    const geometry::MeshPoint m = s.closest(curve_task.row(i).transpose());
+    p.row(i) += (m.normal * r).transpose();
+  }
+  return p;
+}
+
+OperatorOptions operator_options(const RobotConfig& c) {
+  OperatorOptions o;
+  const double master = 1e-3;  // the operator's figures are in master millimetres...
+  o.speed_m_s = c.op.speed_mm_s * 1e-3 / c.scale;  // ...but the speed is the slave's
+  o.lag_s = c.op.lag_s;
+  o.tremor_m = c.op.tremor_mm * master;
+  o.wander_m = c.op.wander_mm * master;
+  o.wander_tau_s = c.op.wander_tau_s;
+  o.slowdown_m = c.op.slowdown_mm * master;
+  o.seed = c.op.seed;
+  return o;
+}
+
+}  // namespace
+
+int run(const RobotConfig& c) {
+  Tissue tissue;
+  try {
+    tissue = load_tissue(c);
+    if ((c.scenario == "trace" || c.scenario == "full") && tissue.curve_mm.rows() < 2)
+      throw InputError("--scenario " + c.scenario + " needs the true curve (--true-curve)");
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "vfreg-robot: %s\n", e.what());
+    return 3;
+  }
+  const rt::ProcessGrants pg = c.realtime ? rt::prepare_process() : rt::ProcessGrants{};
+
+  ProcessOptions po;
+  po.psm = c.slave == "psm";
+  po.realtime = c.realtime;
+  po.stale_cycles = c.stale_cycles;
+  po.contact.stiffness_N_m = c.tissue_stiffness_N_m;
+  const Placement placement = place(tissue, c, po.contact.probe_radius_m);
+  po.tissue_task_m = tissue.mesh_mm;
+  po.tissue_task_m.vertices = placement.to_task(tissue.mesh_mm.vertices);
+  po.tissue_top_z_m = po.tissue_task_m.vertices.col(2).maxCoeff();
+  po.teleop.scale = c.scale;
+  po.teleop.force_N = c.force_N;
+  po.teleop.render_vf = c.vf;
+  po.teleop.fixture.probe_radius_m = po.contact.probe_radius_m;
+  po.scan.force_N = c.force_N;
+  po.scan.stiffness_N_m = c.stiffness_N_m;
+  po.scan.floor_z_m = po.tissue_task_m.vertices.col(2).minCoeff() - 0.003;
+  try {
+    if (c.scenario == "explore" || c.scenario == "full") po.plan = plan_scan(tissue, placement, c);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vfreg-robot: %s\n", e.what());
+    return 2;
+  }
+  const geometry::MeshClosestPoint truth(po.tissue_task_m);
+  const geometry::Points curve_task =
+      tissue.curve_mm.rows() ? placement.to_task(tissue.curve_mm) : geometry::Points();
+
+  std::unique_ptr<RobotProcess> robot;
+  std::unique_ptr<ServerLink> link;
+  try {
+    robot = std::make_unique<RobotProcess>(std::move(po));
+    if (!c.server.empty()) {
+      link = std::make_unique<ServerLink>(c, robot->fixtures(), placement);
+      if (!link->wait_healthy(10.0)) {
+        std::fprintf(stderr, "vfreg-robot: --server %s: not reachable or not serving\n",
+                     c.server.c_str());
+        return 5;
+      }
+    }
+  } catch (const ConfigError& e) {
+    std::fprintf(stderr, "vfreg-robot: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vfreg-robot: %s\n", e.what());
+    return 3;
+  }
+  if (c.model.empty() && curve_task.rows() >= 2) {  // no server: the true geometry is the fixture
+    robot->fixtures().publish(FixtureGeometry::build(0, tissue.mesh_mm, tissue.curve_mm, {}, placement));
+  }
+  const std::uint64_t hooks_before = rt::cycle_counts().allocations;
+  const std::uint64_t locks_before = rt::cycle_counts().locks;
+  robot->start();
+  if (link) link->start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  spdlog::info("vfreg-robot: {} slave, scenario {}; mlockall {}, heap {}; {}", c.slave, c.scenario,
+               pg.mlockall ? "granted" : ("refused" + (pg.mlock_error.empty() ? "" : " (" + pg.mlock_error + ")")),
+               pg.heap_prefaulted ? "pre-faulted" : "not pre-faulted", robot->grants());
+
+  std::vector<ContactSample> contacts;
+  std::vector<RecordSample> records;
+  json report;
+  const double cap = c.duration_s;
+  auto faulted = [&] { return robot->fault().tripped(); };
+  bool ok = true;
+  auto explore = [&] {
+    robot->send({Command::Kind::behavior, Behavior::scan, Vec3::Zero()});
+    run_until(*robot, cap, contacts, records, [&] { return faulted() || robot->status().scan_phase == ScanPhase::done; });
+    const TeleOpStatus st = robot->status();
+    std::vector<double> forces;
+    double sq = 0.0;
+    for (const ContactSample& s : contacts) {
+      forces.push_back(s.force_N);
+      const double d = truth.closest(s.point).distance;
+      sq += d * d;
+    }
+    const MeanSd f = mean_sd(forces);
+    report["explore"] = {{"contacts", contacts.size()},
+                         {"contact_force_mean_N", f.mean},
+                         {"contact_force_sd_N", f.sd},
+                         {"surface_rms_mm", contacts.empty() ? 0.0 : std::sqrt(sq / contacts.size()) * 1e3},
+                         {"stiffness_N_m", st.stiffness_N_m},
+                         {"stiffness_estimated", st.stiffness_estimated},
+                         {"completed", st.scan_phase == ScanPhase::done}};
+  };
+  auto scan_set = [&] {  // the exploration set in the tissue's own frame, mm
+    geometry::PointSet s;
+    s.points.resize(static_cast<Eigen::Index>(contacts.size()), 3);
+    s.normals.resize(s.points.rows(), 3);
+    for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
+      s.points.row(i) = placement.to_file(contacts[i].point).transpose();
+      s.normals.row(i) = (placement.R.transpose() * contacts[i].normal).transpose();
+    }
+    return s;
+  };
+  auto trace = [&] {
+    const FixtureSlot& slot = robot->fixtures();
+    (void)slot;
+    const geometry::Points path = probe_path(curve_task, truth, 0.003);
+    // Go above the curve's start and press onto it, then hand over to the operator.
+    const Vec3 start = path.row(0).transpose();
+    robot->send({Command::Kind::hold_at, Behavior::hold, start + Vec3(0, 0, 0.003)});
+    run_until(*robot, cap, contacts, records, [&] {
+      return faulted() || (robot->status().slave_p - (start + Vec3(0, 0, 0.003))).norm() < 5e-4;
+    });
+    robot->send({Command::Kind::behavior, Behavior::vf, Vec3::Zero()});
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // settle onto the tissue
+    robot->drain(&contacts, &records);
+    const TeleOpStatus st = robot->status();
+    geometry::Points master_path = path;
+    const Vec3 m0 = Vec3::Zero(), s0 = st.slave_p;
+    for (Eigen::Index i = 0; i < path.rows(); ++i)
+      master_path.row(i) = (m0 + (path.row(i).transpose() - s0) / c.scale).transpose();
+    const double t0 = robot->loop_time();
+    robot->start_operator(master_path, operator_options(c));
+    double finished_at = -1.0;
+    run_until(*robot, cap, contacts, records, [&] {
+      if (finished_at < 0.0 && robot->operator_finished()) finished_at = robot->loop_time();
+      return faulted() || (finished_at >= 0.0 && robot->loop_time() > finished_at + 2.0);
+    });
+    const TraceMetrics m = trace_metrics(records, t0, path, c.trace_trim_mm * 1e-3);
+    report["trace"] = {{"tracking_rms_mm", m.rms_mm},
+                       {"completion_time_s", m.completed ? m.completion_time_s : -1.0},
+                       {"completed", m.completed},
+                       {"samples", m.samples},
+                       {"vf", c.vf},
+                       {"fixture_version", robot->status().fixture_version}};
+    robot->send({Command::Kind::behavior, Behavior::hold, Vec3::Zero()});
+  };
+
+  if (c.scenario == "explore") {
+    explore();
+  } else if (c.scenario == "trace") {
+    if (link) run_until(*robot, cap, contacts, records, [&] { return link->latest_version() >= 0; });
+    trace();
+  } else if (c.scenario == "full") {
+    explore();
+    const int before = link->latest_version();
+    if (!faulted() && !contacts.empty()) {
+      link->upload(scan_set());
+      // Keep the loops running (holding) while the server updates the fixture.
+      const double give_up = robot->loop_time() + c.update_timeout_s;
+      run_until(*robot, cap, contacts, records, [&] {
+        return faulted() || link->upload_state() == ServerLink::Upload::failed ||
+               (link->latest_version() > before && robot->status().fixture_version > before) ||
+               robot->loop_time() > give_up;
+      });
+      if (link->upload_state() == ServerLink::Upload::failed) {
+        spdlog::error("UpdateFixture: {}", link->upload_error());
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+    if (ok && !faulted()) trace();
+    report["full"] = {{"fixture_versions_seen", link->versions_seen()},
+                      {"update_seconds", link->update_seconds()},
+                      {"uploaded_version", link->uploaded_version()},
+                      {"watch_disconnects", link->disconnects()}};
+  } else {  // hold
+    robot->send({Command::Kind::behavior, Behavior::hold, Vec3::Zero()});
+    const Vec3 p0 = robot->status().slave_p;
+    const double hold_s = cap > 0.0 ? cap : 5.0;
+    run_until(*robot, hold_s, contacts, records, [] { return false; });
+    std::vector<double> fx, fy, fz;
+    for (const RecordSample& r : records) fx.push_back(r.slave_force.x()), fy.push_back(r.slave_force.y()), fz.push_back(r.slave_force.z());
+    const MeanSd x = mean_sd(fx), y = mean_sd(fy), z = mean_sd(fz);
+    report["hold"] = {{"slave_drift_mm", (robot->status().slave_p - p0).norm() * 1e3},
+                      {"force_mean_N", {x.mean, y.mean, z.mean}},
+                      {"force_sd_N", {x.sd, y.sd, z.sd}}};
+  }
+  if (link) link->stop();
+  robot->stop();
+  robot->drain(&contacts, &records);
+
+  // Outputs, then the figures.
+  const rt::CycleCounts counts = rt::cycle_counts();
+  int code = robot->fault().tripped() ? 6 : (ok ? 0 : 1);
+  try {
+    if (!c.out_scan.empty()) {
+      const geometry::PointSet s = scan_set();
+      geometry::write_point_set(c.out_scan, s);
+    }
+    if (!c.record.empty()) write_recording(c.record, records);
+    if (!c.stats.empty()) {
+      json loops = json::array();
+      for (const RobotProcess::Loop& l : robot->loops()) loops.push_back(loop_json(*l.stats));
+      json st = {{"loops", loops},
+                 {"baseline", loop_json(robot->baseline())},
+                 {"watchdog_trips", robot->fault().trips()},
+                 {"fault", robot->fault().tripped() ? rt::to_string(robot->fault().reason()) : "none"},
+                 {"allocations_in_cycles", rt::hooks_installed() ? json(counts.allocations - hooks_before) : json(nullptr)},
+                 {"locks_in_cycles", rt::hooks_installed() ? json(counts.locks - locks_before) : json(nullptr)},
+                 {"fixture_swaps", robot->fixtures().swaps()},
+                 {"dropped_samples", robot->dropped_samples()},
+                 {"granted", {{"mlockall", pg.mlockall}, {"threads", robot->grants()}}}};
+      write_json(c.stats, st);
+    }
+    report["scenario"] = c.scenario;
+    report["slave"] = c.slave;
+    report["loop_time_s"] = robot->loop_time();
+    report["fault"] = robot->fault().tripped() ? rt::to_string(robot->fault().reason()) : "none";
+    if (!c.report.empty()) write_json(c.report, report);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "vfreg-robot: %s\n", e.what());
+    return 3;
+  }
+  std::printf("%s\n", report.dump(2).c_str());
+  if (code == 6) std::fprintf(stderr, "vfreg-robot: ended in FAULT (%s)\n", rt::to_string(robot->fault().reason()));
+  return code;
+}
+
+}  // namespace vfreg::robot::app

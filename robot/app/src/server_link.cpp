@@ -1,0 +1,130 @@
+#include "server_link.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+
+#include "config.hpp"
+
+namespace vfreg::robot::app {
+
+client::ClientOptions link_options(const RobotConfig& c) {
+  client::ClientOptions o;
+  o.target = c.server;
+  o.tls_ca = c.tls_ca;
+  o.call_timeout_s = 10.0;
+  if (!c.token_file.empty()) {
+    std::ifstream in(c.token_file);
+    if (!in) throw ConfigError("--token-file " + c.token_file + ": cannot read");
+    std::getline(in, o.token);
+  }
+  return o;
+}
+
+ServerLink::ServerLink(const RobotConfig& c, FixtureSlot& slot, const Placement& placement)
+    : c_(c), slot_(slot), placement_(placement), link_(link_options(c)) {}
+
+ServerLink::~ServerLink() {
+  stop();
+}
+
+bool ServerLink::wait_healthy(double timeout_s) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  do {
+    if (link_.health()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  } while (std::chrono::steady_clock::now() < end);
+  return false;
+}
+
+void ServerLink::publish(client::FixtureData&& f) {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  const int version = f.version;
+  if (version <= latest_.load() && version != 0) return;  // seen already (watch and upload both)
+  slot_.publish(FixtureGeometry::build(version, std::move(f.mesh), f.curve,
+                                       f.curve_confidence_mm, placement_));
+  latest_.store(version);
+  if (version > 0) versions_seen_.fetch_add(1);
+  spdlog::info("fixture version {} of '{}' swapped in", version, c_.model);
+}
+
+void ServerLink::start() {
+  watcher_ = std::thread([this] { run(); });
+}
+
+void ServerLink::run() {
+  int after = 0;
+  // The starting fixture: the latest version, or the a-priori model while there is none.
+  while (!stop_.load() && latest_.load() < 0) {
+    try {
+      client::FixtureData f = link_.get_fixture(c_.model, 0);
+      after = f.version;
+      publish(std::move(f));
+    } catch (const client::ClientError& e) {
+      if (e.code() == grpc::StatusCode::NOT_FOUND) {
+        try {
+          publish(link_.model(c_.model));
+        } catch (const std::exception& m) {
+          spdlog::error("model '{}': {}", c_.model, m.what());
+          return;
+        }
+      } else {
+        spdlog::warn("server link: {} (retrying)", e.what());
+        std::this_thread::sleep_for(std::chrono::milliseconds(500));
+      }
+    } catch (const std::exception& e) {
+      spdlog::error("fixture of '{}': {}", c_.model, e.what());
+      return;
+    }
+  }
+  client::LinkWatchOptions w;
+  w.stop = &stop_;
+  w.first_backoff_s = c_.watch_backoff_s;
+  w.on_disconnect = [this](const std::string& why) {
+    disconnects_.fetch_add(1);
+    spdlog::warn("fixture watch lost ({}); running on version {} and reconnecting", why,
+                 latest_.load());
+  };
+  try {
+    link_.watch(c_.model, std::max(after, latest_.load()), [this](client::FixtureData&& f) {
+      publish(std::move(f));
+      return !stop_.load();
+    }, w);
+  } catch (const std::exception& e) {
+    spdlog::error("fixture watch of '{}' ended: {}", c_.model, e.what());
+  }
+}
+
+void ServerLink::upload(geometry::PointSet scan_mm) {
+  if (uploader_.joinable()) uploader_.join();
+  upload_.store(Upload::running);
+  uploader_ = std::thread([this, scan = std::move(scan_mm)] {
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      client::FixtureData f = link_.update_fixture(c_.model, scan);
+      update_seconds_.store(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      uploaded_version_.store(f.version);
+      publish(std::move(f));  // if the watch has not brought it already
+      upload_.store(Upload::done);
+    } catch (const std::exception& e) {
+      std::lock_guard<std::mutex> lock(error_mutex_);
+      upload_error_ = e.what();
+      upload_.store(Upload::failed);
+    }
+  });
+}
+
+std::string ServerLink::upload_error() const {
+  std::lock_guard<std::mutex> lock(error_mutex_);
+  return upload_error_;
+}
+
+void ServerLink::stop() {
+  stop_.store(true);
+  if (watcher_.joinable()) watcher_.join();
+  if (uploader_.joinable()) uploader_.join();
+}
+
+}  // namespace vfreg::robot::app

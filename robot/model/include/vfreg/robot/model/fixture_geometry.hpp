@@ -1,0 +1,47 @@
+#pragma once
+// The robot's fixture: one immutable snapshot of the warped mesh (with its closest-point index),
+// the VF curve and its per-sample estimated error, in the slave's task frame and metres, and the
+// version it came from. Built off the real-time threads (it allocates); read-only afterwards, so
+// any number of cycles may query it at once.
+
+#include <memory>
+
+#include "vfreg/geometry/mesh_closest_point.hpp"
+#include "vfreg/geometry/transform.hpp"
+
+namespace vfreg::robot {
+
+// Where the tissue's files (mm, their own frame) sit in the slave's task frame (m):
+// p_task = R·p_mm·1e-3 + t.
+struct Placement {
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d t = Eigen::Vector3d::Zero();  // m
+
+  Eigen::Vector3d to_task(const Eigen::Vector3d& p_mm) const { return R * (p_mm * 1e-3) + t; }
+  Eigen::Vector3d to_file(const Eigen::Vector3d& p_task) const {
+    return R.transpose() * (p_task - t) * 1e3;
+  }
+  geometry::Points to_task(const geometry::Points& p_mm) const;
+  geometry::Points to_file(const geometry::Points& p_task) const;
+  geometry::Points normals_to_file(const geometry::Points& n_task) const { return n_task * R; }
+};
+
+struct FixtureGeometry {
+  int version = 0;  // 0: the a-priori model (not updated)
+  geometry::MeshClosestPoint surface;
+  geometry::Points curve;              // m, task frame, in order
+  Eigen::VectorXd curve_error_m;       // empty, or the estimated error of each curve sample
+
+  // From file units (mm) through a placement. Throws std::invalid_argument for an invalid mesh,
+  // a curve of fewer than 2 points, or a confidence of the wrong length.
+  static std::shared_ptr<const FixtureGeometry> build(int version, geometry::TriangleMesh mesh_mm,
+                                                      const geometry::Points& curve_mm,
+                                                      const Eigen::VectorXd& curve_error_mm,
+                                                      const Placement& placement);
+
+  // The estimated error at a point of the curve (linear between samples); 0 without estimates.
+  // RT-safe.
+  double error_at(Eigen::Index segment, double t) const;
+};
+
+}  // namespace vfreg::robot

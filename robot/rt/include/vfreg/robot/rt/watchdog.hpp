@@ -1,0 +1,47 @@
+#pragma once
+// The watchdog: a plain (non-real-time) thread that looks at every loop's heartbeat and overrun
+// count each few milliseconds, and trips the fault latch when a loop has not run for
+// `stall_periods` of its periods (it stopped, or its thread is starved) or overran more than
+// `max_overrun_events` times within `overrun_window_s`. The loops check their own devices' freshness
+// (they see every cycle); this thread catches what a loop cannot report about itself.
+
+#include <atomic>
+#include <thread>
+#include <vector>
+
+#include "vfreg/robot/rt/fault.hpp"
+#include "vfreg/robot/rt/loop_stats.hpp"
+
+namespace vfreg::robot::rt {
+
+struct WatchdogOptions {
+  double check_period_s = 0.005;
+  double stall_periods = 50.0;     // a 500 Hz loop silent for 100 ms trips it
+  double min_stall_s = 0.150;      // never less than this (the VM stalls 50–80 ms on its own)
+  // Overrun episodes tolerated within the window. An episode: a cycle that ended past its next
+  // deadline, or one late wake-up that missed deadlines (a VM stall misses dozens at once and is
+  // one episode; the baseline loop sees the same ones).
+  int max_overrun_events = 10;
+  double overrun_window_s = 1.0;
+};
+
+class Watchdog {
+ public:
+  Watchdog(std::vector<const LoopStats*> loops, FaultLatch& latch, const WatchdogOptions& o = {});
+  ~Watchdog();  // stops
+  void start();
+  void stop();
+  // One check at `now_ns` (the thread calls it; tests may too). Returns true if it tripped.
+  bool check(std::int64_t now_ns);
+
+ private:
+  std::vector<const LoopStats*> loops_;
+  FaultLatch& latch_;
+  WatchdogOptions o_;
+  std::vector<std::uint64_t> window_overruns_;
+  std::int64_t window_start_ns_ = 0;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+}  // namespace vfreg::robot::rt

@@ -1,0 +1,50 @@
+#include "vfreg/robot/rt/watchdog.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "vfreg/robot/rt/rt_thread.hpp"
+
+namespace vfreg::robot::rt {
+
+Watchdog::Watchdog(std::vector<const LoopStats*> loops, FaultLatch& latch,
+                   const WatchdogOptions& o)
+    : loops_(std::move(loops)), latch_(latch), o_(o), window_overruns_(loops_.size(), 0) {}
+
+Watchdog::~Watchdog() {
+  stop();
+}
+
+void Watchdog::start() {
+  thread_ = std::thread([this] {
+    while (!stop_.load()) {
+      check(monotonic_ns());
+      std::this_thread::sleep_for(std::chrono::duration<double>(o_.check_period_s));
+    }
+  });
+}
+
+void Watchdog::stop() {
+  stop_.store(true);
+  if (thread_.joinable()) thread_.join();
+}
+
+bool Watchdog::check(std::int64_t now) {
+  bool tripped = false;
+  const bool new_window = now - window_start_ns_ > static_cast<std::int64_t>(o_.overrun_window_s * 1e9);
+  for (std::size_t i = 0; i < loops_.size(); ++i) {
+    const LoopStats& s = *loops_[i];
+    const std::int64_t last = s.last_cycle_ns.load(std::memory_order_relaxed);
+    const double limit_s = std::max(o_.min_stall_s, o_.stall_periods / s.rate_hz);
+    if (last > 0 && now - last > static_cast<std::int64_t>(limit_s * 1e9))
+      tripped |= latch_.trip(FaultReason::loop_stopped, now, static_cast<int>(i));
+    const std::uint64_t overruns = s.overrun_events.load(std::memory_order_relaxed);
+    if (overruns - window_overruns_[i] > static_cast<std::uint64_t>(o_.max_overrun_events))
+      tripped |= latch_.trip(FaultReason::overruns, now, static_cast<int>(i));
+    if (new_window) window_overruns_[i] = overruns;
+  }
+  if (new_window) window_start_ns_ = now;
+  return tripped;
+}
+
+}  // namespace vfreg::robot::rt

@@ -1,0 +1,66 @@
+#pragma once
+// Autonomous force-controlled exploration (section 3.3, Fig. 12a): travel above the raster's
+// start, approach until contact under force control, then run the raster at constant speed with
+// the contact force held along the estimated normal n̂ (section 3.1), and lift off. While it
+// approaches it fits the tissue's stiffness (slope of force against travel along the normal), so
+// each recorded contact is put back at the unloaded surface: x = x_cont + n̂·f/k (the probe
+// indents soft tissue by f/k, a bias the paper's points carry). Plan at configuration time; the
+// cycle is real-time safe.
+
+#include <cstdint>
+
+#include "vfreg/robot/planning/raster.hpp"
+#include "vfreg/robot/teleop/signals.hpp"
+
+namespace vfreg::robot {
+
+struct ScanOptions {
+  double force_N = 0.7;
+  double travel_speed_m_s = 0.02;       // free motion to the start
+  double clearance_m = 0.01;            // travel this far above the highest tissue point
+  double sample_spacing_m = 0.0005;     // record a contact each time the probe moved this far
+  double settle_s = 0.3;                // in contact and on force this long before the raster
+  double force_band_N = 0.2;            // record only within this of the target force
+  double stiffness_N_m = 0.0;           // tissue stiffness; 0: estimate it on the approach
+  double fallback_stiffness_N_m = 500.0;  // when the estimate fails (too few samples)
+  double floor_z_m = -1.0;              // never go below this (task z) hunting for contact
+  double lift_m = 0.01;
+  double indent_s = 1.0;  // on first contact the force rises to its target over this long
+};
+
+enum class ScanPhase : std::uint8_t { idle, travel, approach, settle, raster, lift, done };
+
+class ScanController {
+ public:
+  // The plan's XY is in the task frame; top_z_m: the highest tissue point (task z).
+  ScanController(RasterPlan plan, double top_z_m, const ScanOptions& options = {});
+
+  void start(const SlaveState& s, double t);  // from the current position
+  // One TeleOp cycle. A contact to record, when there is one, goes to `sample` (returns true).
+  SlaveCommand update(const SlaveState& s, double t, double dt, ContactSample* sample,
+                      bool* recorded);
+  ScanPhase phase() const { return phase_; }
+  bool done() const { return phase_ == ScanPhase::done; }
+  double stiffness_N_m() const { return stiffness_; }  // estimated (or configured)
+  bool stiffness_estimated() const { return estimated_; }
+  int fit_samples() const { return n_; }
+  const RasterPlan& plan() const { return plan_; }
+
+ private:
+  void fit();
+  RasterPlan plan_;
+  double top_z_;
+  ScanOptions o_;
+  ScanPhase phase_ = ScanPhase::idle;
+  Vec3 start_ = Vec3::Zero(), travel_from_ = Vec3::Zero(), last_sample_ = Vec3::Zero();
+  double phase_t0_ = 0.0, settled_ = 0.0, travel_s_ = 0.0, touched_ = -1.0;
+  Vec3 normal_ = Vec3::UnitZ();
+  bool have_sample_ = false;
+  // Approach fit of f = k·d + c over d (travel along −z), f.
+  double sd_ = 0, sf_ = 0, sdd_ = 0, sdf_ = 0;
+  int n_ = 0;
+  double stiffness_ = 0.0;
+  bool estimated_ = false;
+};
+
+}  // namespace vfreg::robot

@@ -1,0 +1,123 @@
+#include "vfreg/robot/teleop/scan.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vfreg::robot {
+
+ScanController::ScanController(RasterPlan plan, double top_z_m, const ScanOptions& o)
+    : plan_(std::move(plan)), top_z_(top_z_m), o_(o), stiffness_(o.stiffness_N_m) {}
+
+void ScanController::start(const SlaveState& s, double t) {
+  const Eigen::Vector2d xy = plan_.at(0.0);
+  start_ = Vec3(xy.x(), xy.y(), top_z_ + o_.clearance_m);
+  travel_from_ = s.p;
+  travel_s_ = (start_ - travel_from_).norm() / o_.travel_speed_m_s;
+  phase_ = ScanPhase::travel;
+  phase_t0_ = t;
+  sd_ = sf_ = sdd_ = sdf_ = 0.0;
+  n_ = 0;
+  have_sample_ = false;
+  touched_ = -1.0;
+}
+
+void ScanController::fit() {
+  if (o_.stiffness_N_m > 0.0) return;  // configured
+  const double den = n_ * sdd_ - sd_ * sd_;
+  const double k = n_ >= 10 && den > 0.0 ? (n_ * sdf_ - sd_ * sf_) / den : 0.0;
+  estimated_ = k > 0.0 && std::isfinite(k);
+  stiffness_ = estimated_ ? k : o_.fallback_stiffness_N_m;
+}
+
+SlaveCommand ScanController::update(const SlaveState& s, double t, double dt,
+                                    ContactSample* sample, bool* recorded) {
+  (void)dt;
+  *recorded = false;
+  SlaveCommand c;
+  c.x_des = s.p;
+  const double tau = t - phase_t0_;
+  const ContactEstimate& e = s.contact;
+  switch (phase_) {
+    case ScanPhase::idle:
+    case ScanPhase::done:
+      return c;
+    case ScanPhase::travel: {
+      const double a = travel_s_ > 0.0 ? std::min(1.0, tau / travel_s_) : 1.0;
+      c.x_des = travel_from_ + a * (start_ - travel_from_);
+      c.x_dot_ff = a < 1.0 ? Vec3((start_ - travel_from_) / travel_s_) : Vec3::Zero();
+      if (a >= 1.0 && (s.p - start_).norm() < 1e-3) {
+        phase_ = ScanPhase::approach;
+        phase_t0_ = t;
+      }
+      return c;
+    }
+    case ScanPhase::approach:
+    case ScanPhase::settle: {
+      c.x_des = Vec3(start_.x(), start_.y(), s.p.z());
+      c.n = Vec3::UnitZ();  // press down the task z until the force holds (admittance approach)
+      c.force_N = o_.force_N;
+      // Once touching, the force target rises slowly (a small indentation probe), so the
+      // indentation follows the force quasi-statically while the stiffness is fitted.
+      if (e.in_contact && touched_ < 0.0) touched_ = t;
+      if (touched_ >= 0.0)
+        c.force_N = std::min(o_.force_N, 0.15 + (o_.force_N - 0.15) * (t - touched_) / o_.indent_s);
+      const double f = s.force.norm();
+      if (phase_ == ScanPhase::approach && e.in_contact && f > 0.15 && f < o_.force_N - 0.05) {
+        // Indentation grows with the travel along the surface normal, not along z (the tissue
+        // may be tilted under the probe): d = −p·n̂.
+        const double d = -s.p.dot(e.normal);
+        sd_ += d, sf_ += f, sdd_ += d * d, sdf_ += d * f, ++n_;
+      }
+      if (phase_ == ScanPhase::approach && e.in_contact && std::abs(f - o_.force_N) < 0.05) {
+        phase_ = ScanPhase::settle;
+        settled_ = t;
+      }
+      if (s.p.z() < o_.floor_z_m) {  // no tissue where it should be: stop hunting
+        c.n = Vec3::Zero();
+        c.x_des.z() = o_.floor_z_m;
+      }
+      if (phase_ == ScanPhase::settle && t - settled_ > o_.settle_s) {
+        fit();
+        phase_ = ScanPhase::raster;
+        phase_t0_ = t;
+      }
+      return c;
+    }
+    case ScanPhase::raster: {
+      const Eigen::Vector2d xy = plan_.at(tau), v = plan_.velocity(tau);
+      c.x_des = Vec3(xy.x(), xy.y(), s.p.z());  // Z from the robot (section 3.3)
+      c.x_dot_ff = Vec3(v.x(), v.y(), 0.0);
+      c.motion_dir = c.x_dot_ff;
+      if (e.in_contact && e.normal.squaredNorm() > 0.5) normal_ = e.normal;
+      c.n = normal_;
+      c.force_N = o_.force_N;
+      if (s.p.z() < o_.floor_z_m) {
+        c.n = Vec3::Zero();
+        c.x_des.z() = o_.floor_z_m;
+      }
+      if (e.in_contact && std::abs(e.force_N - o_.force_N) < o_.force_band_N &&
+          (!have_sample_ || (e.point - last_sample_).norm() >= o_.sample_spacing_m)) {
+        sample->normal = e.normal;
+        sample->point = e.point + e.normal * (e.force_N / stiffness_);  // back to unloaded
+        sample->force_N = e.force_N;
+        sample->time = t;
+        last_sample_ = e.point;
+        have_sample_ = true;
+        *recorded = true;
+      }
+      if (tau > plan_.duration()) {
+        phase_ = ScanPhase::lift;
+        phase_t0_ = t;
+        start_ = s.p + Vec3(0.0, 0.0, o_.lift_m);
+      }
+      return c;
+    }
+    case ScanPhase::lift:
+      c.x_des = start_;
+      if ((s.p - start_).norm() < 1e-3 || tau > 3.0) phase_ = ScanPhase::done;
+      return c;
+  }
+  return c;
+}
+
+}  // namespace vfreg::robot
