@@ -15,7 +15,7 @@ void ScanController::start(const SlaveState& s, double t) {
   travel_s_ = (start_ - travel_from_).norm() / o_.travel_speed_m_s;
   phase_ = ScanPhase::travel;
   phase_t0_ = t;
-  sd_ = sf_ = sdd_ = sdf_ = 0.0;
+  sd_ = sf_ = sdd_ = sdf_ = sff_ = 0.0;
   n_ = 0;
   have_sample_ = false;
   touched_ = -1.0;
@@ -25,7 +25,11 @@ void ScanController::fit() {
   if (o_.stiffness_N_m > 0.0) return;  // configured
   const double den = n_ * sdd_ - sd_ * sd_;
   const double k = n_ >= 10 && den > 0.0 ? (n_ * sdf_ - sd_ * sf_) / den : 0.0;
-  estimated_ = k > 0.0 && std::isfinite(k);
+  // A line that explains the samples (R² ≥ 0.9); otherwise the configured fallback.
+  const double var_f = n_ * sff_ - sf_ * sf_;
+  const double r2 = var_f > 0.0 && den > 0.0 ? std::pow(n_ * sdf_ - sd_ * sf_, 2) / (den * var_f) : 0.0;
+  fit_r2_ = r2;
+  estimated_ = k > 0.0 && std::isfinite(k) && r2 >= o_.min_fit_r2;
   stiffness_ = estimated_ ? k : o_.fallback_stiffness_N_m;
 }
 
@@ -66,7 +70,7 @@ SlaveCommand ScanController::update(const SlaveState& s, double t, double dt,
         // Indentation grows with the travel along the surface normal, not along z (the tissue
         // may be tilted under the probe): d = −p·n̂.
         const double d = -s.p.dot(e.normal);
-        sd_ += d, sf_ += f, sdd_ += d * d, sdf_ += d * f, ++n_;
+        sd_ += d, sf_ += f, sdd_ += d * d, sdf_ += d * f, sff_ += f * f, ++n_;
       }
       if (phase_ == ScanPhase::approach && e.in_contact && std::abs(f - o_.force_N) < 0.05) {
         phase_ = ScanPhase::settle;

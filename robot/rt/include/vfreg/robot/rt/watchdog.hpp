@@ -21,7 +21,7 @@ struct WatchdogOptions {
   // Overrun episodes tolerated within the window. An episode: a cycle that ended past its next
   // deadline, or one late wake-up that missed deadlines (a VM stall misses dozens at once and is
   // one episode; the baseline loop sees the same ones).
-  int max_overrun_events = 10;
+  int max_overrun_events = 100;  // a loop that overruns every cycle makes 500 a second
   double overrun_window_s = 1.0;
 };
 

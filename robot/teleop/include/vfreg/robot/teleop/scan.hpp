@@ -26,6 +26,7 @@ struct ScanOptions {
   double floor_z_m = -1.0;              // never go below this (task z) hunting for contact
   double lift_m = 0.01;
   double indent_s = 1.0;  // on first contact the force rises to its target over this long
+  double min_fit_r2 = 0.9;  // the stiffness fit is trusted above this R²
 };
 
 enum class ScanPhase : std::uint8_t { idle, travel, approach, settle, raster, lift, done };
@@ -44,6 +45,7 @@ class ScanController {
   double stiffness_N_m() const { return stiffness_; }  // estimated (or configured)
   bool stiffness_estimated() const { return estimated_; }
   int fit_samples() const { return n_; }
+  double fit_r2() const { return fit_r2_; }
   const RasterPlan& plan() const { return plan_; }
 
  private:
@@ -57,7 +59,7 @@ class ScanController {
   Vec3 normal_ = Vec3::UnitZ();
   bool have_sample_ = false;
   // Approach fit of f = k·d + c over d (travel along −z), f.
-  double sd_ = 0, sf_ = 0, sdd_ = 0, sdf_ = 0;
+  double sd_ = 0, sf_ = 0, sdd_ = 0, sdf_ = 0, sff_ = 0, fit_r2_ = 0;
   int n_ = 0;
   double stiffness_ = 0.0;
   bool estimated_ = false;

@@ -1,0 +1,227 @@
+// The real-time executive: buffers and queues, the histogram's percentiles, loops at rate with
+// their counts, the watchdog on a frozen loop, and the fixture hand-over under a running reader.
+
+#include <gtest/gtest.h>
+
+#include <pthread.h>
+
+#include <thread>
+
+#include "vfreg/geometry/primitives.hpp"
+#include "vfreg/robot/model/fixture_slot.hpp"
+#include "vfreg/robot/rt/cycle_guard.hpp"
+#include "vfreg/robot/rt/latest_value.hpp"
+#include "vfreg/robot/rt/rt_thread.hpp"
+#include "vfreg/robot/rt/spsc_queue.hpp"
+#include "vfreg/robot/rt/watchdog.hpp"
+
+namespace vfreg::robot {
+namespace {
+
+struct Pair {
+  long a = 0, b = 0;  // written together: a torn read shows as a != b
+};
+
+TEST(LatestValue, ReaderGetsWholeNewestValues) {
+  rt::LatestValue<Pair> buf;
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    for (long i = 1; i <= 200000; ++i) buf.write({i, i});
+    done = true;
+  });
+  long last = 0, torn = 0, backwards = 0;
+  while (!done.load()) {
+    Pair p;
+    buf.read(p);
+    torn += p.a != p.b;
+    backwards += p.a < last;
+    last = p.a;
+  }
+  writer.join();
+  Pair p;
+  EXPECT_TRUE(buf.read(p) || p.a == 200000);
+  EXPECT_EQ(p.a, 200000);
+  EXPECT_EQ(torn, 0);
+  EXPECT_EQ(backwards, 0);
+  EXPECT_FALSE(buf.read(p));  // nothing new
+}
+
+TEST(SpscQueue, KeepsOrderAndCountsDrops) {
+  rt::SpscQueue<int, 8> q;
+  for (int i = 0; i < 10; ++i) q.try_push(i);
+  EXPECT_EQ(q.dropped(), 2u);
+  int v = -1;
+  for (int i = 0; i < 8; ++i) {
+    ASSERT_TRUE(q.try_pop(v));
+    EXPECT_EQ(v, i);
+  }
+  EXPECT_FALSE(q.try_pop(v));
+  std::thread producer([&] {
+    for (int i = 0; i < 100000; ++i)
+      while (!q.try_push(i)) std::this_thread::yield();
+  });
+  int expect = 0;
+  while (expect < 100000) {
+    if (q.try_pop(v)) {
+      ASSERT_EQ(v, expect++);
+    }
+  }
+  producer.join();
+}
+
+TEST(DurationHistogram, PercentilesOfKnownSamples) {
+  rt::DurationHistogram h;
+  for (int i = 1; i <= 1000; ++i) h.record(i * 1000);  // 1..1000 µs
+  const rt::Percentiles p = h.percentiles();
+  EXPECT_EQ(p.count, 1000u);
+  EXPECT_NEAR(p.p50, 501, 2);
+  EXPECT_NEAR(p.p99, 991, 11);
+  EXPECT_DOUBLE_EQ(p.max, 1000.0);
+  h.record(50'000'000);  // 50 ms: the coarse bins
+  EXPECT_DOUBLE_EQ(h.percentiles().max, 50'000.0);
+}
+
+struct Counter final : rt::CycleTask {
+  std::atomic<int> n{0};
+  double last_dt = 0.0;
+  void cycle(const rt::CycleContext& c) override {
+    ++n;
+    last_dt = c.dt_s;
+  }
+};
+
+TEST(RtThread, RunsTasksAtTheirDividers) {
+  rt::RtThreadOptions o;
+  o.rate_hz = 1000;
+  o.realtime = false;
+  rt::RtThread t(o);
+  Counter every, third;
+  rt::LoopStats s1("a", 1000), s3("b", 1000.0 / 3);
+  t.add(&every, &s1, 1);
+  t.add(&third, &s3, 3, 1);
+  t.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  t.stop();
+  const auto c1 = s1.cycles.load(), c3 = s3.cycles.load();
+  EXPECT_GT(c1 + s1.overruns.load(), 500u);  // 600 ms at 1 kHz, less what a stall skipped
+  EXPECT_NEAR(static_cast<double>(c1 + s1.overruns.load()) / (c3 + s3.overruns.load()), 3.0, 0.1);
+  EXPECT_DOUBLE_EQ(third.last_dt, 0.003);
+  EXPECT_EQ(s1.lateness.count(), c1);
+  EXPECT_THROW(t.add(&every, &s1), std::logic_error);
+}
+
+TEST(Watchdog, TripsOnAFrozenLoopAndStaysTrippedUntilCleared) {
+  rt::RtThreadOptions o;
+  o.rate_hz = 500;
+  o.realtime = false;
+  rt::RtThread t(o);
+  Counter task;
+  rt::LoopStats s("frozen", 500);
+  t.add(&task, &s);
+  rt::FaultLatch latch;
+  rt::WatchdogOptions w;
+  w.min_stall_s = 0.05;
+  rt::Watchdog dog({&s}, latch, w);
+  t.start();
+  dog.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_FALSE(latch.tripped()) << rt::to_string(latch.reason());
+  t.freeze(true);
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  EXPECT_TRUE(latch.tripped());
+  EXPECT_EQ(latch.reason(), rt::FaultReason::loop_stopped);
+  t.freeze(false);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_TRUE(latch.tripped());  // the loop runs again; leaving FAULT takes a command
+  latch.clear();
+  EXPECT_FALSE(latch.tripped());
+  dog.stop();
+  t.stop();
+}
+
+TEST(Watchdog, TripsOnRepeatedOverruns) {
+  rt::LoopStats s("late", 500);
+  rt::FaultLatch latch;
+  rt::WatchdogOptions w;
+  w.max_overrun_events = 5;
+  rt::Watchdog dog({&s}, latch, w);
+  s.last_cycle_ns = rt::monotonic_ns();
+  EXPECT_FALSE(dog.check(rt::monotonic_ns()));
+  s.overrun_events = 6;
+  EXPECT_TRUE(dog.check(rt::monotonic_ns()));
+  EXPECT_EQ(latch.reason(), rt::FaultReason::overruns);
+}
+
+std::shared_ptr<const FixtureGeometry> fixture(int version) {
+  geometry::HeightFieldOptions o;
+  o.size_x = o.size_y = 40.0;
+  o.cells_x = o.cells_y = 4;
+  geometry::TriangleMesh m = geometry::make_height_field([](double, double) { return 0.0; }, o);
+  geometry::Points curve(2, 3);
+  curve << -10, 0, 0, 10, 0, 0;
+  Eigen::VectorXd e = Eigen::VectorXd::Constant(2, version);  // version in every field
+  Placement p;
+  p.t = Eigen::Vector3d(0, 0, version * 1e-3);
+  return FixtureGeometry::build(version, m, curve, e, p);
+}
+
+TEST(FixtureSlot, SwapsThousandsOfTimesUnderAReaderWithNoTornSnapshot) {
+  FixtureSlot slot;
+  slot.publish(fixture(1));
+  std::atomic<bool> done{false};
+  std::atomic<long> bad{0}, reads{0};
+  std::atomic<std::uint64_t> allocations{0};
+  std::thread reader([&] {
+    int last = 0;
+    while (!done.load()) {
+      const std::uint64_t before = rt::cycle_counts().allocations;
+      {
+        rt::CycleScope cycle;
+        const FixtureGeometry* f = slot.acquire(0);
+        const int v = f->version;
+        // Every part of one snapshot agrees with its version; versions never go back.
+        if (f->curve_error_m[0] != v * 1e-3 || std::abs(f->curve(0, 2) - v * 1e-3) > 1e-12 ||
+            std::abs(f->surface.mesh().vertices(0, 2) - v * 1e-3) > 1e-12 || v < last)
+          ++bad;
+        last = v;
+        slot.release(0);
+      }
+      allocations += rt::cycle_counts().allocations - before;
+      ++reads;
+    }
+  });
+  for (int v = 2; v <= 3000; ++v) slot.publish(fixture(v));
+  done = true;
+  reader.join();
+  EXPECT_EQ(bad.load(), 0);
+  EXPECT_GT(reads.load(), 0);
+  EXPECT_EQ(slot.swaps(), 3000u);
+  EXPECT_EQ(slot.reclaim(), 1u);  // only the current one is left: no leak
+  EXPECT_EQ(slot.current_shared()->version, 3000);
+  if (rt::hooks_installed()) {
+    EXPECT_EQ(allocations.load(), 0u);
+  }
+}
+
+TEST(CycleHooks, CountAnAllocationInsideACycleAndNoneOutside) {
+  if (!rt::hooks_installed()) GTEST_SKIP() << "sanitizer build: the counters are off";
+  const auto before = rt::cycle_counts();
+  static int* volatile outside;
+  outside = new int(1);
+  delete outside;
+  EXPECT_EQ(rt::cycle_counts().allocations, before.allocations);
+  {
+    rt::CycleScope cycle;
+    static int* volatile sink;  // a new/delete pair the compiler may not elide
+    sink = new int(2);
+    delete sink;
+    pthread_mutex_t m = PTHREAD_MUTEX_INITIALIZER;
+    pthread_mutex_lock(&m);
+    pthread_mutex_unlock(&m);
+  }
+  EXPECT_EQ(rt::cycle_counts().allocations, before.allocations + 1);
+  EXPECT_EQ(rt::cycle_counts().locks, before.locks + 1);
+}
+
+}  // namespace
+}  // namespace vfreg::robot
