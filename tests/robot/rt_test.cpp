@@ -7,7 +7,7 @@
 
 #include <thread>
 
-#include "vfreg/geometry/primitives.hpp"
+#include "flat_fixture.hpp"
 #include "vfreg/robot/model/fixture_slot.hpp"
 #include "vfreg/robot/rt/cycle_guard.hpp"
 #include "vfreg/robot/rt/latest_value.hpp"
@@ -152,17 +152,9 @@ TEST(Watchdog, TripsOnRepeatedOverruns) {
   EXPECT_EQ(latch.reason(), rt::FaultReason::overruns);
 }
 
-std::shared_ptr<const FixtureGeometry> fixture(int version) {
-  geometry::HeightFieldOptions o;
-  o.size_x = o.size_y = 40.0;
-  o.cells_x = o.cells_y = 4;
-  geometry::TriangleMesh m = geometry::make_height_field([](double, double) { return 0.0; }, o);
-  geometry::Points curve(2, 3);
-  curve << -10, 0, 0, 10, 0, 0;
-  Eigen::VectorXd e = Eigen::VectorXd::Constant(2, version);  // version in every field
-  Placement p;
-  p.t = Eigen::Vector3d(0, 0, version * 1e-3);
-  return FixtureGeometry::build(version, m, curve, e, p);
+// Every part of fixture `v` carries v: its height (mm), its curve's estimated error (mm).
+std::shared_ptr<const FixtureGeometry> fixture(int v) {
+  return testing::flat_fixture(v, v, Eigen::VectorXd::Constant(2, v));
 }
 
 TEST(FixtureSlot, SwapsThousandsOfTimesUnderAReaderWithNoTornSnapshot) {

@@ -3,29 +3,17 @@
 
 #include <gtest/gtest.h>
 
-#include "vfreg/geometry/primitives.hpp"
+#include "flat_fixture.hpp"
 #include "vfreg/robot/control/vf_law.hpp"
 #include "vfreg/robot/teleop/teleop.hpp"
 
 namespace vfreg::robot {
 namespace {
 
-std::shared_ptr<const FixtureGeometry> plane_at(double z_mm, int version) {
-  geometry::HeightFieldOptions o;
-  o.size_x = o.size_y = 60.0;
-  o.cells_x = o.cells_y = 6;
-  geometry::TriangleMesh m = geometry::make_height_field([](double, double) { return 0.0; }, o);
-  geometry::Points curve(2, 3);
-  curve << -20, 0, 0, 20, 0, 0;
-  Placement p;
-  p.t = Eigen::Vector3d(0, 0, z_mm * 1e-3);
-  return FixtureGeometry::build(version, m, curve, {}, p);
-}
-
 // The largest change of the rendered master force over any 10 ms (5 TeleOp cycles).
 double max_force_step(double new_z_mm, const TeleOpOptions& o) {
   TeleOp teleop(o);
-  auto a = plane_at(0.0, 1), b = plane_at(new_z_mm, 2);
+  auto a = testing::flat_fixture(1, 0.0), b = testing::flat_fixture(2, new_z_mm);
   TeleOpInput in;
   in.slave.p = Vec3(0.001, 0.0005, 0.0025);  // the probe in the tissue: a force on the hand
   in.master.p = Vec3::Zero();
@@ -58,7 +46,7 @@ TEST(TeleOp, FixtureSwapRampsTheForceAtMostHalfANewtonPer10ms) {
 
 TEST(TeleOp, FaultGivesTheSafeStateAndClearingGivesHold) {
   TeleOp teleop;
-  auto a = plane_at(0.0, 1);
+  auto a = testing::flat_fixture(1, 0.0);
   TeleOpInput in;
   in.fixture = a.get();
   in.slave.p = Vec3(0, 0, 0.0028);

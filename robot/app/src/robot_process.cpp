@@ -25,12 +25,14 @@ rt::RtThreadOptions thread_options(const char* name, double rate, bool realtime,
 
 // Counts cycles in which a device's timestamp did not move; trips the latch past the limit.
 struct Freshness {
+  rt::FaultReason reason;
+  int source;
   double last = -1.0;
   int unchanged = 0;
-  bool check(double time, int limit) {
+  void check(double time, int limit, rt::FaultLatch& latch) {
     unchanged = time == last ? unchanged + 1 : 0;
     last = time;
-    return unchanged < limit;
+    if (unchanged >= limit) latch.trip(reason, rt::monotonic_ns(), source);
   }
 };
 
@@ -60,11 +62,10 @@ struct RobotProcess::MasterLlc final : rt::CycleTask {
 struct RobotProcess::MasterMlc final : rt::CycleTask {
   explicit MasterMlc(RobotProcess& p) : p(p) {}
   RobotProcess& p;
-  Freshness fresh;
+  Freshness fresh{rt::FaultReason::stale_master, 1};
   void cycle(const rt::CycleContext& c) override {
     p.mtm_.read(c.time_s);
-    if (!fresh.check(p.mtm_.measured_time(), p.o_.stale_cycles))
-      p.fault_.trip(rt::FaultReason::stale_master, rt::monotonic_ns(), 1);
+    fresh.check(p.mtm_.measured_time(), p.o_.stale_cycles, p.fault_);
     MasterState s;
     s.p = p.mtm_.measured_cp().translation();
     s.v = p.mtm_.measured_cv().linear;
@@ -112,11 +113,10 @@ struct RobotProcess::SlaveLlc final : rt::CycleTask {
 struct RobotProcess::ContactTask final : rt::CycleTask {
   explicit ContactTask(RobotProcess& p) : p(p) {}
   RobotProcess& p;
-  Freshness fresh;
+  Freshness fresh{rt::FaultReason::stale_sensor, 3};
   void cycle(const rt::CycleContext& c) override {
     const StampedWrench w = p.sensor_.measured_cf();
-    if (!fresh.check(w.time, p.o_.stale_cycles))
-      p.fault_.trip(rt::FaultReason::stale_sensor, rt::monotonic_ns(), 3);
+    fresh.check(w.time, p.o_.stale_cycles, p.fault_);
     SlaveState& s = p.slave_state_;
     p.mlc_->measure(*p.slave_, &s.p, &s.v);
     s.force = p.mlc_->to_task_vector(w.wrench.force);
@@ -170,6 +170,7 @@ struct RobotProcess::TeleOpTask final : rt::CycleTask {
     st.in_contact = in.slave.contact.in_contact;
     st.stiffness_N_m = p.scan_ ? p.scan_->stiffness_N_m() : 0.0;
     st.stiffness_estimated = p.scan_ && p.scan_->stiffness_estimated();
+    st.stiffness_fit_r2 = p.scan_ ? p.scan_->fit_r2() : 0.0;
     st.time = c.time_s;
     p.status_.write(st);
   }
@@ -179,10 +180,9 @@ struct RobotProcess::TeleOpTask final : rt::CycleTask {
 struct RobotProcess::SlaveMlcTask final : rt::CycleTask {
   explicit SlaveMlcTask(RobotProcess& p) : p(p) {}
   RobotProcess& p;
-  Freshness fresh;
+  Freshness fresh{rt::FaultReason::stale_slave, 5};
   void cycle(const rt::CycleContext& c) override {
-    if (!fresh.check(p.slave_->measured_time(), p.o_.stale_cycles))
-      p.fault_.trip(rt::FaultReason::stale_slave, rt::monotonic_ns(), 5);
+    fresh.check(p.slave_->measured_time(), p.o_.stale_cycles, p.fault_);
     p.mlc_->update(p.slave_cmd_, p.slave_state_, c.dt_s);
   }
 };
@@ -243,10 +243,7 @@ RobotProcess::RobotProcess(ProcessOptions options)
   tasks_.push_back(std::make_unique<SlaveMlcTask>(*this));
   slave_thread_.add(tasks_.back().get(), &slave_mlc_stats_, 2);
   baseline_thread_.add(&noop_, &baseline_stats_, 1);
-  watchdog_ = std::make_unique<rt::Watchdog>(
-      std::vector<const rt::LoopStats*>{&master_llc_stats_, &master_mlc_stats_, &slave_llc_stats_,
-                                        &contact_stats_, &teleop_stats_, &slave_mlc_stats_},
-      fault_, o_.watchdog);
+  watchdog_ = std::make_unique<rt::Watchdog>(loops(), fault_, o_.watchdog);
 }
 
 RobotProcess::~RobotProcess() {
@@ -293,11 +290,9 @@ void RobotProcess::drain(std::vector<ContactSample>* contacts, std::vector<Recor
     if (records) records->push_back(r);
 }
 
-std::vector<RobotProcess::Loop> RobotProcess::loops() const {
-  auto* self = const_cast<RobotProcess*>(this);
-  return {{&self->master_llc_stats_, &master_thread_}, {&self->master_mlc_stats_, &master_thread_},
-          {&self->slave_llc_stats_, &slave_thread_},   {&self->contact_stats_, &slave_thread_},
-          {&self->teleop_stats_, &slave_thread_},      {&self->slave_mlc_stats_, &slave_thread_}};
+std::vector<const rt::LoopStats*> RobotProcess::loops() const {
+  return {&master_llc_stats_, &master_mlc_stats_, &slave_llc_stats_,
+          &contact_stats_,    &teleop_stats_,     &slave_mlc_stats_};
 }
 
 std::string RobotProcess::grants() const {

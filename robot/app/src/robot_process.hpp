@@ -51,6 +51,7 @@ struct TeleOpStatus {
   bool in_contact = false;
   double stiffness_N_m = 0.0;
   bool stiffness_estimated = false;
+  double stiffness_fit_r2 = 0.0;
   double time = 0.0;
 };
 
@@ -82,11 +83,7 @@ class RobotProcess {
   std::uint64_t dropped_samples() const { return contacts_.dropped() + records_.dropped(); }
 
   // --- statistics
-  struct Loop {
-    rt::LoopStats* stats;
-    const rt::RtThread* thread;
-  };
-  std::vector<Loop> loops() const;
+  std::vector<const rt::LoopStats*> loops() const;  // in the order of the stats' `loops`
   const rt::LoopStats& baseline() const { return baseline_stats_; }
   std::string grants() const;  // what the system granted, for the log
 

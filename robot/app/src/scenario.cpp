@@ -100,12 +100,11 @@ void write_json(const std::string& path, const json& j) {
 
 // Sleeps in small steps while draining the loops' output, until `done` or the time cap.
 template <class Done>
-bool run_until(RobotProcess& robot, double cap_s, std::vector<ContactSample>& contacts,
+void run_until(RobotProcess& robot, double cap_s, std::vector<ContactSample>& contacts,
                std::vector<RecordSample>& records, Done&& done) {
   while (true) {
     robot.drain(&contacts, &records);
-    if (done()) return true;
-    if (cap_s > 0.0 && robot.loop_time() >= cap_s) return false;
+    if (done() || (cap_s > 0.0 && robot.loop_time() >= cap_s)) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 }
@@ -124,13 +123,13 @@ geometry::Points probe_path(const geometry::Points& curve_task, const geometry::
 
 OperatorOptions operator_options(const RobotConfig& c) {
   OperatorOptions o;
-  const double master = 1e-3;  // the operator's figures are in master millimetres...
-  o.speed_m_s = c.op.speed_mm_s * 1e-3 / c.scale;  // ...but the speed is the slave's
+  // The operator's lengths are the master's, in mm; the speed is the slave's (mapped by the scale).
+  o.speed_m_s = c.op.speed_mm_s * 1e-3 / c.scale;
   o.lag_s = c.op.lag_s;
-  o.tremor_m = c.op.tremor_mm * master;
-  o.wander_m = c.op.wander_mm * master;
+  o.tremor_m = c.op.tremor_mm * 1e-3;
+  o.wander_m = c.op.wander_mm * 1e-3;
   o.wander_tau_s = c.op.wander_tau_s;
-  o.slowdown_m = c.op.slowdown_mm * master;
+  o.slowdown_m = c.op.slowdown_mm * 1e-3;
   o.seed = c.op.seed;
   return o;
 }
@@ -230,6 +229,7 @@ int run(const RobotConfig& c) {
                          {"surface_rms_mm", contacts.empty() ? 0.0 : std::sqrt(sq / contacts.size()) * 1e3},
                          {"stiffness_N_m", st.stiffness_N_m},
                          {"stiffness_estimated", st.stiffness_estimated},
+                         {"stiffness_fit_r2", st.stiffness_fit_r2},
                          {"completed", st.scan_phase == ScanPhase::done}};
   };
   auto scan_set = [&] {  // the exploration set in the tissue's own frame, mm
@@ -243,8 +243,6 @@ int run(const RobotConfig& c) {
     return s;
   };
   auto trace = [&] {
-    const FixtureSlot& slot = robot->fixtures();
-    (void)slot;
     const geometry::Points path = probe_path(curve_task, truth, 0.003);
     // Go above the curve's start and press onto it, then hand over to the operator.
     const Vec3 start = path.row(0).transpose();
@@ -333,7 +331,7 @@ int run(const RobotConfig& c) {
     if (!c.record.empty()) write_recording(c.record, records);
     if (!c.stats.empty()) {
       json loops = json::array();
-      for (const RobotProcess::Loop& l : robot->loops()) loops.push_back(loop_json(*l.stats));
+      for (const rt::LoopStats* l : robot->loops()) loops.push_back(loop_json(*l));
       json st = {{"loops", loops},
                  {"baseline", loop_json(robot->baseline())},
                  {"watchdog_trips", robot->fault().trips()},

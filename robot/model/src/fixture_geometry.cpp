@@ -34,11 +34,4 @@ std::shared_ptr<const FixtureGeometry> FixtureGeometry::build(int version,
   return f;
 }
 
-double FixtureGeometry::error_at(Eigen::Index segment, double t) const {
-  if (curve_error_m.size() == 0 || segment < 0) return 0.0;
-  const Eigen::Index a = std::min<Eigen::Index>(segment, curve_error_m.size() - 1);
-  const Eigen::Index b = std::min<Eigen::Index>(segment + 1, curve_error_m.size() - 1);
-  return (1.0 - t) * curve_error_m[a] + t * curve_error_m[b];
-}
-
 }  // namespace vfreg::robot

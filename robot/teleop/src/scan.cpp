@@ -33,9 +33,8 @@ void ScanController::fit() {
   stiffness_ = estimated_ ? k : o_.fallback_stiffness_N_m;
 }
 
-SlaveCommand ScanController::update(const SlaveState& s, double t, double dt,
-                                    ContactSample* sample, bool* recorded) {
-  (void)dt;
+SlaveCommand ScanController::update(const SlaveState& s, double t, ContactSample* sample,
+                                    bool* recorded) {
   *recorded = false;
   SlaveCommand c;
   c.x_des = s.p;

@@ -101,7 +101,7 @@ TeleOpOutput TeleOp::update(const TeleOpInput& in) {
     }
     case Behavior::scan:
       if (scan_) {
-        c = scan_->update(in.slave, in.t, in.dt, &out.contact, &out.contact_recorded);
+        c = scan_->update(in.slave, in.t, &out.contact, &out.contact_recorded);
         force = c.force_N;
         if (scan_->done()) requested_ = Behavior::hold;
       }
@@ -109,7 +109,6 @@ TeleOpOutput TeleOp::update(const TeleOpInput& in) {
   }
   version_ = version;
   if (!out.master.spec.enabled) have_origin_ = false;
-  out.swap_ramp_s = (swap_t0_ == in.t) ? swap_len_ : 0.0;
   // The slave's force target moves at a bounded rate (no force step on a switch).
   const double step = o_.force_rate_N_s * in.dt;
   force_cmd_ += std::clamp(force - force_cmd_, -step, step);

@@ -38,10 +38,6 @@ struct FixtureGeometry {
                                                       const geometry::Points& curve_mm,
                                                       const Eigen::VectorXd& curve_error_mm,
                                                       const Placement& placement);
-
-  // The estimated error at a point of the curve (linear between samples); 0 without estimates.
-  // RT-safe.
-  double error_at(Eigen::Index segment, double t) const;
 };
 
 }  // namespace vfreg::robot

@@ -38,13 +38,11 @@ class ScanController {
 
   void start(const SlaveState& s, double t);  // from the current position
   // One TeleOp cycle. A contact to record, when there is one, goes to `sample` (returns true).
-  SlaveCommand update(const SlaveState& s, double t, double dt, ContactSample* sample,
-                      bool* recorded);
+  SlaveCommand update(const SlaveState& s, double t, ContactSample* sample, bool* recorded);
   ScanPhase phase() const { return phase_; }
   bool done() const { return phase_ == ScanPhase::done; }
   double stiffness_N_m() const { return stiffness_; }  // estimated (or configured)
   bool stiffness_estimated() const { return estimated_; }
-  int fit_samples() const { return n_; }
   double fit_r2() const { return fit_r2_; }
   const RasterPlan& plan() const { return plan_; }
 

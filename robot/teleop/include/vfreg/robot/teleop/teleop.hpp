@@ -42,7 +42,6 @@ struct TeleOpOutput {
   int fixture_version = -1;
   bool contact_recorded = false;
   ContactSample contact;
-  double swap_ramp_s = 0.0;  // length of the ramp started this cycle (0: none)
 };
 
 class TeleOp {
