@@ -13,10 +13,15 @@ vfreg_add_test(robot_rt_test SOURCES rt_test.cpp
 vfreg_add_test(robot_teleop_test SOURCES teleop_test.cpp
                LIBS vfreg::robot_teleop vfreg::geometry LABELS robot)
 vfreg_add_test(robot_process_test SOURCES robot_process_test.cpp
-               LIBS vfreg_robot_app nlohmann_json::nlohmann_json vfreg_test_support LABELS robot)
+               LIBS vfreg_robot_app vfreg::client nlohmann_json::nlohmann_json vfreg_test_support
+               LABELS robot)
 target_compile_definitions(robot_process_test PRIVATE VFREG_ROBOT="$<TARGET_FILE:vfreg-robot>"
                                                       VFREG_SERVER="$<TARGET_FILE:vfreg-server>")
 add_dependencies(robot_process_test vfreg-robot vfreg-server)
 if(VFREG_CYCLE_HOOKS)
   target_link_libraries(robot_rt_test PRIVATE vfreg::robot_rt_hooks)
 endif()
+vfreg_add_test(robot_server_link_test SOURCES server_link_test.cpp
+               LIBS vfreg_robot_app vfreg::client vfreg::phantom vfreg_test_support LABELS robot)
+target_compile_definitions(robot_server_link_test PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>")
+add_dependencies(robot_server_link_test vfreg-server)

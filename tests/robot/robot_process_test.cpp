@@ -5,15 +5,23 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "recording.hpp"
 #include "robot_process.hpp"
 #include "support/server_process.hpp"
+#include "vfreg/client/client.hpp"
+#include "vfreg/geometry/io/io.hpp"
+#include "vfreg/geometry/mesh_closest_point.hpp"
 #include "vfreg/geometry/primitives.hpp"
+#include "vfreg/robot/sim/contact.hpp"
+#include "scene.hpp"
+#include "vfreg/phantom/phantom.hpp"
 
 namespace vfreg::robot::app {
 namespace {
@@ -94,6 +102,74 @@ TEST(VfregRobot, ExploresThePhantomUnderForceControlWithoutAllocatingInCycles) {
   fs::remove_all(d);
 }
 
+// `full` against the real server on an ephemeral loopback port: explore (the whole phantom on
+// lines 10 mm apart, to keep the test short), upload, the server's update swapped in while the loops run, a trace on
+// it. Counts and flags are asserted; the accuracy figures belong to perf/ (RESULTS.md).
+TEST(VfregRobot, FullScenarioSwapsInTheServersUpdateWhileRunningAndTracesIt) {
+  const fs::path d = temp_dir("full");
+  service::testing::ServerProcess server(d / "data");
+  ASSERT_GT(server.port(), 0);
+  const phantom::Phantom ph = phantom::make_phantom();  // the one vfreg-robot touches by default
+  client::ClientOptions co;
+  co.target = server.target();
+  client::Client cl(co);
+  cl.create_model("phantom", ph.model, ph.curve_digitized, &ph.laser_scan, fixture::ModelOptions{});
+  int code = 0;
+  const std::string out =
+      run(std::string(VFREG_ROBOT) + " --slave stage --scenario full --server " + server.target() +
+              " --model phantom --scan-spacing 10 --scan-speed 25" +
+              " --operator-speed 10 --duration-s 150 --out-scan " + (d / "scan.ply").string() +
+              " --stats " + (d / "stats.json").string() + " --report " +
+              (d / "report.json").string() + " --record " + (d / "rec.csv").string(),
+          &code);
+  ASSERT_EQ(code, 0) << out;
+  const nlohmann::json r = read_json(d / "report.json"), s = read_json(d / "stats.json");
+  EXPECT_GT(r["explore"]["contacts"].get<int>(), 100);
+  EXPECT_EQ(r["full"]["uploaded_version"].get<int>(), 1);
+  EXPECT_GE(r["full"]["fixture_versions_seen"].get<int>(), 1);
+  EXPECT_GT(r["full"]["update_seconds"].get<double>(), 0.0);
+  EXPECT_TRUE(r["trace"]["completed"].get<bool>());
+  EXPECT_EQ(r["trace"]["fixture_version"].get<int>(), 1);  // traced on the update
+  EXPECT_LT(r["trace"]["tracking_rms_mm"].get<double>(), 3.0);  // ~1 mm; a wrong frame is > 5
+  EXPECT_GE(s["fixture_swaps"].get<long>(), 2);  // the a-priori model, then version 1
+  EXPECT_EQ(s["allocations_in_cycles"].get<long>(), 0);
+  EXPECT_EQ(s["locks_in_cycles"].get<long>(), 0);
+  EXPECT_EQ(s["watchdog_trips"].get<long>(), 0);
+  // The loops ran across the swap: cycles on version 0, then on version 1, nothing between.
+  const std::vector<RecordSample> rec = read_recording((d / "rec.csv").string());
+  std::size_t first_v1 = rec.size();
+  for (std::size_t i = 0; i < rec.size(); ++i)
+    if (rec[i].fixture_version == 1) {
+      first_v1 = i;
+      break;
+    }
+  ASSERT_LT(first_v1, rec.size());
+  ASSERT_GT(first_v1, 0u);
+  EXPECT_EQ(rec[first_v1 - 1].fixture_version, 0);
+  EXPECT_NEAR(rec[first_v1].time - rec[first_v1 - 1].time, 0.002, 0.0015);  // no cycle skipped
+  EXPECT_EQ(cl.model_info("phantom").versions, 1);
+  // What it writes is in the phantom's own frame, mm: on the deformed tissue there.
+  geometry::TriangleMesh truth = PhantomContact::deformed_mesh_m(ph);
+  truth.vertices *= 1e3;
+  const geometry::MeshClosestPoint surface(truth);
+  const geometry::PointSet scan = geometry::read_point_set((d / "scan.ply").string());
+  ASSERT_EQ(scan.points.rows(), r["explore"]["contacts"].get<int>());
+  double sq = 0.0;
+  for (Eigen::Index i = 0; i < scan.points.rows(); ++i)
+    sq += std::pow(surface.closest(scan.points.row(i).transpose()).distance, 2);
+  EXPECT_LT(std::sqrt(sq / scan.points.rows()), 0.3);
+  fs::remove_all(d);
+}
+
+TEST(VfregRobot, UnreachableServerExits5) {
+  int code = 0;
+  const std::string out = run(std::string(VFREG_ROBOT) +
+                                  " --scenario trace --server 127.0.0.1:1 --model m --duration-s 5",
+                              &code);
+  EXPECT_EQ(code, 5) << out;
+  EXPECT_NE(out.find("127.0.0.1:1"), std::string::npos) << out;
+}
+
 ProcessOptions small_world() {
   ProcessOptions o;
   o.psm = false;
@@ -104,6 +180,52 @@ ProcessOptions small_world() {
   o.tissue_task_m = geometry::make_height_field([](double, double) { return -0.01; }, h);
   return o;
 }
+
+// The scan fits the tissue's stiffness on its approach (one it was not told, and not the
+// fallback's 500 N/m) on a plane tilted 20°, and records contacts at the unloaded surface.
+class ScanOnTiltedTissue : public ::testing::TestWithParam<bool> {};
+
+TEST_P(ScanOnTiltedTissue, FitsTheStiffnessAndRecordsTheUnloadedSurface) {
+  ProcessOptions o;
+  o.psm = GetParam();
+  o.realtime = false;
+  const Vec3 n(std::sin(20 * M_PI / 180), 0.0, std::cos(20 * M_PI / 180));
+  const Vec3 c(0.0, 0.0, -0.012);
+  o.tissue_task_m = robot::testing::plane_through(c, n, 0.06);
+  o.tissue_top_z_m = o.tissue_task_m.vertices.col(2).maxCoeff();
+  o.contact.stiffness_N_m = 300.0;
+  o.scan.floor_z_m = o.tissue_task_m.vertices.col(2).minCoeff() - 0.003;
+  geometry::Points refs(3, 3);
+  refs << -0.006, -0.004, 0, 0.006, -0.004, 0, 0.006, 0.004, 0;
+  RasterOptions ro;
+  ro.line_spacing_m = 0.004;
+  ro.speed_m_s = 0.01;
+  o.plan = plan_raster(refs, ro);
+  RobotProcess robot(std::move(o));
+  robot.start();
+  robot.send({Command::Kind::behavior, Behavior::scan, Vec3::Zero()});
+  std::vector<ContactSample> contacts;
+  std::vector<RecordSample> records;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(40);
+  while (robot.status().scan_phase != ScanPhase::done && !robot.fault().tripped() &&
+         std::chrono::steady_clock::now() < end) {
+    robot.drain(&contacts, &records);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  const TeleOpStatus st = robot.status();
+  robot.stop();
+  robot.drain(&contacts, &records);
+  ASSERT_EQ(st.scan_phase, ScanPhase::done) << rt::to_string(robot.fault().reason());
+  EXPECT_TRUE(st.stiffness_estimated) << "R² " << st.stiffness_fit_r2;
+  EXPECT_NEAR(st.stiffness_N_m, 300.0, 30.0) << "R² " << st.stiffness_fit_r2;
+  ASSERT_GT(contacts.size(), 20u);
+  double sq = 0.0;
+  for (const ContactSample& s : contacts) sq += std::pow(n.dot(s.point - c), 2);
+  EXPECT_LT(std::sqrt(sq / contacts.size()), 1.5e-4);  // 0.7 N on 300 N/m indents 2.3 mm
+}
+
+INSTANTIATE_TEST_SUITE_P(Slaves, ScanOnTiltedTissue, ::testing::Values(false, true),
+                         [](const auto& i) { return i.param ? "Psm" : "Stage"; });
 
 TEST(RobotProcess, StalledBackendTripsTheWatchdogIntoFault) {
   RobotProcess robot(small_world());

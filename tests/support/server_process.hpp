@@ -16,13 +16,15 @@ namespace vfreg::service::testing {
 
 class ServerProcess {
  public:
-  // Starts VFREG_SERVER on 127.0.0.1:0 with `data_dir`; waits for its port file.
+  // Starts VFREG_SERVER on `listen` (default an ephemeral loopback port) with `data_dir`; waits
+  // for its port file.
   explicit ServerProcess(const std::filesystem::path& data_dir,
-                         std::vector<std::string> extra = {}) {
+                         std::vector<std::string> extra = {},
+                         const std::string& listen = "127.0.0.1:0") {
     const std::string port_file =
         (data_dir.parent_path() / (data_dir.filename().string() + ".port")).string();
     std::filesystem::remove(port_file);
-    std::vector<std::string> args = {VFREG_SERVER, "--listen",        "127.0.0.1:0",
+    std::vector<std::string> args = {VFREG_SERVER, "--listen",        listen,
                                      "--data-dir", data_dir.string(), "--port-file",
                                      port_file,    "--log-level",     "error"};
     args.insert(args.end(), extra.begin(), extra.end());

@@ -10,6 +10,7 @@
 #include "metrics.hpp"
 #include "recording.hpp"
 #include "robot_process.hpp"
+#include "scan_region.hpp"
 #include "server_link.hpp"
 #include "vfreg/geometry/io/io.hpp"
 #include "vfreg/phantom/phantom.hpp"
@@ -64,22 +65,24 @@ Placement place(const Tissue& t, const RobotConfig& c, double probe_radius_m) {
 }
 
 RasterPlan plan_scan(const Tissue& t, const Placement& p, const RobotConfig& c) {
-  double x0 = c.scan_region_mm[0], y0 = c.scan_region_mm[1], x1 = c.scan_region_mm[2],
-         y1 = c.scan_region_mm[3];
-  if (x1 <= x0) {  // default: the tissue's XY bounds less the margin
-    const Vec3 lo = t.mesh_mm.vertices.colwise().minCoeff().transpose();
-    const Vec3 hi = t.mesh_mm.vertices.colwise().maxCoeff().transpose();
-    x0 = lo.x() + c.scan_margin_mm, y0 = lo.y() + c.scan_margin_mm;
-    x1 = hi.x() - c.scan_margin_mm, y1 = hi.y() - c.scan_margin_mm;
-    if (x1 <= x0 || y1 <= y0) throw ConfigError("scan_margin: leaves no region to scan");
+  geometry::Points refs;
+  if (c.scan_region_mm[2] > c.scan_region_mm[0]) {
+    const double x0 = c.scan_region_mm[0], y0 = c.scan_region_mm[1], x1 = c.scan_region_mm[2],
+                 y1 = c.scan_region_mm[3];
+    const double z = t.mesh_mm.vertices.col(2).maxCoeff();
+    refs.resize(4, 3);
+    refs << x0, y0, z, x1, y0, z, x1, y1, z, x0, y1, z;
+  } else {  // default: the tissue's footprint less the margin
+    refs = footprint_inside(t.mesh_mm, c.scan_margin_mm);
+    if (refs.rows() < 3) throw ConfigError("scan_margin: leaves no region to scan");
   }
-  geometry::Points refs(4, 3);
-  const double z = t.mesh_mm.vertices.col(2).maxCoeff();
-  refs << x0, y0, z, x1, y0, z, x1, y1, z, x0, y1, z;
   RasterOptions ro;
   ro.line_spacing_m = c.scan_spacing_mm * 1e-3;
   ro.speed_m_s = c.scan_speed_mm_s * 1e-3;
-  return plan_raster(p.to_task(refs), ro);
+  RasterPlan plan = plan_raster(p.to_task(refs), ro);
+  spdlog::info("scan plan: {} lines, {:.0f} mm at {} mm/s ({:.0f} s)", (plan.P_xy.rows() - 1) / 2,
+               plan.duration() * ro.speed_m_s * 1e3, c.scan_speed_mm_s, plan.duration());
+  return plan;
 }
 
 json loop_json(const rt::LoopStats& s) {

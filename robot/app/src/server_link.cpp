@@ -46,6 +46,7 @@ void ServerLink::publish(client::FixtureData&& f) {
   slot_.publish(FixtureGeometry::build(version, std::move(f.mesh), f.curve,
                                        f.curve_confidence_mm, placement_));
   latest_.store(version);
+  lost_.store(false);
   if (version > 0) versions_seen_.fetch_add(1);
   spdlog::info("fixture version {} of '{}' swapped in", version, c_.model);
 }
@@ -82,10 +83,13 @@ void ServerLink::run() {
   client::LinkWatchOptions w;
   w.stop = &stop_;
   w.first_backoff_s = c_.watch_backoff_s;
-  w.on_disconnect = [this](const std::string& why) {
+  w.on_disconnect = [this](const std::string& why) {  // each failed attempt; one warning a loss
     disconnects_.fetch_add(1);
-    spdlog::warn("fixture watch lost ({}); running on version {} and reconnecting", why,
-                 latest_.load());
+    if (lost_.exchange(true))
+      spdlog::debug("fixture watch: still away ({})", why);
+    else
+      spdlog::warn("fixture watch lost ({}); running on version {} and reconnecting", why,
+                   latest_.load());
   };
   try {
     link_.watch(c_.model, std::max(after, latest_.load()), [this](client::FixtureData&& f) {

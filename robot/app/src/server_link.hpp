@@ -34,7 +34,7 @@ class ServerLink {
 
   int versions_seen() const { return versions_seen_.load(); }  // published from the server
   int latest_version() const { return latest_.load(); }
-  int disconnects() const { return disconnects_.load(); }
+  int disconnects() const { return disconnects_.load(); }  // failed (re)connection attempts
 
  private:
   void publish(client::FixtureData&& f);
@@ -44,7 +44,7 @@ class ServerLink {
   FixtureSlot& slot_;
   Placement placement_;
   client::FixtureLink link_;
-  std::atomic<bool> stop_{false};
+  std::atomic<bool> stop_{false}, lost_{false};
   std::thread watcher_, uploader_;
   std::atomic<Upload> upload_{Upload::none};
   std::atomic<double> update_seconds_{0.0};

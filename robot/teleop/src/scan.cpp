@@ -17,6 +17,7 @@ void ScanController::start(const SlaveState& s, double t) {
   phase_t0_ = t;
   sd_ = sf_ = sdd_ = sdf_ = sff_ = 0.0;
   n_ = 0;
+  normal_sum_ = Vec3::Zero();
   have_sample_ = false;
   touched_ = -1.0;
 }
@@ -29,8 +30,12 @@ void ScanController::fit() {
   const double var_f = n_ * sff_ - sf_ * sf_;
   const double r2 = var_f > 0.0 && den > 0.0 ? std::pow(n_ * sdf_ - sd_ * sf_, 2) / (den * var_f) : 0.0;
   fit_r2_ = r2;
-  estimated_ = k > 0.0 && std::isfinite(k) && r2 >= o_.min_fit_r2;
-  stiffness_ = estimated_ ? k : o_.fallback_stiffness_N_m;
+  // Pressed down z by Δz onto a surface whose normal has z component n_z, the probe indents
+  // δ = n_z·Δz along the normal: k = (df/dz) / n_z (n̂ averaged over the settle).
+  const double n_z = normal_sum_.squaredNorm() > 0.0 ? normal_sum_.normalized().z() : 1.0;
+  const double k_n = n_z > 0.5 ? k / n_z : 0.0;  // steeper than 60°: no trustworthy fit
+  estimated_ = k_n > 0.0 && std::isfinite(k_n) && r2 >= o_.min_fit_r2;
+  stiffness_ = estimated_ ? k_n : o_.fallback_stiffness_N_m;
 }
 
 SlaveCommand ScanController::update(const SlaveState& s, double t, ContactSample* sample,
@@ -65,12 +70,15 @@ SlaveCommand ScanController::update(const SlaveState& s, double t, ContactSample
       if (touched_ >= 0.0)
         c.force_N = std::min(o_.force_N, 0.15 + (o_.force_N - 0.15) * (t - touched_) / o_.indent_s);
       const double f = s.force.norm();
-      if (phase_ == ScanPhase::approach && e.in_contact && f > 0.15 && f < o_.force_N - 0.05) {
-        // Indentation grows with the travel along the surface normal, not along z (the tissue
-        // may be tilted under the probe): d = −p·n̂.
-        const double d = -s.p.dot(e.normal);
+      // Fit while the probe follows the ramp (not while an impact's overshoot relaxes): force
+      // against the travel down z, the direction it is driven in; fit() turns the slope into a
+      // stiffness along the normal.
+      if (phase_ == ScanPhase::approach && e.in_contact && f > 0.15 && f < o_.force_N - 0.05 &&
+          c.force_N > f - 0.02) {
+        const double d = -s.p.z();
         sd_ += d, sf_ += f, sdd_ += d * d, sdf_ += d * f, sff_ += f * f, ++n_;
       }
+      if (phase_ == ScanPhase::settle && e.in_contact) normal_sum_ += e.normal;
       if (phase_ == ScanPhase::approach && e.in_contact && std::abs(f - o_.force_N) < 0.05) {
         phase_ = ScanPhase::settle;
         settled_ = t;

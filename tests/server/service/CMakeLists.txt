@@ -9,7 +9,8 @@ protobuf_generate(TARGET vfreg_reflection_client LANGUAGE cpp
 vfreg_add_test(service_test SOURCES scheduler_test.cpp config_test.cpp wire_test.cpp
                LIBS vfreg::service vfreg::wire vfreg::phantom)
 vfreg_add_test(server_test SOURCES server_test.cpp
-               LIBS vfreg::service vfreg::client vfreg::wire vfreg::phantom vfreg_reflection_client)
+               LIBS vfreg::service vfreg::client vfreg::wire vfreg::phantom vfreg_reflection_client
+                    vfreg_test_support)
 vfreg_add_test(security_test SOURCES security_test.cpp
                LIBS vfreg::service vfreg::client vfreg::phantom)
 vfreg_add_test(crash_test SOURCES crash_test.cpp

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "support/server_process.hpp"
+#include "support/small_phantom.hpp"
 #include "test_server.hpp"
 #include "vfreg/phantom/phantom.hpp"
 
@@ -27,12 +28,8 @@ client::Client client_of(const ServerProcess& p) {
 TEST(Crash, KillDuringUpdatesLosesNothingAndShowsNothingTorn) {
   const fs::path root = testing::fresh_dir("crash");
   const fs::path data = root / "data";
-  phantom::PhantomOptions po;
-  po.cell_mm = 2.0;
-  po.laser_points = 4000;
-  const phantom::Phantom ph = phantom::make_phantom(po);
-  fixture::ModelOptions mo;
-  mo.sample_spacing_mm = 2.0;
+  const phantom::Phantom ph = phantom::make_phantom(vfreg::testing::small_phantom_options());
+  const fixture::ModelOptions mo = vfreg::testing::small_model_options();
 
   auto server = std::make_unique<ServerProcess>(data, std::vector<std::string>{"--threads", "1"});
   ASSERT_GT(server->port(), 0);

@@ -10,6 +10,7 @@
 #include "grpc/health/v1/health.grpc.pb.h"
 
 #include "reflection_client.pb.h"
+#include "support/small_phantom.hpp"
 #include "test_server.hpp"
 #include "vfreg/fixture/metrics.hpp"
 #include "vfreg/phantom/phantom.hpp"
@@ -280,17 +281,10 @@ TEST(Server, BadInputGetsTheRightCodeNamingTheField) {
 class ServerFixtures : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    phantom::PhantomOptions o;
-    o.cell_mm = 2.0;
-    o.laser_points = 4000;
-    ph_ = new phantom::Phantom(phantom::make_phantom(o));
+    ph_ = new phantom::Phantom(phantom::make_phantom(vfreg::testing::small_phantom_options()));
   }
   static void TearDownTestSuite() { delete ph_; }
-  static fixture::ModelOptions model_options() {
-    fixture::ModelOptions o;
-    o.sample_spacing_mm = 2.0;
-    return o;
-  }
+  static fixture::ModelOptions model_options() { return vfreg::testing::small_model_options(); }
   static phantom::Phantom* ph_;
 };
 phantom::Phantom* ServerFixtures::ph_ = nullptr;

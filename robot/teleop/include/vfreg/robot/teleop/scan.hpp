@@ -56,8 +56,9 @@ class ScanController {
   double phase_t0_ = 0.0, settled_ = 0.0, travel_s_ = 0.0, touched_ = -1.0;
   Vec3 normal_ = Vec3::UnitZ();
   bool have_sample_ = false;
-  // Approach fit of f = k·d + c over d (travel along −z), f.
+  // Approach fit of f = s·d + c over d (travel along −z), f; the normal seen while settling.
   double sd_ = 0, sf_ = 0, sdd_ = 0, sdf_ = 0, sff_ = 0, fit_r2_ = 0;
+  Vec3 normal_sum_ = Vec3::Zero();
   int n_ = 0;
   double stiffness_ = 0.0;
   bool estimated_ = false;
