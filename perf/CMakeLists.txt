@@ -28,3 +28,11 @@ add_executable(robot_bench robot_bench.cpp)
 target_link_libraries(robot_bench PRIVATE vfreg::robot_sim vfreg::robot_control vfreg::robot_estimation
                                           vfreg::robot_planning vfreg::phantom benchmark::benchmark
                                           vfreg::warnings)
+
+add_executable(robot_under_load robot_under_load.cpp)
+target_link_libraries(robot_under_load PRIVATE vfreg::client vfreg::phantom nlohmann_json::nlohmann_json
+                                               vfreg::warnings)
+target_include_directories(robot_under_load PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_compile_definitions(robot_under_load PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>"
+                                                    VFREG_ROBOT="$<TARGET_FILE:vfreg-robot>")
+add_dependencies(robot_under_load vfreg-server vfreg-robot)

@@ -6,8 +6,12 @@ target_include_directories(vfreg_reflection_client PUBLIC ${CMAKE_CURRENT_BINARY
 protobuf_generate(TARGET vfreg_reflection_client LANGUAGE cpp
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR} PROTOC_OUT_DIR ${CMAKE_CURRENT_BINARY_DIR})
 
-vfreg_add_test(service_test SOURCES scheduler_test.cpp config_test.cpp wire_test.cpp
+vfreg_add_test(service_test SOURCES config_test.cpp wire_test.cpp
                LIBS vfreg::service vfreg::wire vfreg::phantom)
+# The concurrent parts (label `concurrency`: the thread-sanitizer preset runs these and the robot's).
+vfreg_add_test(scheduler_test SOURCES scheduler_test.cpp LIBS vfreg::service LABELS concurrency)
+vfreg_add_test(watch_test SOURCES watch_test.cpp
+               LIBS vfreg::service vfreg::client vfreg::phantom vfreg_test_support LABELS concurrency)
 vfreg_add_test(server_test SOURCES server_test.cpp
                LIBS vfreg::service vfreg::client vfreg::wire vfreg::phantom vfreg_reflection_client
                     vfreg_test_support)
