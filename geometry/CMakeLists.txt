@@ -7,6 +7,7 @@ add_library(vfreg_geometry
   src/kdtree.cpp
   src/mesh_closest_point.cpp
   src/sampling.cpp
+  src/normals.cpp
   src/polyline.cpp
   src/bernstein.cpp
   src/io/parse_support.cpp
