@@ -12,4 +12,4 @@ vfreg_add_test(geometry_test
     normals_test.cpp
   LIBS vfreg::geometry vfreg_test_support)
 
-vfreg_add_test(phantom_test SOURCES phantom_test.cpp LIBS vfreg::phantom)
+vfreg_add_test(phantom_test SOURCES phantom_test.cpp family_test.cpp LIBS vfreg::phantom)
