@@ -36,3 +36,6 @@ target_include_directories(robot_under_load PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 target_compile_definitions(robot_under_load PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>"
                                                     VFREG_ROBOT="$<TARGET_FILE:vfreg-robot>")
 add_dependencies(robot_under_load vfreg-server vfreg-robot)
+
+add_executable(phantom_family phantom_family.cpp)
+target_link_libraries(phantom_family PRIVATE vfreg::fixture vfreg::phantom vfreg::warnings)
