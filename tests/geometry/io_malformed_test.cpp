@@ -186,6 +186,15 @@ TEST(MalformedFile, MissingFileAndUnknownExtension) {
     EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
   }
   EXPECT_THROW(read_point_set("points.las"), FormatError);
+  const fs::path dir = fs::temp_directory_path() / ("vfreg_dir_" + std::to_string(::getpid()) + ".xyz");
+  fs::create_directories(dir);
+  try {
+    read_point_set(dir);
+    FAIL();
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find(dir.string() + ": is a directory"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
   EXPECT_THROW(write_mesh("/nonexistent/dir/out.ply", TriangleMesh{}), FormatError);
   EXPECT_THROW(write_mesh("out.stl", TriangleMesh{}), std::invalid_argument);
 }

@@ -17,6 +17,9 @@ FormatError::FormatError(std::string file, std::string location, const std::stri
 namespace io_detail {
 
 std::string read_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))  // opens, but its "size" is nonsense
+    throw FormatError(path.string(), "", "is a directory, not a file");
   std::ifstream in(path, std::ios::binary);
   if (!in)
     throw FormatError(path.string(), "", std::string("cannot open: ") + std::strerror(errno));

@@ -4,6 +4,7 @@
 
 #include "em.hpp"
 #include "vfreg/geometry/kdtree.hpp"
+#include "vfreg/geometry/normals.hpp"
 #include "vfreg/registration/cpd.hpp"
 #include "vfreg/registration/errors.hpp"
 
@@ -89,10 +90,13 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
   no.rigid_part = o.rigid_part;
   no.regularization_sigma2 = o.regularization_sigma_mm * o.regularization_sigma_mm;
   no.tangential_weight = o.tangential_weight;
-  if (Y.has_normals() && no.tangential_weight < 1.0) {
-    // Y's normals turned with the rigid stage, into the frame of the set the nonrigid stage moves.
+  if (no.tangential_weight < 1.0 && Y.size() >= 3) {
+    // Y's normals (estimated from its points where it has none: a bare .txt / .xyz model) turned
+    // with the rigid stage, into the frame of the set the nonrigid stage moves.
     const auto& rs = std::get<RigidStage>(rigid.transform.stages().front());
-    no.moving_normals = rs.similarity.apply_to_normals(Y.normals);
+    no.moving_normals = Y.has_normals()
+                            ? rs.similarity.apply_to_normals(Y.normals)
+                            : Points(geometry::estimate_normals(rigid.moved));
   }
   relay(no.progress);
   RegistrationResult r = register_nonrigid(X.points, rigid.moved, no);

@@ -136,4 +136,17 @@ TEST_F(Cli, ExitCodesNameTheFault) {
   EXPECT_EQ(vfreg("frobnicate"), 2);
 }
 
+TEST_F(Cli, ADirectoryWhereAFileBelongsIsNamed) {
+  fs::create_directories(dir_ / "some_dir.xyz");
+  const std::string err = p("dir_err.txt");
+  const int code = std::system((std::string(VFREG_CLI) + " register --fixed " + p("some_dir.xyz") +
+                                " --moving " + p("model_points.ply") + " --out " + p("x.ply") +
+                                " > /dev/null 2> " + err).c_str());
+  EXPECT_EQ(WEXITSTATUS(code), 3);
+  std::ifstream in(err);
+  const std::string msg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(msg.find("some_dir.xyz"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("is a directory"), std::string::npos) << msg;
+}
+
 }  // namespace

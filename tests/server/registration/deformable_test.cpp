@@ -58,6 +58,22 @@ TEST(Deformable, DoesNotSlideOnThePhantom) {
   EXPECT_LT((dreg.transform.apply(f.Pa.points) - dreg.moved).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+// A bare point-set model (a .txt without normals): DReg estimates the normals its point-to-plane
+// pulls need, and comes out near the run with the mesh's normals — not at isotropic CPD's error.
+TEST(Deformable, EstimatesTheNormalsABareModelLacks) {
+  const Fixture f;
+  const geometry::PointSet bare{f.Pa.points, {}};
+  const auto with = register_deformable(f.ph.exploration, f.Pa, {});
+  const auto without = register_deformable(f.ph.exploration, bare, {});
+  DeformableOptions iso;
+  iso.tangential_weight = 1.0;
+  const auto isotropic = register_deformable(f.ph.exploration, bare, iso);
+  const double w = f.region_rms(with.transform), b = f.region_rms(without.transform),
+               i = f.region_rms(isotropic.transform);
+  EXPECT_LT(b, 1.15 * w + 0.05) << "with the mesh's normals " << w;
+  EXPECT_LT(b, i) << "isotropic " << i;
+}
+
 TEST(Deformable, ProgressNumbersBothStagesAndCancels) {
   const Fixture f;
   int last = 0;
