@@ -6,7 +6,8 @@
 // (against the deformed tissue), the curve error of the rigid stage alone, the update's time —
 // and the median / worst of each half (tuning: even seeds; held out: odd seeds).
 //
-//   phantom_family [members=24] [beta_mm] [lambda]   (defaults: DeformableOptions{})
+//   phantom_family [members=24] [beta=MM] [lambda=L] [w=W] [coverage=SIGMAS]
+//   (unset: DeformableOptions{}, the defaults the server uses)
 
 #include <algorithm>
 #include <chrono>
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "vfreg/fixture/confidence.hpp"
 #include "vfreg/fixture/metrics.hpp"
 #include "vfreg/fixture/model.hpp"
 #include "vfreg/fixture/update.hpp"
@@ -29,6 +31,8 @@ namespace {
 struct Row {
   bool held_out = false, deformed = true;
   double eps_o = 0, explored_rms = 0, surface_rms = 0, rigid_eps_o = 0, seconds = 0;
+  Eigen::VectorXd estimated, truth;  // per curve sample: the confidence and the true error
+  std::vector<char> explored;        // per curve sample, as the confidence calls it
 };
 
 double median(std::vector<double> v) {
@@ -45,7 +49,11 @@ Row run_member(const phantom::Member& m, const fixture::UpdateOptions& uo) {
   const auto t0 = std::chrono::steady_clock::now();
   const fixture::FixtureVersion v = fixture::update_fixture(model, m.scan, 1, uo);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.eps_o = fixture::curve_error(v.curve, m.curve_truth).rms;
+  const fixture::CurveError ce = fixture::curve_error(v.curve, m.curve_truth);
+  r.eps_o = ce.rms;
+  const fixture::Confidence conf =
+      fixture::estimate_confidence(v.mesh, v.curve, m.scan, v.stats.sigma2);
+  r.estimated = conf.curve_mm, r.truth = ce.per_sample, r.explored = conf.curve_explored;
   // The explored region: model points over explored tissue, against where the tissue took them.
   geometry::TriangleMesh deformed = m.model;
   deformed.vertices = m.deform(m.model.vertices);
@@ -76,21 +84,49 @@ void summary(const char* name, const std::vector<Row>& rows, bool held) {
     e.push_back(r.eps_o), x.push_back(r.explored_rms), s.push_back(r.surface_rms);
     if (!r.deformed) worst_vs_rigid = std::max(worst_vs_rigid, r.eps_o - r.rigid_eps_o);
   }
-  std::printf("| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %s |\n", name, e.size(), median(e),
+  // The confidence's honesty over every curve sample of the half.
+  std::vector<double> est, tru;
+  double in_sum = 0, out_sum = 0;
+  long in_n = 0, out_n = 0;
+  for (const Row& r : rows) {
+    if (r.held_out != held) continue;
+    for (Eigen::Index i = 0; i < r.truth.size(); ++i) {
+      est.push_back(r.estimated[i]), tru.push_back(r.truth[i]);
+      (r.explored[static_cast<std::size_t>(i)] ? in_sum : out_sum) += r.truth[i];
+      ++(r.explored[static_cast<std::size_t>(i)] ? in_n : out_n);
+    }
+  }
+  const double rho = fixture::spearman(Eigen::Map<Eigen::VectorXd>(est.data(), static_cast<Eigen::Index>(est.size())),
+                                       Eigen::Map<Eigen::VectorXd>(tru.data(), static_cast<Eigen::Index>(tru.size())));
+  std::printf("| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.2f | %.3f (%ld) | %.3f (%ld) |\n", name, e.size(), median(e),
               *std::max_element(e.begin(), e.end()), median(x), *std::max_element(x.begin(), x.end()),
               median(s),
-              worst_vs_rigid > -1e9 ? (std::to_string(worst_vs_rigid).substr(0, 6) + " mm").c_str() : "–");
+              worst_vs_rigid > -1e9 ? (std::to_string(worst_vs_rigid).substr(0, 6) + " mm").c_str() : "–",
+              rho, in_n ? in_sum / in_n : 0.0, in_n, out_n ? out_sum / out_n : 0.0, out_n);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const int members = argc > 1 ? std::atoi(argv[1]) : 24;
+  int members = 24;
   fixture::UpdateOptions uo;
-  if (argc > 2) uo.dreg.beta_mm = std::atof(argv[2]);
-  if (argc > 3) uo.dreg.lambda = std::atof(argv[3]);
-  std::printf("phantom_family: %d members, β = %.1f mm, λ = %.1f\n\n", members, uo.dreg.beta_mm,
-              uo.dreg.lambda);
+  for (int i = 1; i < argc; ++i) {  // key=value: members, beta, lambda, w, coverage
+    const std::string a = argv[i];
+    const auto eq = a.find('=');
+    const std::string k = a.substr(0, eq);
+    const double v = eq == std::string::npos ? 0.0 : std::atof(a.c_str() + eq + 1);
+    if (k == "members") members = static_cast<int>(v);
+    else if (k == "beta") uo.dreg.beta_mm = v;
+    else if (k == "lambda") uo.dreg.lambda = v;
+    else if (k == "w") uo.dreg.w = v;
+    else if (k == "coverage") uo.dreg.coverage_sigmas = v;
+    else {
+      std::fprintf(stderr, "phantom_family: unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  std::printf("phantom_family: %d members, β = %.1f mm, λ = %.1f, w = %.2f, coverage %.1f σ\n\n",
+              members, uo.dreg.beta_mm, uo.dreg.lambda, uo.dreg.w, uo.dreg.coverage_sigmas);
   std::printf("| seed | half | member | coverage | curve explored | eps_o mm | explored RMS mm | "
               "surface RMS mm | rigid eps_o mm | update s |\n|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<Row> rows;
@@ -105,7 +141,9 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
   }
   std::printf("\n| half | members | median eps_o | worst eps_o | median explored RMS | worst explored RMS | "
-              "median surface RMS | no-deformation members: worst eps_o − rigid |\n|---|---|---|---|---|---|---|---|\n");
+              "median surface RMS | no-deformation members: worst eps_o − rigid | confidence: Spearman | "
+              "true error, estimated explored (samples) | estimated unexplored |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|\n");
   summary("tuning", rows, false);
   summary("held out", rows, true);
   return 0;

@@ -7,18 +7,24 @@
 #include <stdexcept>
 #include <vector>
 
-#include "vfreg/geometry/kdtree.hpp"
 
 namespace vfreg::geometry {
-namespace {
-
-// The smallest principal axis of a symmetric 3 × 3 covariance.
-Vec3 smallest_axis(const Eigen::Matrix3d& C) {
-  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);
-  return es.eigenvectors().col(0).normalized();  // eigenvalues ascending
+LocalPlane fit_plane(const Points& P, const std::vector<Neighbor>& nb) {
+  LocalPlane plane;
+  if (nb.empty()) return plane;
+  Vec3 mean = Vec3::Zero();
+  for (const Neighbor& b : nb) mean += P.row(b.index).transpose();
+  mean /= static_cast<double>(nb.size());
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (const Neighbor& b : nb) {
+    const Vec3 d = P.row(b.index).transpose() - mean;
+    C += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(C);  // eigenvalues ascending
+  plane.normal = es.eigenvectors().col(0).normalized();
+  plane.rms = std::sqrt(std::max(0.0, es.eigenvalues()[0]) / static_cast<double>(nb.size()));
+  return plane;
 }
-
-}  // namespace
 
 Points estimate_normals(const Points& P, const NormalOptions& o) {
   if (P.rows() < 3) throw std::invalid_argument("estimate_normals: needs at least 3 points");
@@ -31,15 +37,7 @@ Points estimate_normals(const Points& P, const NormalOptions& o) {
   std::vector<std::vector<Eigen::Index>> graph(static_cast<std::size_t>(n));
   for (Eigen::Index i = 0; i < n; ++i) {
     const std::vector<Neighbor> nb = tree.knn(P.row(i).transpose(), k);
-    Vec3 mean = Vec3::Zero();
-    for (const Neighbor& b : nb) mean += P.row(b.index).transpose();
-    mean /= static_cast<double>(nb.size());
-    Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
-    for (const Neighbor& b : nb) {
-      const Vec3 d = P.row(b.index).transpose() - mean;
-      C += d * d.transpose();
-    }
-    N.row(i) = smallest_axis(C).transpose();
+    N.row(i) = fit_plane(P, nb).normal.transpose();
     for (const Neighbor& b : nb)
       if (b.index != i) {
         graph[i].push_back(b.index);
@@ -51,9 +49,10 @@ Points estimate_normals(const Points& P, const NormalOptions& o) {
   Vec3 toward = o.toward;
   const bool derived = toward.squaredNorm() == 0.0;
   const Eigen::RowVector3d centroid = P.colwise().mean();
-  if (derived) {
-    const Points D = P.rowwise() - centroid;
-    toward = smallest_axis(D.transpose() * D);
+  if (derived) {  // the set's own smallest principal axis
+    std::vector<Neighbor> all(static_cast<std::size_t>(n));
+    for (Eigen::Index i = 0; i < n; ++i) all[static_cast<std::size_t>(i)].index = i;
+    toward = fit_plane(P, all).normal;
   }
 
   // Prim's tree over each connected part, orienting as it grows.

@@ -5,6 +5,9 @@
 // neighbour graph along its minimum spanning tree (weights 1 − |n_i·n_j|, so the propagation
 // crosses flat regions before creased ones) and flipped where a neighbour disagrees.
 
+#include <vector>
+
+#include "vfreg/geometry/kdtree.hpp"
 #include "vfreg/geometry/types.hpp"
 
 namespace vfreg::geometry {
@@ -16,6 +19,14 @@ struct NormalOptions {
   // smallest principal axis, signed so that most normals point away from the centroid.
   Vec3 toward = Vec3::Zero();
 };
+
+// The least-squares plane through some of `points` (a neighbourhood): its unit normal (sign
+// arbitrary) and the RMS distance of those points to it.
+struct LocalPlane {
+  Vec3 normal = Vec3::UnitZ();
+  double rms = 0.0;
+};
+LocalPlane fit_plane(const Points& points, const std::vector<Neighbor>& neighborhood);
 
 // Unit normals, one per point. Throws std::invalid_argument for fewer than 3 points, NaN/Inf
 // coordinates, or neighbors < 3.
