@@ -7,8 +7,8 @@
 #include <stdexcept>
 #include <vector>
 
-
 namespace vfreg::geometry {
+
 LocalPlane fit_plane(const Points& P, const std::vector<Neighbor>& nb) {
   LocalPlane plane;
   if (nb.empty()) return plane;
