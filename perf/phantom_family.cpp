@@ -4,7 +4,8 @@
 // fixture update from the member's exploration. One row per member — ε_o (eq. 5), the explored
 // region's correspondence RMS (warped model points against their true positions) and surface RMS
 // (against the deformed tissue), the curve error of the rigid stage alone, the update's time —
-// and the median / worst of each half (tuning: even seeds; held out: odd seeds).
+// the confidence (per-sample error estimate) and its rank correlation with the true errors — and
+// the median / worst of each half (tuning: even seeds; held out: odd seeds).
 //
 //   phantom_family [members=24] [beta=MM] [lambda=L] [w=W] [coverage=SIGMAS]
 //   (unset: DeformableOptions{}, the defaults the server uses)
@@ -52,7 +53,7 @@ Row run_member(const phantom::Member& m, const fixture::UpdateOptions& uo) {
   const fixture::CurveError ce = fixture::curve_error(v.curve, m.curve_truth);
   r.eps_o = ce.rms;
   const fixture::Confidence conf =
-      fixture::estimate_confidence(v.mesh, v.curve, m.scan, v.stats.sigma2);
+      fixture::estimate_confidence(v.mesh, v.curve, m.scan);
   r.estimated = conf.curve_mm, r.truth = ce.per_sample, r.explored = conf.curve_explored;
   // The explored region: model points over explored tissue, against where the tissue took them.
   geometry::TriangleMesh deformed = m.model;
@@ -128,16 +129,19 @@ int main(int argc, char** argv) {
   std::printf("phantom_family: %d members, β = %.1f mm, λ = %.1f, w = %.2f, coverage %.1f σ\n\n",
               members, uo.dreg.beta_mm, uo.dreg.lambda, uo.dreg.w, uo.dreg.coverage_sigmas);
   std::printf("| seed | half | member | coverage | curve explored | eps_o mm | explored RMS mm | "
-              "surface RMS mm | rigid eps_o mm | update s |\n|---|---|---|---|---|---|---|---|---|---|\n");
+              "surface RMS mm | rigid eps_o mm | update s | confidence RMS mm | its Spearman |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<Row> rows;
   for (const phantom::MemberSpec& s : phantom::family_specs(members)) {
     const phantom::Member m = phantom::make_member(s);
     const Row r = run_member(m, uo);
     rows.push_back(r);
-    std::printf("| %llu | %s | %s | %.0f %% | %.0f %% | %.3f | %.3f | %.3f | %.3f | %.2f |\n",
+    std::printf("| %llu | %s | %s | %.0f %% | %.0f %% | %.3f | %.3f | %.3f | %.3f | %.2f | %.3f | %.2f |\n",
                 static_cast<unsigned long long>(s.seed), s.held_out ? "held out" : "tuning",
                 s.describe().c_str(), 100 * m.coverage, 100 * m.curve_explored_share, r.eps_o,
-                r.explored_rms, r.surface_rms, r.rigid_eps_o, r.seconds);
+                r.explored_rms, r.surface_rms, r.rigid_eps_o, r.seconds,
+                std::sqrt(r.estimated.squaredNorm() / static_cast<double>(r.estimated.size())),
+                fixture::spearman(r.estimated, r.truth));
     std::fflush(stdout);
   }
   std::printf("\n| half | members | median eps_o | worst eps_o | median explored RMS | worst explored RMS | "
