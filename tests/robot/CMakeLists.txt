@@ -16,7 +16,8 @@ vfreg_add_test(robot_process_test SOURCES robot_process_test.cpp
                LIBS vfreg_robot_app vfreg::client nlohmann_json::nlohmann_json vfreg_test_support
                LABELS robot)
 target_compile_definitions(robot_process_test PRIVATE VFREG_ROBOT="$<TARGET_FILE:vfreg-robot>"
-                                                      VFREG_SERVER="$<TARGET_FILE:vfreg-server>")
+                                                      VFREG_SERVER="$<TARGET_FILE:vfreg-server>"
+                                                      VFREG_CYCLE_HOOKS=$<BOOL:${VFREG_CYCLE_HOOKS}>)
 add_dependencies(robot_process_test vfreg-robot vfreg-server)
 if(VFREG_CYCLE_HOOKS)
   target_link_libraries(robot_rt_test PRIVATE vfreg::robot_rt_hooks)

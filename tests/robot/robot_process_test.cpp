@@ -50,6 +50,18 @@ nlohmann::json read_json(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
+// The interposer counts only where it is linked: not in sanitizer builds, whose runtimes own
+// malloc (there the stats say null).
+void expect_no_allocation_or_lock_in_cycles(const nlohmann::json& stats) {
+#if VFREG_CYCLE_HOOKS
+  EXPECT_EQ(stats["allocations_in_cycles"].get<long>(), 0);
+  EXPECT_EQ(stats["locks_in_cycles"].get<long>(), 0);
+#else
+  EXPECT_TRUE(stats["allocations_in_cycles"].is_null());
+  EXPECT_TRUE(stats["locks_in_cycles"].is_null());
+#endif
+}
+
 TEST(VfregRobot, LinksNeitherTbbNorCholmod) {
   int code = 0;
   const std::string libs = run(std::string("ldd ") + VFREG_ROBOT, &code);
@@ -95,8 +107,7 @@ TEST(VfregRobot, ExploresThePhantomUnderForceControlWithoutAllocatingInCycles) {
   EXPECT_EQ(s["loops"].size(), 6u);
   for (const auto& l : s["loops"]) EXPECT_GT(l["cycles"].get<long>(), 1000) << l["name"];
   EXPECT_GT(s["baseline"]["cycles"].get<long>(), 1000);
-  EXPECT_EQ(s["allocations_in_cycles"].get<long>(), 0);
-  EXPECT_EQ(s["locks_in_cycles"].get<long>(), 0);
+  expect_no_allocation_or_lock_in_cycles(s);
   EXPECT_EQ(s["watchdog_trips"].get<long>(), 0);
   EXPECT_TRUE(fs::file_size(d / "scan.ply") > 1000);
   fs::remove_all(d);
@@ -132,8 +143,7 @@ TEST(VfregRobot, FullScenarioSwapsInTheServersUpdateWhileRunningAndTracesIt) {
   EXPECT_EQ(r["trace"]["fixture_version"].get<int>(), 1);  // traced on the update
   EXPECT_LT(r["trace"]["tracking_rms_mm"].get<double>(), 3.0);  // ~1 mm; a wrong frame is > 5
   EXPECT_GE(s["fixture_swaps"].get<long>(), 2);  // the a-priori model, then version 1
-  EXPECT_EQ(s["allocations_in_cycles"].get<long>(), 0);
-  EXPECT_EQ(s["locks_in_cycles"].get<long>(), 0);
+  expect_no_allocation_or_lock_in_cycles(s);
   EXPECT_EQ(s["watchdog_trips"].get<long>(), 0);
   // The loops ran across the swap: cycles on version 0, then on version 1, nothing between.
   const std::vector<RecordSample> rec = read_recording((d / "rec.csv").string());
