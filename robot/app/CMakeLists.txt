@@ -2,7 +2,7 @@
 # link — never the registration engine, the fixture pipeline, TBB or CHOLMOD (tested).
 add_library(vfreg_robot_app STATIC src/config.cpp src/robot_process.cpp src/recording.cpp
                                    src/metrics.cpp src/server_link.cpp src/scenario.cpp
-                                   src/scan_region.cpp)
+                                   src/scan_region.cpp src/console.cpp)
 target_include_directories(vfreg_robot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vfreg_robot_app
   PUBLIC vfreg::robot_teleop vfreg::robot_rt vfreg::robot_sim vfreg::robot_model vfreg::phantom

@@ -6,12 +6,14 @@
 
 #include <array>
 #include <cmath>
+#include <sstream>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "console.hpp"
 #include "recording.hpp"
 #include "robot_process.hpp"
 #include "support/server_process.hpp"
@@ -260,6 +262,57 @@ TEST(RobotProcess, FrozenLoopTripsTheWatchdog) {
   EXPECT_EQ(robot.fault().reason(), rt::FaultReason::loop_stopped);
   robot.freeze_slave_thread(false);
   robot.stop();
+}
+
+
+// The console: behaviours by name, a FAULT left only by `clear`, status, quit; lines from a pipe
+// as they come, the last one without its newline.
+TEST(Console, SwitchesBehavioursAndClearsAFaultOnlyWhenTold) {
+  RobotProcess robot(small_world());
+  robot.start();
+  std::ostringstream out;
+  auto behavior_becomes = [&](Behavior b) {
+    for (int i = 0; i < 100 && robot.status().behavior != b; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return robot.status().behavior == b;
+  };
+  EXPECT_TRUE(console_command(robot, "follow", out));
+  EXPECT_TRUE(behavior_becomes(Behavior::follow));
+  EXPECT_TRUE(console_command(robot, "scan", out));  // no plan here: refused, said so
+  EXPECT_NE(out.str().find("no scan plan"), std::string::npos) << out.str();
+  EXPECT_TRUE(console_command(robot, "clear", out));
+  EXPECT_NE(out.str().find("no fault"), std::string::npos);
+  robot.stall_slave(true);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(robot.fault().tripped());
+  EXPECT_TRUE(behavior_becomes(Behavior::safe));
+  robot.stall_slave(false);
+  EXPECT_TRUE(console_command(robot, "follow", out));  // still FAULT: the safe state holds
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_EQ(robot.status().behavior, Behavior::safe);
+  EXPECT_TRUE(console_command(robot, "status", out));
+  EXPECT_NE(out.str().find("fault stale_slave"), std::string::npos) << out.str();
+  EXPECT_TRUE(console_command(robot, "clear", out));
+  EXPECT_FALSE(robot.fault().tripped());
+  EXPECT_TRUE(behavior_becomes(Behavior::hold));
+  EXPECT_TRUE(console_command(robot, "dance", out));
+  EXPECT_NE(out.str().find("commands: hold follow"), std::string::npos);
+  EXPECT_FALSE(console_command(robot, "quit", out));
+  robot.stop();
+
+  int fds[2];
+  ASSERT_EQ(::pipe(fds), 0);
+  LineReader lines(fds[0]);
+  EXPECT_FALSE(lines.next());  // nothing yet: returns at once
+  ASSERT_EQ(::write(fds[1], "vf\nsta", 6), 6);
+  EXPECT_EQ(lines.next(), "vf");
+  EXPECT_FALSE(lines.next());  // half a line waits for the rest
+  ASSERT_EQ(::write(fds[1], "tus", 3), 3);
+  ::close(fds[1]);
+  EXPECT_EQ(lines.next(), "status");
+  EXPECT_FALSE(lines.next());
+  EXPECT_TRUE(lines.ended());
+  ::close(fds[0]);
 }
 
 }  // namespace

@@ -53,7 +53,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
       "backend", "slave", "scenario", "phantom", "true_curve", "scan_spacing", "scan_speed",
       "scan_region", "scan_margin", "duration_s", "out_scan", "record", "report", "stats",
       "server", "model", "token_file", "tls_ca", "vf", "force", "scale", "tissue_stiffness",
-      "stiffness", "placement", "placement_yaw", "realtime", "trace_trim", "watch_backoff",
+      "stiffness", "placement", "placement_yaw", "realtime", "console", "trace_trim", "watch_backoff",
       "update_timeout", "stale_cycles", "log_level", "operator"};
   for (const auto& [k, v] : t) {
     bool ok = false;
@@ -86,6 +86,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
   take(t, "placement", c.placement_mm);
   take(t, "placement_yaw", c.placement_yaw_deg);
   take(t, "realtime", c.realtime);
+  take(t, "console", c.console);
   take(t, "trace_trim", c.trace_trim_mm);
   take(t, "watch_backoff", c.watch_backoff_s);
   take(t, "update_timeout", c.update_timeout_s);

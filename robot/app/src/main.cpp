@@ -40,6 +40,7 @@ int main(int argc, char** argv) {
   cli.add_option("--operator-speed", c.op.speed_mm_s, "mm/s along the curve");
   bool no_rt = false;
   cli.add_flag("--no-realtime", no_rt, "do not ask for SCHED_FIFO / mlockall / affinity");
+  cli.add_flag("--console", c.console, "hold: take commands on stdin (hold follow vf safe clear status quit)");
   cli.add_option("--log-level", c.log_level, "trace | debug | info | warn | error");
   try {
     // The file first, so that flags on the command line override it (CLI11 writes only the

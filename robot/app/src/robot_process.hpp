@@ -76,6 +76,7 @@ class RobotProcess {
   void start_operator(geometry::Points path_master, const OperatorOptions& o);
   bool operator_finished() const;
   FixtureSlot& fixtures() { return fixtures_; }
+  bool can_scan() const { return scan_ != nullptr; }  // a scan plan was given
   rt::FaultLatch& fault() { return fault_; }
   double loop_time() const;  // seconds of loop time so far
   // Drains what the loops produced since the last call.

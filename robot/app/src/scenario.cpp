@@ -4,9 +4,11 @@
 
 #include <chrono>
 #include <fstream>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "console.hpp"
 #include "metrics.hpp"
 #include "recording.hpp"
 #include "robot_process.hpp"
@@ -310,8 +312,18 @@ int run(const RobotConfig& c) {
   } else {  // hold
     robot->send({Command::Kind::behavior, Behavior::hold, Vec3::Zero()});
     const Vec3 p0 = robot->status().slave_p;
-    const double hold_s = cap > 0.0 ? cap : 5.0;
-    run_until(*robot, hold_s, contacts, records, [] { return false; });
+    if (c.console) {  // until `quit`, the end of stdin, or the cap
+      LineReader stdin_lines(0);
+      std::printf("vfreg-robot console: hold follow vf safe clear status quit\n");
+      std::fflush(stdout);
+      run_until(*robot, cap, contacts, records, [&] {
+        while (const auto line = stdin_lines.next())
+          if (!console_command(*robot, *line, std::cout)) return true;
+        return stdin_lines.ended();
+      });
+    } else {
+      run_until(*robot, cap > 0.0 ? cap : 5.0, contacts, records, [] { return false; });
+    }
     std::vector<double> fx, fy, fz;
     for (const RecordSample& r : records) fx.push_back(r.slave_force.x()), fy.push_back(r.slave_force.y()), fz.push_back(r.slave_force.z());
     const MeanSd x = mean_sd(fx), y = mean_sd(fy), z = mean_sd(fz);

@@ -1,0 +1,74 @@
+#include "console.hpp"
+
+#include <poll.h>
+#include <unistd.h>
+
+#include <array>
+#include <sstream>
+
+namespace vfreg::robot::app {
+
+std::optional<std::string> LineReader::next() {
+  for (;;) {
+    const auto nl = buffer_.find('\n');
+    if (nl != std::string::npos) {
+      std::string line = buffer_.substr(0, nl);
+      buffer_.erase(0, nl + 1);
+      return line;
+    }
+    if (ended_) {
+      if (buffer_.empty()) return std::nullopt;
+      std::string line;
+      line.swap(buffer_);
+      return line;
+    }
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, 0) <= 0) return std::nullopt;
+    std::array<char, 512> chunk;
+    const ssize_t n = ::read(fd_, chunk.data(), chunk.size());
+    if (n <= 0) {
+      ended_ = true;
+      continue;
+    }
+    buffer_.append(chunk.data(), static_cast<std::size_t>(n));
+  }
+}
+
+bool console_command(RobotProcess& robot, const std::string& line, std::ostream& out) {
+  std::istringstream words(line);
+  std::string cmd;
+  words >> cmd;
+  static const std::pair<const char*, Behavior> behaviors[] = {
+      {"hold", Behavior::hold}, {"follow", Behavior::follow}, {"vf", Behavior::vf},
+      {"scan", Behavior::scan}, {"safe", Behavior::safe}};
+  for (const auto& [name, b] : behaviors) {
+    if (cmd != name) continue;
+    if (b == Behavior::scan && !robot.can_scan()) {
+      out << "scan: no scan plan in this scenario (use --scenario explore)\n";
+    } else if (!robot.send({Command::Kind::behavior, b, Vec3::Zero()})) {
+      out << cmd << ": command queue full, try again\n";
+    } else {
+      out << "requested " << name << '\n';
+    }
+    return true;
+  }
+  if (cmd == "clear") {
+    const bool was = robot.fault().tripped();
+    robot.fault().clear();
+    out << (was ? "fault cleared; holding\n" : "no fault\n");
+  } else if (cmd == "status") {
+    const TeleOpStatus s = robot.status();
+    out << "behavior " << to_string(s.behavior) << ", fault "
+        << (robot.fault().tripped() ? rt::to_string(robot.fault().reason()) : "none")
+        << ", fixture version " << s.fixture_version << ", slave " << s.slave_p.transpose() * 1e3
+        << " mm" << (s.in_contact ? ", in contact" : "") << ", t " << s.time << " s\n";
+  } else if (cmd == "quit" || cmd == "exit") {
+    return false;
+  } else if (!cmd.empty()) {
+    out << "commands: hold follow vf scan safe clear status quit\n";
+  }
+  out.flush();
+  return true;
+}
+
+}  // namespace vfreg::robot::app
