@@ -1,6 +1,8 @@
 // WatchFixture through the real server in process: a watcher sees a version another client
 // makes, and resumes across a server restart on the same address, missing nothing. Its own
-// executable (label `concurrency`) so the thread-sanitizer preset runs it.
+// executable (label `concurrency`) so the thread-sanitizer preset runs it; the models are made
+// without a laser scan (the curve given in the model frame), one registration fewer, so that
+// the instrumented build finishes in time.
 
 #include <gtest/gtest.h>
 
@@ -24,9 +26,23 @@ const phantom::Phantom& ph() {
   return p;
 }
 
+// Every 4th exploration point: updates a quarter the work (the watch is what is tested here).
+const geometry::PointSet& scan() {
+  static const geometry::PointSet s = [] {
+    geometry::PointSet t;
+    const auto& e = ph().exploration;
+    const Eigen::Index n = e.size() / 4;
+    t.points.resize(n, 3);
+    t.normals.resize(n, 3);
+    for (Eigen::Index i = 0; i < n; ++i) t.points.row(i) = e.points.row(4 * i), t.normals.row(i) = e.normals.row(4 * i);
+    return t;
+  }();
+  return s;
+}
+
 TEST(Watch, AWatcherReceivesAVersionAnotherClientMakes) {
   TestServer s;
-  s.client().create_model("m", ph().model, ph().curve_digitized, &ph().laser_scan, vfreg::testing::small_model_options());
+  s.client().create_model("m", ph().model, ph().curve_model, nullptr, vfreg::testing::small_model_options());
   std::atomic<bool> stop{false};
   std::vector<fixture::FixtureVersion> got;
   std::mutex mutex;
@@ -44,7 +60,7 @@ TEST(Watch, AWatcherReceivesAVersionAnotherClientMakes) {
         w);
   });
   ASSERT_TRUE(eventually([&] { return s.server->watchers() == 1; }));
-  const auto made = s.client().update_fixture("m", ph().exploration);
+  const auto made = s.client().update_fixture("m", scan());
   ASSERT_TRUE(eventually([&] {
     std::lock_guard lock(mutex);
     return !got.empty();
@@ -64,9 +80,9 @@ TEST(Watch, AWatcherReconnectsAcrossARestartAndResumes) {
   auto dir = testing::fresh_dir("restart");
   auto s = std::make_unique<TestServer>(nullptr, dir);
   const int port = s->server->port();
-  s->client().create_model("m", ph().model, ph().curve_digitized, &ph().laser_scan,
+  s->client().create_model("m", ph().model, ph().curve_model, nullptr,
                            vfreg::testing::small_model_options());
-  s->client().update_fixture("m", ph().exploration);
+  s->client().update_fixture("m", scan());
   std::atomic<bool> stop{false};
   std::vector<int> versions;
   std::mutex mutex;
@@ -92,7 +108,7 @@ TEST(Watch, AWatcherReconnectsAcrossARestartAndResumes) {
   std::this_thread::sleep_for(300ms);
   s = std::make_unique<TestServer>(
       [&](ServerConfig& c) { c.listen = "127.0.0.1:" + std::to_string(port); }, dir);
-  s->client().update_fixture("m", ph().exploration);
+  s->client().update_fixture("m", scan());
   ASSERT_TRUE(eventually(
       [&] {
         std::lock_guard lock(mutex);

@@ -2,6 +2,7 @@
 // A simulated ATI F/T sensor: the true wrench plus a bias, white noise and quantization at the
 // sensor's resolution, sampled at its rate, seeded. RT-safe after construction.
 
+#include <atomic>
 #include <random>
 
 #include "vfreg/robot/hw/force_sensor.hpp"
@@ -30,7 +31,8 @@ class SimForceSensor final : public ForceSensor {
   void set_true_wrench(const Wrench& w) { truth_ = w; }
   void read(double time) override;
   StampedWrench measured_cf() const override { return measured_; }
-  void stall(bool stalled) { stalled_ = stalled; }  // read() stops sampling (a silent sensor)
+  // read() stops sampling (a silent sensor)
+  void stall(bool stalled) { stalled_.store(stalled, std::memory_order_relaxed); }
 
  private:
   FtSensorOptions o_;
@@ -38,7 +40,7 @@ class SimForceSensor final : public ForceSensor {
   std::normal_distribution<double> unit_{0.0, 1.0};
   Wrench truth_;
   StampedWrench measured_;
-  bool stalled_ = false;
+  std::atomic<bool> stalled_{false};  // set from another thread (tests, a dead link)
 };
 
 }  // namespace vfreg::robot

@@ -4,6 +4,8 @@
 // impedance evaluated with Algorithm 1 every LLC period at the device's own state (as the dVRK's
 // servo_ci does). Positions only (has_orientation = false). RT-safe after construction.
 
+#include <atomic>
+
 #include "vfreg/robot/hw/master_arm.hpp"
 
 namespace vfreg::robot {
@@ -38,12 +40,14 @@ class SimMtm final : public MasterArm {
   void step(const Vec3& hand_force_N);               // one LLC period
   Vec3 rendered_force() const { return rendered_; }  // what the motors applied last period
   double dt() const { return 1.0 / o_.rate_hz; }
-  void stall(bool stalled) { stalled_ = stalled; }  // read() stops taking new data (a dead link)
+  // read() stops taking new data (a dead link)
+  void stall(bool stalled) { stalled_.store(stalled, std::memory_order_relaxed); }
 
  private:
   MtmSimOptions o_;
   Vec3 p_, v_ = Vec3::Zero(), rendered_ = Vec3::Zero();
-  bool impedance_mode_ = false, stalled_ = false;
+  bool impedance_mode_ = false;
+  std::atomic<bool> stalled_{false};  // set from another thread (tests, a dead link)
   double time_ = 0.0;
   OperatingState state_ = OperatingState::enabled;
   Wrench wrench_;

@@ -7,6 +7,8 @@
 // force, which the encoders (measured_cp) do not see — the error source the paper blames in
 // section 5. step() advances it one LLC period. RT-safe after construction.
 
+#include <atomic>
+
 #include "vfreg/robot/control/psm_kinematics.hpp"
 #include "vfreg/robot/hw/slave_arm.hpp"
 
@@ -46,7 +48,8 @@ class SimPsm final : public SlaveArm {
   const PsmKinematics& kinematics() const { return k_; }
   const Vec6& q() const { return q_; }
   double dt() const { return 1.0 / o_.rate_hz; }
-  void stall(bool stalled) { stalled_ = stalled; }  // read() stops taking new data (a dead link)
+  // read() stops taking new data (a dead link)
+  void stall(bool stalled) { stalled_.store(stalled, std::memory_order_relaxed); }
 
  private:
   PsmSimOptions o_;
@@ -55,7 +58,7 @@ class SimPsm final : public SlaveArm {
   Vec6 setpoint_;                      // the LLC's own setpoint, moving toward goal_
   Vec6 goal_velocity_ = Vec6::Zero();  // goal change per second, from the goals' spacing
   int steps_since_goal_ = 1;
-  bool stalled_ = false;
+  std::atomic<bool> stalled_{false};  // set from another thread (tests, a dead link)
   double time_ = 0.0;
   Vec3 tip_force_ = Vec3::Zero();
   OperatingState state_ = OperatingState::enabled;

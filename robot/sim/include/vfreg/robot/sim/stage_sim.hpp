@@ -5,6 +5,8 @@
 // friction compensation, servo_cf applies a force along its own direction (the force-controlled
 // subspace, Ω = f̂f̂ᵀ) with active damping. Positions only. RT-safe after construction.
 
+#include <atomic>
+
 #include "vfreg/robot/hw/slave_arm.hpp"
 
 namespace vfreg::robot {
@@ -49,14 +51,16 @@ class SimStage final : public SlaveArm {
   Vec3 position() const { return x_; }
   Vec3 velocity() const { return v_; }
   double dt() const { return 1.0 / o_.rate_hz; }
-  void stall(bool stalled) { stalled_ = stalled; }  // read() stops taking new data (a dead link)
+  // read() stops taking new data (a dead link)
+  void stall(bool stalled) { stalled_.store(stalled, std::memory_order_relaxed); }
 
  private:
   StageSimOptions o_;
   Vec3 x_, v_ = Vec3::Zero(), v_cmd_ = Vec3::Zero(), f_cmd_ = Vec3::Zero(),
            external_ = Vec3::Zero();
   Vec3 x_goal_ = Vec3::Zero();
-  bool position_mode_ = false, stalled_ = false;
+  bool position_mode_ = false;
+  std::atomic<bool> stalled_{false};  // set from another thread (tests, a dead link)
   double time_ = 0.0;
   OperatingState state_ = OperatingState::enabled;
 };
