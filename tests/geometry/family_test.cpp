@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -18,14 +19,13 @@ TEST(PhantomFamily, SpecsCoverEveryCategoryInBothHalves) {
   ASSERT_EQ(specs.size(), 24u);
   for (const bool held : {false, true}) {
     std::set<int> patterns, routes, samplings;
-    int n = 0, rigid_only = 0;
+    int n = 0;
     for (const MemberSpec& s : specs) {
       if (s.held_out != held) continue;
       ++n;
       patterns.insert(static_cast<int>(s.pattern));
       routes.insert(static_cast<int>(s.route));
       samplings.insert(static_cast<int>(s.sampling));
-      rigid_only += s.bend_mm == 0.0 && s.pushes.empty() && s.twist_deg == 0.0;
       EXPECT_GE(s.rotation_deg, 5.0);
       EXPECT_LE(s.rotation_deg, 30.0);
       EXPECT_GE(s.translation_mm, 5.0);
@@ -70,8 +70,10 @@ TEST(PhantomFamily, EachMembersTruthIsWhatItClaims) {
       case CurveRoute::explored: EXPECT_EQ(m.curve_explored_share, 1.0); break;
       case CurveRoute::crosses_hole:
         EXPECT_LT(m.curve_explored_share, 1.0);
-        EXPECT_FALSE(m.curve_explored[m.curve_explored.size() / 2 - 1] &&
-                     m.curve_explored_share == 1.0);
+        // The hole sits on the curve's middle (t in 0.35–0.65): some sample there is unexplored.
+        EXPECT_TRUE(std::any_of(m.curve_explored.begin() + m.curve_explored.size() / 3,
+                                m.curve_explored.begin() + 2 * m.curve_explored.size() / 3,
+                                [](char e) { return !e; }));
         break;
       case CurveRoute::runs_out:
         EXPECT_LT(m.curve_explored_share, 0.95);

@@ -38,10 +38,9 @@ bool console_command(RobotProcess& robot, const std::string& line, std::ostream&
   std::istringstream words(line);
   std::string cmd;
   words >> cmd;
-  static const std::pair<const char*, Behavior> behaviors[] = {
-      {"hold", Behavior::hold}, {"follow", Behavior::follow}, {"vf", Behavior::vf},
-      {"scan", Behavior::scan}, {"safe", Behavior::safe}};
-  for (const auto& [name, b] : behaviors) {
+  for (const Behavior b : {Behavior::hold, Behavior::follow, Behavior::vf, Behavior::scan,
+                           Behavior::safe}) {
+    const char* name = to_string(b);  // the behaviour's own name is its command
     if (cmd != name) continue;
     if (b == Behavior::scan && !robot.can_scan()) {
       out << "scan: no scan plan in this scenario (use --scenario explore)\n";
