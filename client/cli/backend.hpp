@@ -27,6 +27,7 @@ class Backend {
                                             const fixture::ModelOptions& options) = 0;
   virtual std::vector<fixture::ModelInfo> list_models() = 0;
   virtual fixture::ModelInfo model_info(const std::string& name) = 0;
+  virtual fixture::AprioriModel model(const std::string& name) = 0;  // mesh, P_a, C_a, C_dig_a
   virtual void delete_model(const std::string& name) = 0;
 
   virtual fixture::FixtureVersion update_fixture(const std::string& name,

@@ -1,10 +1,12 @@
 // vfreg eval curve: the VF curve registration error ε_o of eq. 5.
+// vfreg eval fit: the ground truth's curve-fit residual ε_gt (section 4.3).
 
 #include <memory>
 #include <sstream>
 
 #include "commands.hpp"
 #include "vfreg/fixture/metrics.hpp"
+#include "vfreg/geometry/bernstein.hpp"
 #include "vfreg/geometry/io/io.hpp"
 
 namespace vfreg::cli {
@@ -12,6 +14,12 @@ namespace {
 
 struct EvalArgs {
   std::string curve, truth, report, per_sample;
+};
+
+struct FitArgs {
+  std::string points, out_curve, report;
+  int degree = 10;
+  double spacing = 0.5;  // mm between the written curve's samples
 };
 
 geometry::Points read(const std::string& path, const char* what) {
@@ -53,6 +61,36 @@ int run(const EvalArgs& a, const GlobalOptions& g) {
   return kOk;
 }
 
+// ε_gt: the digitized ground truth fitted as the model's curve is (degree-10 Bernstein), and the
+// RMS of the points to the fit.
+int run_fit(const FitArgs& a, const GlobalOptions& g) {
+  const geometry::Points points = read(a.points, "--points");
+  const geometry::BernsteinFit fit = [&] {
+    try {
+      return geometry::fit_bernstein(points, {.degree = a.degree});
+    } catch (const std::invalid_argument& e) {
+      throw Failure{kBadInput, "--points " + a.points + ": " + e.what()};
+    }
+  }();
+  if (!a.out_curve.empty()) {
+    try {
+      geometry::write_curve(a.out_curve, geometry::resample_arc_length(fit.curve, a.spacing));
+    } catch (const std::exception& e) {
+      throw Failure{kBadInput, e.what()};
+    }
+  }
+  nlohmann::json report = {{"command", "eval fit"}, {"points", a.points},
+                           {"samples", points.rows()}, {"degree", a.degree},
+                           {"eps_gt_mm", fit.rms},     {"iterations", fit.iterations}};
+  if (!a.out_curve.empty()) report["out_curve"] = a.out_curve;
+  write_report(a.report, report);
+  std::ostringstream summary;
+  summary << "eps_gt = " << fit.rms << " mm (" << points.rows() << " points, degree " << a.degree
+          << " Bernstein fit)\n";
+  emit(g, report, summary.str());
+  return kOk;
+}
+
 }  // namespace
 
 Run add_eval(CLI::App& app, const GlobalOptions& global) {
@@ -66,7 +104,21 @@ Run add_eval(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--report", args->report, "Write a JSON report here");
   cmd->add_option("--per-sample", args->per_sample,
                   "Write each sample's error here (index, error_mm, 0)");
-  return [args, &global, cmd]() -> int { return cmd->parsed() ? run(*args, global) : -1; };
+  auto fit_args = std::make_shared<FitArgs>();
+  CLI::App* fit = eval->add_subcommand(
+      "fit", "Curve-fit residual eps_gt of digitized ground-truth points (section 4.3)");
+  fit->add_option("--points", fit_args->points, "The digitized points, in order along the curve")
+      ->required();
+  fit->add_option("--degree", fit_args->degree, "Bernstein degree")->check(CLI::Range(1, 30));
+  fit->add_option("--out-curve", fit_args->out_curve, "Write the fitted curve here");
+  fit->add_option("--spacing", fit_args->spacing, "Sample spacing of --out-curve, mm")
+      ->check(CLI::PositiveNumber);
+  fit->add_option("--report", fit_args->report, "Write a JSON report here");
+  return [args, fit_args, &global, cmd, fit]() -> int {
+    if (cmd->parsed()) return run(*args, global);
+    if (fit->parsed()) return run_fit(*fit_args, global);
+    return -1;
+  };
 }
 
 }  // namespace vfreg::cli

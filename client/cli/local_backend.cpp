@@ -82,6 +82,14 @@ class LocalBackend final : public Backend {
     }
   }
 
+  fixture::AprioriModel model(const std::string& name) override {
+    try {
+      return store().model(name);
+    } catch (const fixture::StoreError& e) {
+      fail_store(e);
+    }
+  }
+
   void delete_model(const std::string& name) override {
     try {
       store().remove(name);

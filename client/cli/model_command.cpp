@@ -13,6 +13,7 @@ namespace {
 
 struct ModelArgs {
   std::string name, mesh, laser_scan, curve, report;
+  std::string out_points, out_curve, out_mesh;  // show: the model's geometry
   int degree = 10;
   double spacing = 0.5;
   std::string laser_mode = "nonrigid";
@@ -66,6 +67,32 @@ int create(const ModelArgs& a, const GlobalOptions& g) {
   return kOk;
 }
 
+// model show --out-*: the a-priori model as files (P_a with its normals, C_a, the mesh).
+nlohmann::json write_geometry(const ModelArgs& a, const fixture::AprioriModel& m,
+                              std::ostringstream& s) {
+  nlohmann::json files;
+  try {
+    if (!a.out_points.empty()) {
+      geometry::write_point_set(a.out_points, m.points);
+      files["points"] = a.out_points;
+      s << "  P_a -> " << a.out_points << "\n";
+    }
+    if (!a.out_curve.empty()) {
+      geometry::write_curve(a.out_curve, m.curve);
+      files["curve"] = a.out_curve;
+      s << "  C_a -> " << a.out_curve << "\n";
+    }
+    if (!a.out_mesh.empty()) {
+      geometry::write_mesh(a.out_mesh, m.mesh);
+      files["mesh"] = a.out_mesh;
+      s << "  mesh -> " << a.out_mesh << "\n";
+    }
+  } catch (const std::exception& e) {
+    throw Failure{kBadInput, e.what()};
+  }
+  return files;
+}
+
 }  // namespace
 
 Run add_model(CLI::App& app, const GlobalOptions& global) {
@@ -90,6 +117,9 @@ Run add_model(CLI::App& app, const GlobalOptions& global) {
   CLI::App* l = model->add_subcommand("list", "List the models");
   CLI::App* show = model->add_subcommand("show", "Show one model");
   show->add_option("NAME", args->name, "Model name")->required();
+  show->add_option("--out-points", args->out_points, "Write the model's points P_a here");
+  show->add_option("--out-curve", args->out_curve, "Write the planned VF curve C_a here");
+  show->add_option("--out-mesh", args->out_mesh, "Write the a-priori mesh here");
   CLI::App* del = model->add_subcommand("delete", "Delete a model and its fixture versions");
   del->add_option("NAME", args->name, "Model name")->required();
   model->require_subcommand(1);  // after the children: they would inherit it
@@ -112,7 +142,10 @@ Run add_model(CLI::App& app, const GlobalOptions& global) {
       s << i.name << ": " << i.points << " points, VF curve " << i.curve_points
         << " samples (fit residual " << i.curve_fit_rms << " mm), " << i.versions
         << " fixture version(s)\n";
-      emit(global, {{"command", "model show"}, {"model", info_json(i)}}, s.str());
+      nlohmann::json report = {{"command", "model show"}, {"model", info_json(i)}};
+      if (!args->out_points.empty() || !args->out_curve.empty() || !args->out_mesh.empty())
+        report["files"] = write_geometry(*args, backend->model(args->name), s);
+      emit(global, report, s.str());
     } else {
       require_model_name(args->name);
       backend->delete_model(args->name);

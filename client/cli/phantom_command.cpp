@@ -49,6 +49,17 @@ int run(const PhantomArgs& a, const GlobalOptions& g) {
                             {ph.curve_digitized, geometry::CoordinateSystem::LPS, "Curve", "VF"});
     geometry::write_point_set(put("exploration", "exploration.ply"), ph.exploration);
     geometry::write_curve(put("curve_truth", "curve_truth.csv"), ph.curve_deformed);
+    geometry::write_curve(put("curve_truth_digitized", "curve_truth_digitized.csv"),
+                          ph.curve_truth_digitized);
+    // The moved tissue itself (what a robot simulator touches) and a dense laser scan of it, the
+    // baseline of the paper's Table 1.
+    geometry::TriangleMesh tissue = ph.model;
+    tissue.vertices = ph.deform(ph.model.vertices);
+    geometry::write_mesh(put("tissue_mesh", "tissue.stl"), tissue);
+    geometry::write_point_set(
+        put("laser_scan_deformed", "laser_scan_deformed.ply"),
+        phantom::deformed_laser_scan(ph, a.options.laser_points, a.options.laser_noise_mm,
+                                     a.options.seed + 100));
     geometry::write_point_set(put("model_points_truth", "model_points_truth.ply"),
                               {ph.deform(Pa.points), {}});
   } catch (const std::exception& e) {
@@ -68,6 +79,9 @@ int run(const PhantomArgs& a, const GlobalOptions& g) {
                              {"translation_mm", o.translation_mm},
                              {"exploration_noise_mm", o.exploration_noise_mm},
                              {"outlier_fraction", o.outlier_fraction},
+                             {"cell_mm", o.cell_mm},
+                             {"laser_points", o.laser_points},
+                             {"digitizer_noise_mm", o.digitizer_noise_mm},
                              {"explore_x_mm", o.explore_x_mm},
                              {"explore_y_mm", o.explore_y_mm},
                              {"line_spacing_mm", o.line_spacing_mm},
@@ -103,6 +117,10 @@ Run add_phantom(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--explore-y", o.explore_y_mm, "Explored extent along y, mm")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--line-spacing", o.line_spacing_mm, "Raster line spacing, mm")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--cell", o.cell_mm, "Resolution of the a-priori mesh, mm")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--laser-points", o.laser_points, "Points of each laser scan")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--model-spacing", args->model_spacing,
                   "Spacing of the model's sample points, mm")

@@ -18,6 +18,7 @@ struct RegisterArgs {
   std::string solver = "auto";
   double w = 0.1, beta = 20.0, lambda = 10.0, tolerance = 1e-6;  // DReg's defaults
   int max_iterations = 150, rank = 0;
+  int stop_after = 0;  // end after this many iterations, both stages counted (0: run to the end)
 };
 
 geometry::PointSet read_points(const std::string& path, const char* what) {
@@ -57,6 +58,8 @@ nlohmann::json stats_json(const registration::RegistrationResult& r) {
 
 int run(const RegisterArgs& a, const GlobalOptions& g) {
   if (!a.apply.empty() && a.apply_out.empty()) throw Failure{kUsage, "--apply needs --apply-out"};
+  if (a.stop_after > 0 && !g.server.empty())  // a cancelled call returns no result over the wire
+    throw Failure{kUsage, "--stop-after runs in process only (leave out --server)"};
   const geometry::PointSet X = read_points(a.fixed, "--fixed");
   const geometry::PointSet Y = read_points(a.moving, "--moving");
   geometry::PointSet Z;
@@ -67,7 +70,11 @@ int run(const RegisterArgs& a, const GlobalOptions& g) {
   o.mode = registration::parse_mode(a.mode);
   o.w = a.w, o.max_iterations = a.max_iterations, o.tolerance = a.tolerance, o.beta_mm = a.beta,
   o.lambda = a.lambda, o.solver = registration::parse_solver(a.solver), o.rank = a.rank;
-  o.progress = bar.callback();
+  // --stop-after: the state after iteration K, as in the paper's Fig. 16 sequence.
+  o.progress = [&a, inner = bar.callback()](const registration::IterationInfo& i) {
+    if (inner && !inner(i)) return false;
+    return !(a.stop_after > 0 && i.iteration >= a.stop_after);
+  };
   const registration::RegistrationResult r = backend->register_points(X, Y, o);
   geometry::Points applied;
   if (!a.apply.empty()) applied = backend->apply(r.transform, Z.points);
@@ -80,6 +87,7 @@ int run(const RegisterArgs& a, const GlobalOptions& g) {
   if (a.mode == "nonrigid")
     report["options"] = {
         {"w", a.w}, {"beta_mm", a.beta}, {"lambda", a.lambda}, {"solver", a.solver}};
+  if (a.stop_after > 0) report["stop_after"] = a.stop_after;
   if (!a.apply.empty())
     report["applied"] = {{"in", a.apply}, {"out", a.apply_out}, {"points", Z.size()}};
   write_report(a.report, report);
@@ -92,7 +100,10 @@ int run(const RegisterArgs& a, const GlobalOptions& g) {
   if (!a.apply.empty())
     summary << "  " << Z.size() << " points of " << a.apply << " warped -> " << a.apply_out << "\n";
   emit(g, report, summary.str());
-  return r.stats.termination == registration::Termination::cancelled ? kRegistrationFailed : kOk;
+  const bool stopped = a.stop_after > 0 && r.stats.iterations >= a.stop_after;
+  return r.stats.termination == registration::Termination::cancelled && !stopped
+             ? kRegistrationFailed
+             : kOk;
 }
 
 }  // namespace
@@ -114,6 +125,10 @@ Run add_register(CLI::App& app, const GlobalOptions& global) {
   cmd->add_option("--lambda", args->lambda, "Nonrigid smoothness weight")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--max-iterations", args->max_iterations, "EM iterations at most per stage")
+      ->check(CLI::Range(1, 100000));
+  cmd->add_option("--stop-after", args->stop_after,
+                  "End after this many EM iterations, both stages counted (the registration as it "
+                  "stands then)")
       ->check(CLI::Range(1, 100000));
   cmd->add_option("--tolerance", args->tolerance,
                   "Stop when the objective changes by less than this, relative")

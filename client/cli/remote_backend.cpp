@@ -56,6 +56,9 @@ class RemoteBackend final : public Backend {
   fixture::ModelInfo model_info(const std::string& name) override {
     return call(server_, [&] { return client_.model_info(name); });
   }
+  fixture::AprioriModel model(const std::string& name) override {
+    return call(server_, [&] { return client_.model(name); });
+  }
   void delete_model(const std::string& name) override {
     call(server_, [&] { client_.delete_model(name); });
   }

@@ -115,6 +115,10 @@ Phantom make_phantom(const PhantomOptions& o) {
   for (int i = 0; i <= digitized; ++i)
     dig.row(i) = curve_at(static_cast<double>(i) / digitized).transpose();
   ph.curve_digitized = gaussian_noise(ph.laser_from_model.apply(dig), o.digitizer_noise_mm, rng);
+  {  // C̃_gt as digitized on the moved tissue (section 4.3), on a stream of its own
+    std::mt19937_64 truth_rng(o.seed + 300);
+    ph.curve_truth_digitized = gaussian_noise(ph.deform(dig), o.digitizer_noise_mm, truth_rng);
+  }
 
   // Exploration: raster lines over the central region, a strip of lines skipped, on the deformed
   // surface; the contact normal is the deformed surface's normal, tilted by the estimate's error.

@@ -51,7 +51,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
   }
   static const char* known[] = {
       "backend", "slave", "scenario", "phantom", "true_curve", "scan_spacing", "scan_speed",
-      "scan_region", "scan_margin", "duration_s", "out_scan", "record", "report", "stats",
+      "scan_region", "scan_margin", "duration_s", "out_scan", "out_plan", "record", "report", "stats",
       "server", "model", "token_file", "tls_ca", "vf", "force", "scale", "tissue_stiffness",
       "stiffness", "placement", "placement_yaw", "realtime", "console", "trace_trim", "watch_backoff",
       "update_timeout", "stale_cycles", "log_level", "operator"};
@@ -71,6 +71,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
   take(t, "scan_margin", c.scan_margin_mm);
   take(t, "duration_s", c.duration_s);
   take(t, "out_scan", c.out_scan);
+  take(t, "out_plan", c.out_plan);
   take(t, "record", c.record);
   take(t, "report", c.report);
   take(t, "stats", c.stats);

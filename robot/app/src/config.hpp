@@ -34,7 +34,7 @@ struct RobotConfig {
   std::array<double, 4> scan_region_mm{0, 0, 0, 0};  // x0 y0 x1 y1 (phantom frame); 0s: bounds
   double scan_margin_mm = 5.0;        // kept clear of the tissue's edge
   double duration_s = 0.0;            // stop after this much loop time; 0: when the scenario ends
-  std::string out_scan, record, report, stats;
+  std::string out_scan, out_plan, record, report, stats;
   std::string server, model, token_file, tls_ca;
   bool vf = true;
   double force_N = 0.7;

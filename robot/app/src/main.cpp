@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
   cli.add_option("--scan-region", region, "x0,y0,x1,y1 in mm (tissue frame)");
   cli.add_option("--duration-s", c.duration_s, "stop after this loop time");
   cli.add_option("--out-scan", c.out_scan, "contact points (mm, tissue frame)");
+  cli.add_option("--out-plan", c.out_plan, "the raster's waypoints (mm, tissue frame), CSV");
   cli.add_option("--server", c.server, "vfreg-server HOST:PORT");
   cli.add_option("--model", c.model, "the model whose fixture to run");
   cli.add_option("--token-file", c.token_file, "bearer token file");
@@ -36,6 +37,7 @@ int main(int argc, char** argv) {
   cli.add_option("--record", c.record, "recording CSV");
   cli.add_option("--report", c.report, "scenario results, JSON");
   cli.add_option("--stats", c.stats, "loop statistics, JSON");
+  cli.add_option("--force", c.force_N, "contact force the slave holds on the tissue, N");
   cli.add_option("--operator-seed", c.op.seed, "the simulated operator's seed");
   cli.add_option("--operator-speed", c.op.speed_mm_s, "mm/s along the curve");
   bool no_rt = false;

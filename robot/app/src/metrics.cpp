@@ -7,29 +7,39 @@
 
 namespace vfreg::robot::app {
 
+CurveProjection::CurveProjection(const geometry::Points& curve) {
+  c_ = curve.colwise().mean().transpose();
+  const Eigen::MatrixXd centred = curve.rowwise() - c_.transpose();
+  Eigen::SelfAdjointEigenSolver<Mat3> es(centred.transpose() * centred);
+  n_ = es.eigenvectors().col(0);  // the smallest principal axis
+  flat_.resize(curve.rows(), 3);
+  for (Eigen::Index i = 0; i < curve.rows(); ++i) {
+    const Vec3 p = curve.row(i).transpose();
+    flat_.row(i) = (p - n_ * n_.dot(p - c_)).transpose();
+  }
+  length_ = geometry::arc_length(flat_);
+}
+
+geometry::PolylinePoint CurveProjection::closest(const Vec3& p) const {
+  return geometry::closest_point_on_polyline(flat_, p - n_ * n_.dot(p - c_));
+}
+
 TraceMetrics trace_metrics(const std::vector<RecordSample>& rows, double t_start,
                            const geometry::Points& curve, double trim_m) {
   TraceMetrics m;
   if (curve.rows() < 2) return m;
-  // The plane that best fits the true curve (section 5): centroid and smallest principal axis.
-  const Vec3 c = curve.colwise().mean().transpose();
-  const Eigen::MatrixXd centred = curve.rowwise() - c.transpose();
-  Eigen::SelfAdjointEigenSolver<Mat3> es(centred.transpose() * centred);
-  const Vec3 n = es.eigenvectors().col(0);
-  auto project = [&](const Vec3& p) -> Vec3 { return p - n * n.dot(p - c); };
-  geometry::Points flat(curve.rows(), 3);
-  for (Eigen::Index i = 0; i < curve.rows(); ++i) flat.row(i) = project(curve.row(i).transpose()).transpose();
-  const double length = geometry::arc_length(flat);
+  const CurveProjection flat(curve);
+  const double end_zone = flat.length() - std::max(trim_m, 1e-4);
   double sum = 0.0;
   for (const RecordSample& r : rows) {
     if (r.time < t_start) continue;
-    const geometry::PolylinePoint k = geometry::closest_point_on_polyline(flat, project(r.slave_p));
-    if (!m.completed && k.arc_length >= length - 1e-3) {
+    const geometry::PolylinePoint k = flat.closest(r.slave_p);
+    if (k.arc_length >= end_zone) {
       m.completed = true;
       m.completion_time_s = r.time - t_start;
+      break;
     }
-    if (m.completed) break;
-    if (k.arc_length < trim_m || k.arc_length > length - trim_m) continue;
+    if (k.arc_length < trim_m) continue;
     sum += k.distance * k.distance;
     ++m.samples;
   }

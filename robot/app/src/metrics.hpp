@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "vfreg/geometry/mesh_closest_point.hpp"
+#include "vfreg/geometry/polyline.hpp"
 #include "vfreg/robot/teleop/signals.hpp"
 
 namespace vfreg::robot::app {
@@ -17,8 +18,24 @@ struct TraceMetrics {
   int samples = 0;
 };
 
+// The true curve projected onto the plane that best fits it (section 5), and where along it a
+// point of the slave's path falls.
+class CurveProjection {
+ public:
+  explicit CurveProjection(const geometry::Points& curve);  // ≥ 2 points (m)
+  geometry::PolylinePoint closest(const Vec3& p) const;     // on the projected curve
+  double length() const { return length_; }
+
+ private:
+  Vec3 c_, n_;
+  geometry::Points flat_;
+  double length_ = 0.0;
+};
+
 // rows: the recording from the operator's start; curve_task: the true curve (m, task frame,
-// the probe centre's path over it). trim_m: arc length left out at each end.
+// the probe centre's path over it). trim_m: arc length left out at each end; the trial is
+// complete when the slave enters the last trim_m (the paper's users were told not to stop
+// exactly at the ends, and that stretch is left out of the error too).
 TraceMetrics trace_metrics(const std::vector<RecordSample>& rows, double t_start,
                            const geometry::Points& curve_task, double trim_m);
 

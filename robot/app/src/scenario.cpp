@@ -66,6 +66,20 @@ Placement place(const Tissue& t, const RobotConfig& c, double probe_radius_m) {
   return p;
 }
 
+// The raster's waypoints (Fig. 12a) in the tissue's frame, mm, at the height of its top.
+void write_plan(const std::string& path, const RasterPlan& plan, const Placement& p,
+                const Tissue& t) {
+  const double top = p.to_task(t.mesh_mm.vertices).col(2).maxCoeff();
+  geometry::Points task(plan.P_xy.rows(), 3);
+  task.leftCols(2) = plan.P_xy;
+  task.col(2).setConstant(top);
+  try {
+    geometry::write_curve(path, p.to_file(task));
+  } catch (const std::exception& e) {
+    throw InputError(e.what());
+  }
+}
+
 RasterPlan plan_scan(const Tissue& t, const Placement& p, const RobotConfig& c) {
   geometry::Points refs;
   if (c.scan_region_mm[2] > c.scan_region_mm[0]) {
@@ -84,7 +98,20 @@ RasterPlan plan_scan(const Tissue& t, const Placement& p, const RobotConfig& c) 
   RasterPlan plan = plan_raster(p.to_task(refs), ro);
   spdlog::info("scan plan: {} lines, {:.0f} mm at {} mm/s ({:.0f} s)", (plan.P_xy.rows() - 1) / 2,
                plan.duration() * ro.speed_m_s * 1e3, c.scan_speed_mm_s, plan.duration());
+  if (!c.out_plan.empty()) write_plan(c.out_plan, plan, p, t);
   return plan;
+}
+
+// The non-empty bins of a duration histogram, for plots: lower edges (µs) and counts.
+json histogram_json(const rt::DurationHistogram& h) {
+  json edges = json::array(), counts = json::array();
+  for (int i = 0; i < rt::DurationHistogram::kBins; ++i) {
+    if (const std::uint64_t n = h.bin(i)) {
+      edges.push_back(rt::DurationHistogram::lower_edge_us(i));
+      counts.push_back(n);
+    }
+  }
+  return {{"lower_edge_us", edges}, {"count", counts}};
 }
 
 json loop_json(const rt::LoopStats& s) {
@@ -94,7 +121,8 @@ json loop_json(const rt::LoopStats& s) {
           {"cycles", s.cycles.load()},
           {"overruns", s.overruns.load()},
           {"lateness_us", {{"p50", l.p50}, {"p99", l.p99}, {"p999", l.p999}, {"max", l.max}}},
-          {"compute_us", {{"p50", k.p50}, {"p99", k.p99}, {"p999", k.p999}, {"max", k.max}}}};
+          {"compute_us", {{"p50", k.p50}, {"p99", k.p99}, {"p999", k.p999}, {"max", k.max}}},
+          {"lateness_histogram", histogram_json(s.lateness)}};
 }
 
 void write_json(const std::string& path, const json& j) {
@@ -171,6 +199,9 @@ int run(const RobotConfig& c) {
   po.scan.floor_z_m = po.tissue_task_m.vertices.col(2).minCoeff() - 0.003;
   try {
     if (c.scenario == "explore" || c.scenario == "full") po.plan = plan_scan(tissue, placement, c);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "vfreg-robot: %s\n", e.what());
+    return 3;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vfreg-robot: %s\n", e.what());
     return 2;
@@ -265,11 +296,16 @@ int run(const RobotConfig& c) {
       master_path.row(i) = (m0 + (path.row(i).transpose() - s0) / c.scale).transpose();
     const double t0 = robot->loop_time();
     robot->start_operator(master_path, operator_options(c));
+    // Until the slave is into the curve's end zone, or 2 s after the operator meant to be there.
+    const CurveProjection along(path);
+    const double end_zone = along.length() - std::max(c.trace_trim_mm * 1e-3, 1e-4);
     double finished_at = -1.0;
     run_until(*robot, cap, contacts, records, [&] {
       if (finished_at < 0.0 && robot->operator_finished()) finished_at = robot->loop_time();
-      return faulted() || (finished_at >= 0.0 && robot->loop_time() > finished_at + 2.0);
+      return faulted() || along.closest(robot->status().slave_p).arc_length >= end_zone ||
+             (finished_at >= 0.0 && robot->loop_time() > finished_at + 2.0);
     });
+    run_until(*robot, robot->loop_time() + 0.1, contacts, records, [] { return false; });
     const TraceMetrics m = trace_metrics(records, t0, path, c.trace_trim_mm * 1e-3);
     report["trace"] = {{"tracking_rms_mm", m.rms_mm},
                        {"completion_time_s", m.completed ? m.completion_time_s : -1.0},

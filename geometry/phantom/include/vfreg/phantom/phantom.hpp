@@ -50,6 +50,10 @@ struct Phantom {
   PointSet exploration;  // P̃_a: the deformed surface, robot frame, contact normals
   Eigen::Index exploration_inliers = 0;  // rows of `exploration` on the surface; outliers follow
   Points curve_deformed;                 // C̃_gt: the true deformed curve, dense
+  // The ground truth as the paper got it (section 4.3): the digitizer touching points along the
+  // curve on the moved tissue (robot frame, the digitizer's noise and spacing). Its curve fit's
+  // residual is ε_gt.
+  Points curve_truth_digitized;
 
   // The true map from the model frame to the deformed phantom in the robot frame.
   Vec3 deform(const Vec3& model_point) const;

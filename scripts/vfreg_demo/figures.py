@@ -1,0 +1,175 @@
+"""The report's figures (PNG, matplotlib), each drawn only from files under report/data."""
+
+import json
+import os
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .analysis import read_csv  # noqa: E402
+
+SLAVES = {"stage": "Cartesian stage", "psm": "dVRK PSM"}
+
+
+def xyz(cols):
+    return np.column_stack([cols["x"], cols["y"], cols["z"]])
+
+
+def save(fig, path):
+    fig.savefig(path, dpi=110, bbox_inches="tight")
+    plt.close(fig)
+
+
+def registration(data, path):
+    """Fig. 16: the exploration (blue), the model as DReg moves it (red), the updated curve (green)."""
+    seq = json.load(open(os.path.join(data, "registration", "sequence.json")))
+    scan = xyz(read_csv(os.path.join(data, "registration", "exploration_psm.csv")))
+    laser = xyz(read_csv(os.path.join(data, "registration", "laser_scan.csv")))
+    truth = xyz(read_csv(os.path.join(data, "curve_truth.csv")))
+    fig = plt.figure(figsize=(16, 8.5))
+    for i, item in enumerate(seq):
+        ax = fig.add_subplot(2, 4, i + 1, projection="3d")
+        model = xyz(read_csv(os.path.join(data, "registration", f"{item['tag']}_model.csv")))
+        curve = xyz(read_csv(os.path.join(data, "registration", f"{item['tag']}_curve.csv")))
+        pts = scan if item["data"] == "psm" else laser
+        ax.scatter(*pts.T, s=1, c="tab:blue", alpha=0.35, depthshade=False)
+        ax.scatter(*model[::4].T, s=1, c="tab:red", alpha=0.35, depthshade=False)
+        ax.plot(*truth.T, c="k", lw=1, ls="--")
+        ax.plot(*curve.T, c="tab:green", lw=2.5)
+        label = (f"({chr(97 + i)}) iteration {item['stop_after']}" if item["stop_after"]
+                 else f"({chr(97 + i)}) laser scan, {item['iterations']} iterations")
+        ax.set_title(f"{label}\nε_o = {item['eps_o_mm']:.2f} mm", fontsize=10)
+        ax.view_init(elev=35, azim=-60)
+        ax.set_xticks([]), ax.set_yticks([]), ax.set_zticks([])
+    fig.suptitle("Deformable registration of the a-priori model onto the PSM's exploration "
+                 "(blue: data, red: moving model, green: updated VF curve, dashed: true curve)")
+    save(fig, path)
+
+
+def curve_error(data, path):
+    """Fig. 17: each sample's error along the curve, the update from each data set and rigid alone."""
+    c = read_csv(os.path.join(data, "curve_error.csv"))
+    fig, ax = plt.subplots(figsize=(10, 4.5))
+    colors = {"stage": "tab:blue", "psm": "tab:orange", "laser": "tab:green"}
+    names = {"stage": "stage exploration", "psm": "PSM exploration", "laser": "laser scan"}
+    for key, color in colors.items():
+        ax.plot(c["arc_mm"], c[key + "_mm"], c=color, lw=2, label=f"update from {names[key]}")
+        ax.plot(c["arc_mm"], c["rigid_" + key + "_mm"], c=color, lw=1, ls=":",
+                label=f"rigid only, {names[key]}")
+    if "confidence_mm" in c:
+        ax.plot(c["arc_mm"], c["confidence_mm"], c="k", lw=1, label="estimated error")
+    ax.set_xlabel("arc length along the VF curve [mm]")
+    ax.set_ylabel("distance to the true curve [mm]")
+    ax.set_title(f"VF curve error per sample (no update: ε_o = "
+                 f"{np.sqrt(np.mean(c['no_update_mm'] ** 2)):.2f} mm, off the scale)")
+    ax.set_ylim(0, max(1.0, 1.1 * max(np.max(c[k + "_mm"]) for k in
+                                      list(colors) + ["rigid_" + k for k in colors])))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, ncol=2)
+    save(fig, path)
+
+
+def scan_pattern(data, path):
+    """Fig. 12: the raster scan's waypoints and the contact points collected, top view."""
+    fig, axes = plt.subplots(1, 2, figsize=(13, 5))
+    for ax, (key, name) in zip(axes, SLAVES.items()):
+        plan = xyz(read_csv(os.path.join(data, f"scan_plan_{key}.csv")))
+        pts = xyz(read_csv(os.path.join(data, f"contacts_{key}.csv")))
+        ax.plot(plan[:, 0], plan[:, 1], c="0.6", lw=1, label="scan path")
+        ax.scatter(plan[0, 0], plan[0, 1], c="red", s=40, zorder=3, label="start")
+        sc = ax.scatter(pts[:, 0], pts[:, 1], c=pts[:, 2], s=4, cmap="viridis",
+                        label=f"{len(pts)} contact points")
+        fig.colorbar(sc, ax=ax, label="z [mm]")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [mm]"), ax.set_ylabel("y [mm]")
+        ax.set_title(f"{name}: force-controlled exploration")
+        ax.legend(fontsize=8, loc="upper right")
+    save(fig, path)
+
+
+def contact_force(data, path, force_N):
+    fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=False)
+    for ax, (key, name) in zip(axes, SLAVES.items()):
+        c = read_csv(os.path.join(data, f"contact_force_{key}.csv"))
+        ax.plot(c["time_s"], c["force_N"], lw=0.8)
+        ax.axhline(force_N, c="k", ls="--", lw=1, label=f"reference {force_N} N")
+        ax.set_ylabel("|f| [N]")
+        ax.set_title(f"{name}: contact force during the exploration")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+    axes[-1].set_xlabel("loop time [s]")
+    fig.tight_layout()
+    save(fig, path)
+
+
+def trials(data, path, study):
+    """Fig. 19: each user's completion time and RMS tracking error, without and with the VF."""
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.5))
+    users = study["users"]
+    x = np.arange(len(users))
+    for ax, (key, unit, title) in zip(axes, (("time", "s", "completion time"),
+                                             ("rms", "mm", "RMS tracking error"))):
+        for j, (vf, color) in enumerate((("off", "tab:gray"), ("on", "tab:blue"))):
+            series = "time_%s_s" % vf if key == "time" else "rms_%s_mm" % vf
+            means = [np.mean(u[series]) for u in users]
+            sds = [np.std(u[series], ddof=1) if len(u[series]) > 1 else 0 for u in users]
+            ax.bar(x + (j - 0.5) * 0.38, means, 0.36, yerr=sds, color=color, alpha=0.8,
+                   label=f"VF {vf}", capsize=3)
+            for i, u in enumerate(users):
+                ax.scatter(np.full(len(u[series]), x[i] + (j - 0.5) * 0.38), u[series], c="k", s=8,
+                           zorder=3)
+        t = study["ttest_time_all" if key == "time" else "ttest_rms_all"]
+        ax.set_xticks(x, [f"{u['user']}\n({u['skill']})" for u in users])
+        ax.set_ylabel(f"{title} [{unit}]")
+        ax.set_title(f"{title}" + (f" (paired t-test, all users: p = {t['p']:.2g})" if t else ""))
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3, axis="y")
+    save(fig, path)
+
+
+def lateness(data, path):
+    """Each loop's lateness histogram beside the bare baseline loop's, in the runs that swapped."""
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.5), sharey=True)
+    for ax, (key, name) in zip(axes, SLAVES.items()):
+        h = json.load(open(os.path.join(data, f"lateness_{key}.json")))
+        for loop in h["loops"] + [h["baseline"]]:
+            edges = np.array(loop["histogram"]["lower_edge_us"], dtype=float)
+            counts = np.array(loop["histogram"]["count"], dtype=float)
+            if counts.sum() == 0:
+                continue
+            bins = np.arange(0, 1001, 10)
+            hist, _ = np.histogram(np.minimum(edges, 1000), bins=bins, weights=counts)
+            base = loop["name"] == "baseline"
+            ax.step(bins[:-1], hist / counts.sum(), where="post", lw=2.5 if base else 1,
+                    c="k" if base else None, label=f"{loop['name']} ({loop['rate_hz']:.0f} Hz)")
+        ax.set_yscale("log")
+        ax.set_xlabel("wake-up lateness [µs] (10 µs bins; the last holds all ≥ 1 ms)")
+        ax.set_title(f"{name} run (explore, swap, trace)")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylabel("share of cycles")
+    axes[1].legend(fontsize=8)
+    save(fig, path)
+
+
+def draw_all(report_dir, report):
+    data = os.path.join(report_dir, "data")
+    figures = [
+        ("fig16_registration.png", "Deformable registration at iterations 1, 3, 5, 10, 20, 50, 100 "
+         "(PSM exploration) and onto the laser scan (Fig. 16)", lambda p: registration(data, p)),
+        ("fig17_curve_error.png", "Per-sample VF curve error (Fig. 17)", lambda p: curve_error(data, p)),
+        ("fig12_scan_pattern.png", "Scan pattern and collected contact points (Fig. 12)",
+         lambda p: scan_pattern(data, p)),
+        ("contact_force.png", "Contact force during the explorations",
+         lambda p: contact_force(data, p, report["settings"]["force_N"])),
+        ("fig19_trials.png", "User trials with and without the VF (Fig. 19)",
+         lambda p: trials(data, p, report["user_study"])),
+        ("lateness.png", "Loop lateness against the baseline loop", lambda p: lateness(data, p)),
+    ]
+    out = []
+    for name, caption, draw in figures:
+        draw(os.path.join(report_dir, name))
+        out.append({"file": name, "caption": caption})
+    return out
