@@ -71,7 +71,9 @@ int run(const RegisterArgs& a, const GlobalOptions& g) {
   o.w = a.w, o.max_iterations = a.max_iterations, o.tolerance = a.tolerance, o.beta_mm = a.beta,
   o.lambda = a.lambda, o.solver = registration::parse_solver(a.solver), o.rank = a.rank;
   // --stop-after: the state after iteration K, as in the paper's Fig. 16 sequence.
-  o.progress = [&a, inner = bar.callback()](const registration::IterationInfo& i) {
+  std::string stage;  // where the last iteration ran (DReg's stages)
+  o.progress = [&a, &stage, inner = bar.callback()](const registration::IterationInfo& i) {
+    stage = i.stage;
     if (inner && !inner(i)) return false;
     return !(a.stop_after > 0 && i.iteration >= a.stop_after);
   };
@@ -88,6 +90,7 @@ int run(const RegisterArgs& a, const GlobalOptions& g) {
     report["options"] = {
         {"w", a.w}, {"beta_mm", a.beta}, {"lambda", a.lambda}, {"solver", a.solver}};
   if (a.stop_after > 0) report["stop_after"] = a.stop_after;
+  if (!stage.empty()) report["last_stage"] = stage;
   if (!a.apply.empty())
     report["applied"] = {{"in", a.apply}, {"out", a.apply_out}, {"points", Z.size()}};
   write_report(a.report, report);

@@ -41,11 +41,14 @@ def registration(data, path):
         ax.plot(*curve.T, c="tab:green", lw=2.5)
         label = (f"({chr(97 + i)}) iteration {item['stop_after']}" if item["stop_after"]
                  else f"({chr(97 + i)}) laser scan, {item['iterations']} iterations")
-        ax.set_title(f"{label}\nε_o = {item['eps_o_mm']:.2f} mm", fontsize=10)
+        ax.set_title(f"{label} ({item['stage']} stage)\nε_o = {item['eps_o_mm']:.2f} mm",
+                     fontsize=10)
         ax.view_init(elev=35, azim=-60)
         ax.set_xticks([]), ax.set_yticks([]), ax.set_zticks([])
-    fig.suptitle("Deformable registration of the a-priori model onto the PSM's exploration "
-                 "(blue: data, red: moving model, green: updated VF curve, dashed: true curve)")
+    fig.suptitle("DReg of the a-priori model onto the PSM's exploration (blue: data, red: moving "
+                 "model, green: updated VF curve, dashed: true curve).\nIterations are counted over "
+                 "DReg's stages: a rigid pass, a second rigid pass from the start with the unexplored "
+                 "model points muted, then the nonrigid stage.")
     save(fig, path)
 
 

@@ -177,8 +177,10 @@ class Pipeline:
             self.cli(f"seq-{tag}-eval", "eval", "curve", "--curve", self.s.work(f"seq_{tag}_curve.csv"),
                      "--truth", f"{ph}/curve_truth.csv", "--report", ev, "--quiet", server=False,
                      background_hook=hook)
-            stats = self.read_json(report)["stats"]
+            reg = self.read_json(report)
+            stats = reg["stats"]
             seq.append({"tag": tag, "data": "psm" if k else "laser", "stop_after": k,
+                        "stage": reg.get("last_stage", ""),
                         "iterations": stats["iterations"], "termination": stats["termination"],
                         "eps_o_mm": self.read_json(ev)["eps_o_mm"]})
         self.out["sequence"] = seq

@@ -29,7 +29,7 @@ class Settings:
     scan_spacing_mm: float = 12.0
     scan_speed_mm_s: float = 10.0
     trials: int = 5
-    workers: int = 3  # trial processes at once (each runs its loops on the last core)
+    workers: int = 4  # trial processes at once (each runs its loops on the last core)
     speed_factor: float = 1.0
     force_N: float = 0.7  # the contact force the slave holds (section 5: 0.7 N)
     phantom_args: list = field(default_factory=list)

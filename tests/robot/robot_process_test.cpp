@@ -16,6 +16,7 @@
 #include "console.hpp"
 #include "recording.hpp"
 #include "robot_process.hpp"
+#include "support/command.hpp"
 #include "support/server_process.hpp"
 #include "vfreg/client/client.hpp"
 #include "vfreg/geometry/io/io.hpp"
@@ -30,15 +31,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string run(const std::string& cmd, int* code) {
-  std::string out;
-  FILE* p = ::popen((cmd + " 2>&1").c_str(), "r");
-  std::array<char, 4096> buf;
-  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = ::pclose(p);
-  *code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return out;
-}
+std::string run(const std::string& cmd, int* code) { return vfreg::testing::run_command(cmd, code); }
 
 fs::path temp_dir(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("vfreg_robot_" + name + "_" + std::to_string(::getpid()));

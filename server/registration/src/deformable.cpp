@@ -45,18 +45,19 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
   }
   RegistrationStats done;  // the stages before the current one
   // Progress of every stage, numbered on from the stages before.
-  auto relay = [&](ProgressCallback& target) {
+  auto relay = [&](ProgressCallback& target, const char* stage) {
     if (!o.progress) return;
-    target = [&](const IterationInfo& i) {
+    target = [&, stage](const IterationInfo& i) {
       IterationInfo shifted = i;
       shifted.iteration += done.iterations;
+      shifted.stage = stage;
       return o.progress(shifted);
     };
   };
 
   RigidOptions ro = o.rigid;
   ro.backend = o.backend;
-  relay(ro.progress);
+  relay(ro.progress, "rigid");
   RegistrationResult rigid = register_rigid(X.points, Y.points, ro);
   Eigen::VectorXd cover;
   const double reach =
@@ -65,6 +66,7 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
     // Which model points the data reach after a first alignment; then align again without the rest.
     cover = coverage(X.points, rigid.moved, reach, o.unexplored_weight);
     ro.centroid_weights = cover;
+    relay(ro.progress, "rigid, weighted");  // again from the start, unexplored points muted
     accumulate(done, rigid.stats);
     rigid = register_rigid(X.points, Y.points, ro);
   }
@@ -98,7 +100,7 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
                             ? rs.similarity.apply_to_normals(Y.normals)
                             : Points(geometry::estimate_normals(rigid.moved));
   }
-  relay(no.progress);
+  relay(no.progress, "nonrigid");
   RegistrationResult r = register_nonrigid(X.points, rigid.moved, no);
   std::vector<Stage> stages = rigid.transform.stages();
   stages.insert(stages.end(), r.transform.stages().begin(), r.transform.stages().end());

@@ -1,0 +1,169 @@
+// The end-to-end demo (scripts/vfreg_demo) on its short settings: the same code path as
+// scripts/demo (server, phantom, models, both robots' full runs, baselines, Fig. 16's sequence,
+// the user trials, the report), checked against the run's own outputs; and a failing step is
+// named, exits non-zero and leaves no process behind.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "support/command.hpp"
+
+namespace vfreg::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d =
+      fs::temp_directory_path() / ("vfreg_demo_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string demo_command(const fs::path& dir, const std::string& env = "") {
+  std::ostringstream c;
+  c << "env PYTHONPATH=" << VFREG_SOURCE_DIR << "/scripts VFREG_DEMO_VFREG=" << VFREG_CLI
+    << " VFREG_DEMO_VFREG_SERVER=" << VFREG_SERVER << " VFREG_DEMO_VFREG_ROBOT=" << VFREG_ROBOT
+    << " " << env << " " << VFREG_PYTHON << " -m vfreg_demo --short --quiet --build-dir "
+    << dir / "build" << " --report-dir " << dir / "report" << " --work-dir " << dir / "work";
+  return c.str();
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+// Processes whose command line names `needle` (the run's own folder).
+std::set<int> processes_naming(const std::string& needle) {
+  std::set<int> pids;
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(e.path() / "cmdline", std::ios::binary);
+    std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (cmd.find(needle) != std::string::npos) pids.insert(std::stoi(name));
+  }
+  pids.erase(::getpid());
+  return pids;
+}
+
+bool is_png(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  char sig[8] = {};
+  in.read(sig, 8);
+  return in && std::string(sig + 1, 3) == "PNG" && fs::file_size(p) > 10000;
+}
+
+double eval_eps_o(const fs::path& curve, const fs::path& truth) {
+  int code = 0;
+  const std::string out = run_command(std::string(VFREG_CLI) + " eval curve --json --curve " +
+                                          curve.string() + " --truth " + truth.string(),
+                                      &code);
+  EXPECT_EQ(code, 0) << out;
+  return nlohmann::json::parse(out)["eps_o_mm"].get<double>();
+}
+
+TEST(Demo, ShortRunWritesAReportThatAgreesWithItsOwnOutputs) {
+  const fs::path dir = temp_dir("short");
+  int code = 0;
+  const std::string out = run_command(demo_command(dir), &code);
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_TRUE(processes_naming(dir.string()).empty()) << "a process outlived the demo";
+  const fs::path report_dir = dir / "report", work = dir / "work";
+  const nlohmann::json r = read_json(report_dir / "report.json");
+
+  // Table 1: each ε_o is what `vfreg eval` says of the curve the run wrote.
+  const fs::path truth = work / "phantom" / "curve_truth.csv";
+  ASSERT_EQ(r["table1"]["rows"].size(), 3u);
+  for (const auto& row : r["table1"]["rows"]) {
+    const std::string key = row["key"];
+    EXPECT_NEAR(row["eps_o_mm"].get<double>(), eval_eps_o(work / (key + "_curve.csv"), truth), 1e-9)
+        << key;
+    EXPECT_NEAR(row["rigid_only_eps_o_mm"].get<double>(),
+                eval_eps_o(work / ("rigid_" + key + "_curve.csv"), truth), 1e-9)
+        << key;
+    // The update beats rigid alone, and both beat leaving the curve where it was.
+    EXPECT_LT(row["eps_o_mm"].get<double>(), row["rigid_only_eps_o_mm"].get<double>()) << key;
+    EXPECT_LT(row["rigid_only_eps_o_mm"].get<double>(), row["no_update_eps_o_mm"].get<double>());
+    EXPECT_GT(row["points"].get<int>(), 100) << key;
+  }
+  EXPECT_NEAR(r["table1"]["rows"][0]["no_update_eps_o_mm"].get<double>(),
+              eval_eps_o(work / "C_a.csv", truth), 1e-9);
+  EXPECT_GT(r["table1"]["eps_gt_mm"].get<double>(), 0.0);
+
+  // The robots' runs: the update came back and was swapped in while the loops ran.
+  for (const char* slave : {"stage", "psm"}) {
+    const nlohmann::json rep = read_json(work / (std::string(slave) + "_report.json"));
+    const auto& sw = r["swap"][slave];
+    EXPECT_EQ(sw["update_seconds"], rep["full"]["update_seconds"]) << slave;
+    EXPECT_GE(sw["fixture_swaps"].get<int>(), 1) << slave;
+    EXPECT_EQ(sw["watchdog_trips"].get<int>(), 0) << slave;
+    EXPECT_EQ(r["exploration"][slave]["contacts"], rep["explore"]["contacts"]) << slave;
+    EXPECT_EQ(r["first_trace_after_swap"][slave]["fixture_version"], rep["full"]["uploaded_version"]);
+  }
+
+  // The user study: 3 users x 2 trials x VF off / on, each as its robot report says, with
+  // t-tests computed from them.
+  const auto& trials = r["trials"];
+  ASSERT_EQ(trials.size(), 12u);
+  for (const auto& t : trials) {
+    const std::string tag = "trial_u" + std::string(1, t["user"].get<std::string>().back()) + "_t" +
+                            std::to_string(t["trial"].get<int>()) + "_vf" +
+                            t["vf"].get<std::string>();
+    const nlohmann::json rep = read_json(work / (tag + "_report.json"));
+    EXPECT_EQ(t["tracking_rms_mm"], rep["trace"]["tracking_rms_mm"]) << tag;
+    EXPECT_EQ(t["completion_time_s"], rep["trace"]["completion_time_s"]) << tag;
+    EXPECT_EQ(rep["trace"]["vf"].get<bool>(), t["vf"] == "on") << tag;
+  }
+  for (const auto& u : r["user_study"]["users"]) {
+    const double p = u["ttest_rms"]["p"];
+    EXPECT_GE(p, 0.0);
+    EXPECT_LE(p, 1.0);
+    EXPECT_EQ(u["rms_on_mm"].size(), 2u);
+  }
+
+  // Fig. 16's sequence: the error falls from the first iteration to the last.
+  const auto& seq = r["registration_sequence"];
+  ASSERT_EQ(seq.size(), 8u);
+  EXPECT_GT(seq[0]["eps_o_mm"].get<double>(), seq[6]["eps_o_mm"].get<double>());
+  EXPECT_EQ(seq[0]["iterations"].get<int>(), 1);
+
+  // The page shows every figure; each is a PNG with its data beside it.
+  std::ifstream page(report_dir / "index.html");
+  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  ASSERT_EQ(r["figures"].size(), 6u);
+  for (const auto& f : r["figures"]) {
+    const std::string file = f["file"];
+    EXPECT_TRUE(is_png(report_dir / file)) << file;
+    EXPECT_NE(html.find(file), std::string::npos) << file;
+  }
+  for (const char* data : {"curve_error.csv", "trials.csv", "contacts_psm.csv", "scan_plan_stage.csv",
+                           "contact_force_stage.csv", "lateness_psm.json",
+                           "registration/sequence.json"})
+    EXPECT_TRUE(fs::exists(report_dir / "data" / data)) << data;
+  fs::remove_all(dir);
+}
+
+TEST(Demo, AFailingStepIsNamedAndLeavesNoProcessBehind) {
+  const fs::path dir = temp_dir("failing");
+  int code = 0;
+  // The robot "crashes" at once: the explorations step fails after the server has started.
+  const std::string out = run_command(demo_command(dir, "VFREG_DEMO_VFREG_ROBOT=/bin/false"), &code);
+  EXPECT_NE(code, 0) << out;
+  EXPECT_NE(out.find("step 'explorations"), std::string::npos) << out;
+  EXPECT_NE(out.find("robot-stage exited 1"), std::string::npos) << out;
+  EXPECT_TRUE(processes_naming(dir.string()).empty()) << "the server outlived the failed demo";
+  EXPECT_FALSE(fs::exists(dir / "report" / "report.json"));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace vfreg::testing
