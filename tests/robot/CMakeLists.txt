@@ -26,3 +26,4 @@ vfreg_add_test(robot_server_link_test SOURCES server_link_test.cpp
                LIBS vfreg_robot_app vfreg::client vfreg::phantom vfreg_test_support LABELS robot)
 target_compile_definitions(robot_server_link_test PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>")
 add_dependencies(robot_server_link_test vfreg-server)
+vfreg_add_test(robot_ati_test SOURCES ati_test.cpp LIBS vfreg::robot_ati LABELS robot PREFIX ati.)
