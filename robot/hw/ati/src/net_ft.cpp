@@ -38,6 +38,8 @@ NetFtSensor::NetFtSensor(const NetFtOptions& options) : o_(options) {
   }
   timeval tv{0, 20000};  // the receive thread wakes at least every 20 ms to see stop()
   ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  const int buffer = 1 << 20;  // ~1 s of records at 7 kHz, should the thread be held up
+  ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &buffer, sizeof buffer);
 }
 
 NetFtSensor::~NetFtSensor() {
