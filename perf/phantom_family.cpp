@@ -56,9 +56,7 @@ Row run_member(const phantom::Member& m, const fixture::UpdateOptions& uo) {
       fixture::estimate_confidence(v.mesh, v.curve, m.scan);
   r.estimated = conf.curve_mm, r.truth = ce.per_sample, r.explored = conf.curve_explored;
   // The explored region: model points over explored tissue, against where the tissue took them.
-  geometry::TriangleMesh deformed = m.model;
-  deformed.vertices = m.deform(m.model.vertices);
-  const geometry::MeshClosestPoint surface(deformed);
+  const geometry::MeshClosestPoint surface(m.deformed_mesh());
   const geometry::Points truth = m.deform(model.points.points);
   double sq = 0, sq_s = 0;
   int n = 0;

@@ -52,12 +52,10 @@ int run(const PhantomArgs& a, const GlobalOptions& g) {
     geometry::write_curve(put("curve_truth_digitized", "curve_truth_digitized.csv"),
                           ph.curve_truth_digitized);
     // The moved tissue itself (what a robot simulator touches) and a dense laser scan of it, the
-    // baseline of the paper's Table 1.
-    geometry::TriangleMesh tissue = ph.model;
-    tissue.vertices = ph.deform(ph.model.vertices);
-    geometry::write_mesh(put("tissue_mesh", "tissue.stl"), tissue);
+    // baseline of the paper's Table 1 (CSV: plain columns a plotting script reads as they are).
+    geometry::write_mesh(put("tissue_mesh", "tissue.stl"), ph.deformed_mesh());
     geometry::write_point_set(
-        put("laser_scan_deformed", "laser_scan_deformed.ply"),
+        put("laser_scan_deformed", "laser_scan_deformed.csv"),
         phantom::deformed_laser_scan(ph, a.options.laser_points, a.options.laser_noise_mm,
                                      a.options.seed + 100));
     geometry::write_point_set(put("model_points_truth", "model_points_truth.ply"),

@@ -47,7 +47,7 @@ def main():
         pipe.explorations()
         pipe.trials_and_baselines()
         runner.begin("report")
-        report = analysis.build_report(s, pipe.out, runner)
+        report = analysis.build_report(s, pipe.out)
         report["machine"] = {"cpus": os.cpu_count(), "platform": platform.platform()}
         report["figures"] = figures.draw_all(a.report_dir, report)
         runner.end()
@@ -57,10 +57,8 @@ def main():
             json.dump(report, f, indent=2)
         page.write_page(os.path.join(a.report_dir, "index.html"), report)
     except StepFailed as e:
-        runner.stop_all()
-        die(str(e))
+        die(str(e))  # (the finally below stops the children before the exit)
     except Exception as e:  # anything else is still a failed step, named
-        runner.stop_all()
         die(f"step '{runner.step}' failed: {type(e).__name__}: {e}")
     finally:
         runner.stop_all()

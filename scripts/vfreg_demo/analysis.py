@@ -103,10 +103,9 @@ def user_study(trials):
             "cycles": int(sum(t["cycles"] for t in trials))}
 
 
-def swap(s, slave, report, st):
+def swap(rec, report, st):
     """The loops through the fixture swap: the TeleOp cycles recorded around the moment the new
     version took over (gaps between consecutive cycles), and each loop's statistics over the run."""
-    rec = read_csv(s.work(f"{slave}_record.csv"))
     t, version = rec["time_s"], rec["fixture_version"]
     uploaded = report["full"]["uploaded_version"]
     at = np.flatnonzero(version >= uploaded)
@@ -129,20 +128,20 @@ def swap(s, slave, report, st):
     return out
 
 
-def write_plot_data(s, out):
+def write_plot_data(s, out, records):
     """Everything a figure is drawn from, under report/data, so a reader can redraw them."""
     ph = s.work("phantom")
     for slave in ("stage", "psm"):
         shutil.copy(s.work(f"{slave}_scan.csv"), s.data(f"contacts_{slave}.csv"))
         shutil.copy(s.work(f"{slave}_plan.csv"), s.data(f"scan_plan_{slave}.csv"))
-        rec = read_csv(s.work(f"{slave}_record.csv"))
+        rec = records[slave]
         scan = rec["behavior"] == "scan"
         f = np.sqrt(rec["slave_fx"] ** 2 + rec["slave_fy"] ** 2 + rec["slave_fz"] ** 2)
         keep = np.flatnonzero(scan)[::10]  # 50 Hz of the 500 Hz recording
         write_csv(s.data(f"contact_force_{slave}.csv"),
                   {"time_s": rec["time_s"][keep], "force_N": f[keep],
                    "in_contact": rec["in_contact"][keep]})
-        st = json.load(open(s.work(f"{slave}_stats.json")))
+        st = out[f"{slave}_stats"]
         write_json(s.data(f"lateness_{slave}.json"),
                    {"loops": [{"name": l["name"], "rate_hz": l["rate_hz"],
                                "histogram": l["lateness_histogram"]} for l in st["loops"]],
@@ -166,40 +165,18 @@ def write_plot_data(s, out):
     write_json(os.path.join(seq_dir, "sequence.json"), out["sequence"])
     shutil.copy(s.work("psm_scan.csv"), os.path.join(seq_dir, "exploration_psm.csv"))
     shutil.copy(f"{ph}/curve_truth.csv", s.data("curve_truth.csv"))
-    write_csv(os.path.join(seq_dir, "laser_scan.csv"), laser_subset(f"{ph}/laser_scan_deformed.ply"))
+    laser = read_csv(f"{ph}/laser_scan_deformed.csv")
+    step = max(1, len(laser["x"]) // 4000)  # thinned for plotting
+    write_csv(os.path.join(seq_dir, "laser_scan.csv"), {k: laser[k][::step] for k in ("x", "y", "z")})
     write_csv(s.data("trials.csv"), {k: [t[k] for t in out["trials"]] for k in
                                      ("user", "skill", "trial", "vf", "seed", "completion_time_s",
                                       "tracking_rms_mm", "overruns", "baseline_overruns")})
 
 
-def laser_subset(ply_path, keep=4000):
-    """Points of a PLY vertex list as vfreg writes it (ASCII, or binary little-endian floats or
-    doubles), thinned to about `keep` for plotting."""
-    with open(ply_path, "rb") as f:
-        header = []
-        while True:
-            line = f.readline()
-            if not line:
-                raise ValueError(f"{ply_path}: no end_header")
-            header.append(line.decode("ascii", "replace").strip())
-            if header[-1] == "end_header":
-                break
-        count = next(int(h.split()[2]) for h in header if h.startswith("element vertex"))
-        props = [h.split() for h in header if h.startswith("property")]
-        if any(h.startswith("format ascii") for h in header):
-            data = np.loadtxt(f, max_rows=count, ndmin=2)
-        else:
-            kinds = {"float": "<f4", "double": "<f8", "float32": "<f4", "float64": "<f8"}
-            dtype = np.dtype([(p[2], kinds[p[1]]) for p in props if len(p) == 3])
-            raw = np.frombuffer(f.read(count * dtype.itemsize), dtype=dtype, count=count)
-            data = np.column_stack([raw[n] for n in dtype.names])
-    step = max(1, count // keep)
-    return {"x": data[::step, 0], "y": data[::step, 1], "z": data[::step, 2]}
-
-
-def build_report(s, out, runner):
+def build_report(s, out):
     table = table1(s, out)
     study = user_study(out["trials"])
+    records = {k: read_csv(s.work(f"{k}_record.csv")) for k in ("stage", "psm")}
     report = {
         "phantom": out["phantom"],
         "settings": {"short": s.short, "scan_spacing_mm": s.scan_spacing_mm,
@@ -212,8 +189,7 @@ def build_report(s, out, runner):
         "registration_sequence": out["sequence"],
         "user_study": study,
         "trials": out["trials"],
-        "swap": {k: swap(s, k, out[f"{k}_report"], out[f"{k}_stats"]) for k in ("stage", "psm")},
-        "steps": runner.timings,
+        "swap": {k: swap(records[k], out[f"{k}_report"], out[f"{k}_stats"]) for k in ("stage", "psm")},
     }
-    write_plot_data(s, out)
+    write_plot_data(s, out, records)
     return report

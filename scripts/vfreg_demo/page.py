@@ -21,12 +21,12 @@ def p_value(t):
     return "–" if not t else f"{t['p']:.3g} (t = {t['t']:.2f}, {t['pairs']} pairs)"
 
 
-def study_table(study, key, unit):
+def study_table(study, key):
     users = study["users"]
     n = max(len(u["trials"]) for u in users)
     headers = ["trial"] + [f"{u['user']} without VF" for u in users] + \
               [f"{u['user']} with VF" for u in users]
-    off, on = (f"time_off_s", "time_on_s") if key == "time" else ("rms_off_mm", "rms_on_mm")
+    off, on = ("time_off_s", "time_on_s") if key == "time" else ("rms_off_mm", "rms_on_mm")
     rows = []
     for i in range(n):
         rows.append([str(i + 1)] + [cell(u[off][i], 2) if i < len(u[off]) else "–" for u in users] +
@@ -81,10 +81,10 @@ ground truth as a digitizer touched it ({t1['eps_gt_points']} points).</p>
 {table(["slave", "contacts", "force mean [N]", "force sd [N]", "contacts to surface RMS [mm]",
         "fitted stiffness [N/m]", "fit R²"], explore_rows)}
 <h2>Table 2: completion time [s]</h2>
-{study_table(study, "time", "s")}
+{study_table(study, "time")}
 <p>All users: paired t-test p = {p_value(study['ttest_time_all'])}.</p>
 <h2>Table 3: RMS tracking error [mm]</h2>
-{study_table(study, "rms", "mm")}
+{study_table(study, "rms")}
 <p>All users: paired t-test p = {p_value(study['ttest_rms_all'])}. Trials ran
 {report['settings']['trial_processes_at_once']} robot processes at once; their loops overran
 {study['overruns']} of {study['cycles']} cycles (their baseline loops: {study['baseline_overruns']}).</p>

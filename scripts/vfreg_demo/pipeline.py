@@ -6,10 +6,8 @@ import os
 import time
 
 from .procs import StepFailed
-from .settings import OPERATORS, SNAPSHOT_ITERATIONS
+from .settings import MODELS, OPERATORS, SNAPSHOT_ITERATIONS
 from .trials import TrialPool
-
-MODELS = {"stage": "phantom-stage", "psm": "phantom-psm", "laser": "phantom-laser"}
 
 
 class Pipeline:
@@ -52,15 +50,22 @@ class Pipeline:
         p = self.r.start("vfreg-server", [self.s.program("vfreg-server"), "--listen", "127.0.0.1:0",
                                           "--port-file", port_file, "--data-dir", self.s.work("data"),
                                           "--log-level", "info"])
+        def port():
+            try:
+                with open(port_file) as f:
+                    return f.read().strip()
+            except OSError:
+                return ""
+
         deadline = time.monotonic() + 20.0
-        while not (os.path.exists(port_file) and open(port_file).read().strip()):
+        while not port():
             if p.poll() is not None:
                 raise StepFailed("server", f"vfreg-server exited {p.returncode}: "
                                            f"{self.r.tail('vfreg-server')}")
             if time.monotonic() > deadline:
                 raise StepFailed("server", "vfreg-server wrote no port file in 20 s")
             time.sleep(0.1)
-        self.address = "127.0.0.1:" + open(port_file).read().strip()
+        self.address = "127.0.0.1:" + port()
         self.cli("health", "health")
         self.r.say(f"  vfreg-server on {self.address}")
         self.r.end()
@@ -71,21 +76,27 @@ class Pipeline:
                  "--laser-scan", f"{ph}/laser_scan.ply", "--curve", f"{ph}/curve_digitized.mrk.json",
                  "--report", self.s.work(f"model_{key}.json"), "--quiet")
 
+    def robot(self, name, files, slave, scenario, model, *args):
+        """Starts vfreg-robot (its log: `name`) in simulation on the phantom's moved tissue and true
+        curve, against the server's `model`; its report and stats go to WORK/files_report.json and
+        WORK/files_stats.json."""
+        ph = self.s.work("phantom")
+        argv = [self.s.program("vfreg-robot"), "--slave", slave, "--scenario", scenario,
+                "--server", self.address, "--model", model,
+                "--phantom", f"{ph}/tissue.stl", "--true-curve", f"{ph}/curve_truth.csv",
+                "--force", self.s.force_N, "--report", self.s.work(f"{files}_report.json"),
+                "--stats", self.s.work(f"{files}_stats.json"), "--log-level", "warn", *args]
+        return self.r.start(name, [str(a) for a in argv])
+
     def robot_full(self, slave):
         """vfreg-robot --scenario full: explore under force control, upload, keep the loops running
         while the server updates the fixture, swap the new version in, trace it."""
-        ph = self.s.work("phantom")
-        argv = [self.s.program("vfreg-robot"), "--slave", slave, "--scenario", "full",
-                "--server", self.address, "--model", MODELS[slave],
-                "--phantom", f"{ph}/tissue.stl", "--true-curve", f"{ph}/curve_truth.csv",
-                "--scan-spacing", self.s.scan_spacing_mm, "--scan-speed", self.s.scan_speed_mm_s,
-                "--force", self.s.force_N,
-                "--out-scan", self.s.work(f"{slave}_scan.csv"),
-                "--out-plan", self.s.work(f"{slave}_plan.csv"),
-                "--record", self.s.work(f"{slave}_record.csv"),
-                "--report", self.s.work(f"{slave}_report.json"),
-                "--stats", self.s.work(f"{slave}_stats.json"), "--log-level", "warn"]
-        return self.r.start(f"robot-{slave}", [str(a) for a in argv])
+        return self.robot(f"robot-{slave}", slave, slave, "full", MODELS[slave],
+                          "--scan-spacing", self.s.scan_spacing_mm,
+                          "--scan-speed", self.s.scan_speed_mm_s,
+                          "--out-scan", self.s.work(f"{slave}_scan.csv"),
+                          "--out-plan", self.s.work(f"{slave}_plan.csv"),
+                          "--record", self.s.work(f"{slave}_record.csv"))
 
     def explorations(self):
         """The Cartesian stage's run starts first, the PSM's as soon as its model exists: two robot
@@ -101,19 +112,11 @@ class Pipeline:
         self.create_model("laser")
         ph = self.s.work("phantom")
         self.cli("update-laser", "fixture", "update", MODELS["laser"], "--scan",
-                 f"{ph}/laser_scan_deformed.ply", "--out-curve", self.s.work("laser_curve.csv"),
+                 f"{ph}/laser_scan_deformed.csv", "--out-curve", self.s.work("laser_curve.csv"),
                  "--report", self.s.work("laser_update.json"), "--quiet")
         self.cli("export-model", "model", "show", MODELS["psm"], "--out-points",
                  self.s.work("P_a.csv"), "--out-curve", self.s.work("C_a.csv"), "--quiet")
-        t0 = time.monotonic()
-        next_note = 10.0
-        while stage.poll() is None or psm.poll() is None:
-            time.sleep(0.2)
-            if time.monotonic() - t0 >= next_note:
-                states = [f"{n} {'running' if p.poll() is None else 'done'}"
-                          for n, p in (("stage", stage), ("PSM", psm))]
-                self.r.say(f"  {time.monotonic() - t0:.0f} s: " + ", ".join(states))
-                next_note += 10.0
+        self.r.wait([stage, psm], progress_every_s=10.0)
         for p in (stage, psm):
             self.r.finish(p)
         for slave in ("stage", "psm"):
@@ -123,7 +126,7 @@ class Pipeline:
             self.out[f"{slave}_report"] = rep
             self.out[f"{slave}_stats"] = self.read_json(self.s.work(f"{slave}_stats.json"))
             self.cli(f"get-{slave}", "fixture", "get", MODELS[slave], "--out-curve",
-                     self.s.work(f"{slave}_curve.csv"), "--json", "--quiet")
+                     self.s.work(f"{slave}_curve.csv"), "--quiet")
         self.r.end()
 
     def baselines(self, hook=None):
@@ -132,7 +135,7 @@ class Pipeline:
         ph = self.s.work("phantom")
         truth = f"{ph}/curve_truth.csv"
         scans = {"stage": self.s.work("stage_scan.csv"), "psm": self.s.work("psm_scan.csv"),
-                 "laser": f"{ph}/laser_scan_deformed.ply"}
+                 "laser": f"{ph}/laser_scan_deformed.csv"}
         evals = {}
 
         def evaluate(key, curve):
@@ -165,7 +168,7 @@ class Pipeline:
         ph = self.s.work("phantom")
         seq = []
         for k in SNAPSHOT_ITERATIONS + [0]:
-            fixed = self.s.work("psm_scan.csv") if k else f"{ph}/laser_scan_deformed.ply"
+            fixed = self.s.work("psm_scan.csv") if k else f"{ph}/laser_scan_deformed.csv"
             tag = f"iter{k:03d}" if k else "laser"
             extra = ["--stop-after", k] if k else []
             report = self.s.work(f"seq_{tag}.json")

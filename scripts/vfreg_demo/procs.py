@@ -61,19 +61,25 @@ class Runner:
             raise StepFailed(self.step, f"{p.vfreg_name} exited {rc}: {self.tail(p.vfreg_name)}")
         return rc
 
-    def run(self, name, argv, ok_codes=(0,), progress_every_s=0.0, hook=None):
-        """Runs argv to the end, printing a line every progress_every_s seconds while it runs and
-        calling hook() (other work to tend) while it waits."""
-        p = self.start(name, argv)
+    def wait(self, processes, progress_every_s=0.0, hook=None):
+        """Waits until every one of `processes` has ended, printing which still run every
+        progress_every_s seconds and calling hook() (other work to tend) meanwhile."""
         t0 = time.monotonic()
         next_note = progress_every_s
-        while p.poll() is None:
+        while any(p.poll() is None for p in processes):
             time.sleep(0.05)
             if hook:
                 hook()
             if progress_every_s > 0 and time.monotonic() - t0 >= next_note:
-                self.say(f"  {name}: {time.monotonic() - t0:.0f} s")
+                states = [f"{p.vfreg_name} {'running' if p.poll() is None else 'done'}"
+                          for p in processes]
+                self.say(f"  {time.monotonic() - t0:.0f} s: " + ", ".join(states))
                 next_note += progress_every_s
+
+    def run(self, name, argv, ok_codes=(0,), hook=None):
+        """Runs argv to the end (calling hook() while it waits)."""
+        p = self.start(name, argv)
+        self.wait([p], hook=hook)
         return self.finish(p, ok_codes)
 
     def tail(self, name, lines=4):

@@ -14,6 +14,10 @@ OPERATORS = [
      "wander": 6.0, "slowdown": 10.0},
 ]
 
+# The server's models, one per data set (the same a-priori model each time), so that each robot
+# swaps in the version made from its own exploration.
+MODELS = {"stage": "phantom-stage", "psm": "phantom-psm", "laser": "phantom-laser"}
+
 # Fig. 16's iterations of the deformable registration.
 SNAPSHOT_ITERATIONS = [1, 3, 5, 10, 20, 50, 100]
 

@@ -1,10 +1,10 @@
 """Section 5's user study in simulation: each simulated user traces the updated VF curve on the PSM,
 with and without the curve-following VF, several trials each, a few vfreg-robot processes at once."""
 
-import json
 import time
 
 from .procs import StepFailed
+from .settings import MODELS
 
 
 def operator_toml(op, speed_factor):
@@ -40,23 +40,15 @@ class TrialPool:
         self.pending = list(self.jobs)
         self.running = []
         self.results = []
-        self.t0 = time.monotonic()
 
     def _start(self, job):
         s = self.p.s
-        ph = s.work("phantom")
         tag = f"trial_u{job['user_index']}_t{job['trial']}_vf{job['vf']}"
         job["tag"] = tag
-        argv = [s.program("vfreg-robot"), "--slave", "psm", "--scenario", "trace",
-                "--server", self.p.address, "--model", "phantom-psm",
-                "--phantom", f"{ph}/tissue.stl", "--true-curve", f"{ph}/curve_truth.csv",
-                "--config", job["config"], "--operator-seed", str(job["seed"]), "--vf", job["vf"],
-                "--force", str(s.force_N),
-                "--report", s.work(tag + "_report.json"), "--stats", s.work(tag + "_stats.json"),
-                "--log-level", "warn"]
-        if job["trial"] == 1:
-            argv += ["--record", s.work(tag + "_record.csv")]
-        job["process"] = self.p.r.start(tag, argv)
+        extra = ["--record", s.work(tag + "_record.csv")] if job["trial"] == 1 else []
+        job["process"] = self.p.robot(tag, tag, "psm", "trace", MODELS["psm"],
+                                      "--config", job["config"], "--operator-seed", job["seed"],
+                                      "--vf", job["vf"], *extra)
 
     def _collect(self, job):
         s = self.p.s

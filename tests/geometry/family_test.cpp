@@ -85,7 +85,9 @@ TEST(PhantomFamily, EachMembersTruthIsWhatItClaims) {
     without_model_normals += !s.model_normals;
     without_scan_normals += !s.scan_normals;
     rigid_only += s.bend_mm == 0.0 && s.pushes.empty() && s.twist_deg == 0.0;
-    if (s.sampling == ModelSampling::vertices) EXPECT_EQ(m.model_points.points, m.model.vertices);
+    if (s.sampling == ModelSampling::vertices) {
+      EXPECT_EQ(m.model_points.points, m.model.vertices);
+    }
   }
   EXPECT_GT(without_model_normals, 0);
   EXPECT_GT(without_scan_normals, 0);

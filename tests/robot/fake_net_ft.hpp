@@ -51,10 +51,8 @@ class FakeNetFt {
   void loop() {
     using clock = std::chrono::steady_clock;
     auto next = clock::now();
-    std::uint32_t rdt = 0, ft = 0;
-    std::array<std::int32_t, 6> bias{};
-    std::array<std::uint8_t, robot::ati::kRecordBytes> held{};
-    bool holding = false, streaming = false;
+    std::uint32_t sequence = 0;
+    bool streaming = false;
     while (run_) {
       std::uint8_t buf[64];
       sockaddr_in from{};
@@ -73,8 +71,7 @@ class FakeNetFt {
         } else if (req->command == 0x42) {
           ++biases;
           std::lock_guard<std::mutex> l(m_);
-          const auto raw = robot::ati::to_counts(wrench_, cal_);
-          bias = raw;
+          bias_ = robot::ati::to_counts(wrench_, cal_);
         } else if (req->command == 0) {
           ++stops;
           streaming = false;
@@ -83,31 +80,31 @@ class FakeNetFt {
       }
       while (streaming && clock::now() >= next) {  // every record that is due
         next += std::chrono::nanoseconds(static_cast<long long>(1e9 / rate_));
-        send_record(++rdt, ++ft, bias, held, holding);
+        send_record(++sequence);
       }
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
   }
-  void send_record(std::uint32_t rdt, std::uint32_t ft, const std::array<std::int32_t, 6>& bias,
-                   std::array<std::uint8_t, robot::ati::kRecordBytes>& held, bool& holding) {
+  // One sample a record: the RDT and F/T sequences advance together.
+  void send_record(std::uint32_t rdt) {
     robot::ati::RdtRecord r;
     r.rdt_sequence = rdt;
-    r.ft_sequence = ft;
+    r.ft_sequence = rdt;
     r.status = status.load();
     {
       std::lock_guard<std::mutex> l(m_);
       r.counts = robot::ati::to_counts(wrench_, cal_);
     }
-    for (int i = 0; i < 6; ++i) r.counts[i] -= bias[i];
+    for (int i = 0; i < 6; ++i) r.counts[i] -= bias_[i];
     if (silent || (drop_every > 0 && rdt % drop_every == 0)) return;
     const auto bytes = robot::ati::encode_record(r);
     if (swap_pairs && rdt % 2 == 1) {
-      held = bytes;
-      holding = true;
+      held_ = bytes;
+      holding_ = true;
       return;
     }
     put(bytes.data(), bytes.size());
-    if (holding) put(held.data(), held.size()), holding = false;
+    if (holding_) put(held_.data(), held_.size()), holding_ = false;
     if (garbage_every > 0 && rdt % garbage_every == 0) {
       const std::uint8_t junk[17] = {1, 2, 3};
       put(junk, sizeof junk);
@@ -123,6 +120,10 @@ class FakeNetFt {
   sockaddr_in peer_{};
   std::mutex m_;
   robot::Wrench wrench_;
+  // The streaming thread's own: the bias it subtracts, a record held back to swap with the next.
+  std::array<std::int32_t, 6> bias_{};
+  std::array<std::uint8_t, robot::ati::kRecordBytes> held_{};
+  bool holding_ = false;
   std::atomic<bool> run_{true};
   std::thread thread_;
 };

@@ -154,9 +154,7 @@ TEST(VfregRobot, FullScenarioSwapsInTheServersUpdateWhileRunningAndTracesIt) {
   EXPECT_NEAR(rec[first_v1].time - rec[first_v1 - 1].time, 0.002, 0.0015);  // no cycle skipped
   EXPECT_EQ(cl.model_info("phantom").versions, 1);
   // What it writes is in the phantom's own frame, mm: on the deformed tissue there.
-  geometry::TriangleMesh truth = PhantomContact::deformed_mesh_m(ph);
-  truth.vertices *= 1e3;
-  const geometry::MeshClosestPoint surface(truth);
+  const geometry::MeshClosestPoint surface(ph.deformed_mesh());
   const geometry::PointSet scan = geometry::read_point_set((d / "scan.ply").string());
   ASSERT_EQ(scan.points.rows(), r["explore"]["contacts"].get<int>());
   double sq = 0.0;

@@ -9,6 +9,7 @@
 
 #include "vfreg/geometry/primitives.hpp"
 #include "vfreg/geometry/sampling.hpp"
+#include "scan_noise.hpp"
 
 namespace vfreg::phantom {
 namespace {
@@ -87,13 +88,6 @@ geometry::Similarity rigid_of(const MemberSpec& s) {
   m.R = geometry::rotation_about(s.rotation_axis, s.rotation_deg * kDeg);
   m.t = s.translation_dir.normalized() * s.translation_mm;
   return m;
-}
-
-Points noisy(Points p, double sigma, std::mt19937_64& rng) {
-  std::normal_distribution<double> g(0.0, sigma);
-  if (sigma > 0.0)
-    for (Eigen::Index i = 0; i < p.rows(); ++i) p.row(i) += Eigen::RowVector3d(g(rng), g(rng), g(rng));
-  return p;
 }
 
 double dist_to_curve(const MemberSpec& s, double x, double y) {
@@ -271,6 +265,13 @@ Points Member::deform(const Points& p) const {
   return out;
 }
 
+geometry::TriangleMesh Member::deformed_mesh() const {
+  geometry::TriangleMesh d = model;
+  d.vertices = deform(model.vertices);
+  geometry::compute_normals(d);
+  return d;
+}
+
 bool Member::explored(double x, double y) const { return mask(spec, explored_bounds(spec), x, y); }
 
 Member make_member(const MemberSpec& s) {
@@ -326,7 +327,7 @@ Member make_member(const MemberSpec& s) {
   m.laser_from_model.t = Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5) * 40.0;
   const PointSet laser = geometry::sample_surface(
       m.model, {.count = 20000, .seed = s.seed + 1, .method = geometry::SamplingMethod::random});
-  m.laser_scan = {noisy(m.laser_from_model.apply(laser.points), 0.1, rng),
+  m.laser_scan = {detail::gaussian_noise(m.laser_from_model.apply(laser.points), 0.1, rng),
                   m.laser_from_model.apply_to_normals(laser.normals)};
   const int digitized = static_cast<int>(std::round(0.8 * s.size_x_mm / 2.0));
   Points dig(digitized + 1, 3);
@@ -334,7 +335,7 @@ Member make_member(const MemberSpec& s) {
     const Eigen::Vector2d c = curve_xy(s, static_cast<double>(i) / digitized);
     dig.row(i) << c.x(), c.y(), height(c.x(), c.y());
   }
-  m.curve_digitized = noisy(m.laser_from_model.apply(dig), 0.1, rng);
+  m.curve_digitized = detail::gaussian_noise(m.laser_from_model.apply(dig), 0.1, rng);
 
   m.coverage = coverage_of(s, 0.5);
   const Box b = explored_bounds(s);
@@ -349,30 +350,17 @@ Member make_member(const MemberSpec& s) {
     for (double x = b.x0; x <= b.x1; x += 0.5) {
       if (!mask(s, b, x, y)) continue;
       const double h = 1e-4;
-      Vec3 n = (surface_at(x + h, y) - surface_at(x - h, y)).cross(surface_at(x, y + h) - surface_at(x, y - h)).normalized();
-      const Vec3 axis = n.cross(Vec3(tilt(rng), tilt(rng), tilt(rng))).normalized();
-      n = geometry::rotation_about(axis, std::abs(tilt(rng))) * n;
+      const Vec3 n = (surface_at(x + h, y) - surface_at(x - h, y))
+                         .cross(surface_at(x, y + h) - surface_at(x, y - h))
+                         .normalized();
+      nrm.push_back(detail::tilted(n, tilt, rng));
       pts.push_back(surface_at(x, y));
-      nrm.push_back(n);
     }
   if (pts.size() < 100)
     throw std::invalid_argument("make_member " + std::to_string(s.seed) + ": the exploration has " +
                                 std::to_string(pts.size()) + " points");
   m.scan_inliers = static_cast<Eigen::Index>(pts.size());
-  Points inl(m.scan_inliers, 3), inl_n(m.scan_inliers, 3);
-  for (Eigen::Index i = 0; i < m.scan_inliers; ++i) inl.row(i) = pts[i].transpose(), inl_n.row(i) = nrm[i].transpose();
-  inl = noisy(inl, s.noise_mm, rng);
-  const auto outliers = static_cast<Eigen::Index>(std::round(s.outlier_fraction * static_cast<double>(m.scan_inliers)));
-  m.scan.points.resize(m.scan_inliers + outliers, 3);
-  m.scan.normals.resize(m.scan_inliers + outliers, 3);
-  m.scan.points.topRows(m.scan_inliers) = inl;
-  m.scan.normals.topRows(m.scan_inliers) = inl_n;
-  const Eigen::RowVector3d lo = inl.colwise().minCoeff().array() - 5.0, hi = inl.colwise().maxCoeff().array() + 5.0;
-  std::normal_distribution<double> g(0.0, 1.0);
-  for (Eigen::Index i = m.scan_inliers; i < m.scan.points.rows(); ++i) {
-    for (int d = 0; d < 3; ++d) m.scan.points(i, d) = lo[d] + u(rng) * (hi[d] - lo[d]);
-    m.scan.normals.row(i) = Eigen::RowVector3d(g(rng), g(rng), g(rng)).normalized();
-  }
+  m.scan = detail::with_noise_and_outliers(pts, nrm, s.noise_mm, s.outlier_fraction, rng);
   if (!s.scan_normals) m.scan.normals.resize(0, 3);
   return m;
 }

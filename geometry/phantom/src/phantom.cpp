@@ -9,9 +9,12 @@
 
 #include "vfreg/geometry/primitives.hpp"
 #include "vfreg/geometry/sampling.hpp"
+#include "scan_noise.hpp"
 
 namespace vfreg::phantom {
 namespace {
+
+using detail::gaussian_noise;
 
 double organ_height(double x, double y) {
   // A dome with two ridges and a saddle: features enough that the surface has no sliding symmetry.
@@ -37,15 +40,6 @@ geometry::Similarity motion(const PhantomOptions& o) {
   return m;
 }
 
-Points gaussian_noise(Points p, double sigma, std::mt19937_64& rng) {
-  std::normal_distribution<double> g(0.0, sigma);
-  if (sigma > 0.0) {
-    for (Eigen::Index i = 0; i < p.rows(); ++i)
-      p.row(i) += Eigen::RowVector3d(g(rng), g(rng), g(rng));
-  }
-  return p;
-}
-
 }  // namespace
 
 double Phantom::height(double x, double y) const {
@@ -61,6 +55,13 @@ Points Phantom::deform(const Points& p) const {
   for (Eigen::Index i = 0; i < p.rows(); ++i)
     out.row(i) = deform(Vec3(p.row(i).transpose())).transpose();
   return out;
+}
+
+geometry::TriangleMesh Phantom::deformed_mesh() const {
+  geometry::TriangleMesh m = model;
+  m.vertices = deform(model.vertices);
+  geometry::compute_normals(m);
+  return m;
 }
 
 Phantom make_phantom(const PhantomOptions& o) {
@@ -137,32 +138,13 @@ Phantom make_phantom(const PhantomOptions& o) {
                       ph.deform(Vec3(x - h, y, organ_height(x - h, y)));
       const Vec3 ty = ph.deform(Vec3(x, y + h, organ_height(x, y + h))) -
                       ph.deform(Vec3(x, y - h, organ_height(x, y - h)));
-      Vec3 n = tx.cross(ty).normalized();
-      const Vec3 axis = n.cross(Vec3(tilt(rng), tilt(rng), tilt(rng))).normalized();
-      n = geometry::rotation_about(axis, std::abs(tilt(rng))) * n;
       pts.push_back(p);
-      nrm.push_back(n);
+      nrm.push_back(detail::tilted(tx.cross(ty).normalized(), tilt, rng));
     }
   }
   ph.exploration_inliers = static_cast<Eigen::Index>(pts.size());
-  Points inliers(ph.exploration_inliers, 3);
-  for (Eigen::Index i = 0; i < ph.exploration_inliers; ++i) inliers.row(i) = pts[i].transpose();
-  inliers = gaussian_noise(inliers, o.exploration_noise_mm, rng);
-  const auto outliers =
-      static_cast<Eigen::Index>(std::round(o.outlier_fraction * static_cast<double>(pts.size())));
-  ph.exploration.points.resize(ph.exploration_inliers + outliers, 3);
-  ph.exploration.normals.resize(ph.exploration_inliers + outliers, 3);
-  ph.exploration.points.topRows(ph.exploration_inliers) = inliers;
-  for (Eigen::Index i = 0; i < ph.exploration_inliers; ++i)
-    ph.exploration.normals.row(i) = nrm[i].transpose();
-  const Eigen::RowVector3d lo = inliers.colwise().minCoeff().array() - 5.0,
-                           hi = inliers.colwise().maxCoeff().array() + 5.0;
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  std::normal_distribution<double> g(0.0, 1.0);
-  for (Eigen::Index i = ph.exploration_inliers; i < ph.exploration.points.rows(); ++i) {
-    for (int d = 0; d < 3; ++d) ph.exploration.points(i, d) = lo[d] + u(rng) * (hi[d] - lo[d]);
-    ph.exploration.normals.row(i) = Eigen::RowVector3d(g(rng), g(rng), g(rng)).normalized();
-  }
+  ph.exploration = detail::with_noise_and_outliers(pts, nrm, o.exploration_noise_mm,
+                                                   o.outlier_fraction, rng);
   return ph;
 }
 

@@ -25,11 +25,9 @@ geometry::PolylinePoint CurveProjection::closest(const Vec3& p) const {
 }
 
 TraceMetrics trace_metrics(const std::vector<RecordSample>& rows, double t_start,
-                           const geometry::Points& curve, double trim_m) {
+                           const CurveProjection& flat, double trim_m) {
   TraceMetrics m;
-  if (curve.rows() < 2) return m;
-  const CurveProjection flat(curve);
-  const double end_zone = flat.length() - std::max(trim_m, 1e-4);
+  const double end_zone = flat.end_zone(trim_m);
   double sum = 0.0;
   for (const RecordSample& r : rows) {
     if (r.time < t_start) continue;

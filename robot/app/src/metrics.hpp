@@ -3,6 +3,7 @@
 // against the true curve, ends truncated, both projected onto the plane that best fits the true
 // curve) and the exploration's accuracy against the true tissue.
 
+#include <algorithm>
 #include <vector>
 
 #include "vfreg/geometry/mesh_closest_point.hpp"
@@ -25,6 +26,9 @@ class CurveProjection {
   explicit CurveProjection(const geometry::Points& curve);  // ≥ 2 points (m)
   geometry::PolylinePoint closest(const Vec3& p) const;     // on the projected curve
   double length() const { return length_; }
+  // Where the end zone starts: the last trim_m of the curve, where a trial is complete and the
+  // error is no longer counted.
+  double end_zone(double trim_m) const { return length_ - std::max(trim_m, 1e-4); }
 
  private:
   Vec3 c_, n_;
@@ -32,12 +36,12 @@ class CurveProjection {
   double length_ = 0.0;
 };
 
-// rows: the recording from the operator's start; curve_task: the true curve (m, task frame,
-// the probe centre's path over it). trim_m: arc length left out at each end; the trial is
-// complete when the slave enters the last trim_m (the paper's users were told not to stop
-// exactly at the ends, and that stretch is left out of the error too).
+// rows: the recording from the operator's start; curve: the true curve (task frame, the probe
+// centre's path over it) projected. trim_m: arc length left out at each end; the trial is
+// complete when the slave enters the end zone (the paper's users were told not to stop exactly
+// at the ends, and that stretch is left out of the error too).
 TraceMetrics trace_metrics(const std::vector<RecordSample>& rows, double t_start,
-                           const geometry::Points& curve_task, double trim_m);
+                           const CurveProjection& curve, double trim_m);
 
 struct MeanSd {
   double mean = 0.0, sd = 0.0;

@@ -39,8 +39,7 @@ Tissue load_tissue(const RobotConfig& c) {
   try {
     if (c.phantom.empty()) {
       const phantom::Phantom ph = phantom::make_phantom();
-      t.mesh_mm = PhantomContact::deformed_mesh_m(ph);
-      t.mesh_mm.vertices *= 1e3;
+      t.mesh_mm = ph.deformed_mesh();
       t.curve_mm = ph.curve_deformed;
     } else {
       t.mesh_mm = geometry::read_mesh(c.phantom);
@@ -298,7 +297,7 @@ int run(const RobotConfig& c) {
     robot->start_operator(master_path, operator_options(c));
     // Until the slave is into the curve's end zone, or 2 s after the operator meant to be there.
     const CurveProjection along(path);
-    const double end_zone = along.length() - std::max(c.trace_trim_mm * 1e-3, 1e-4);
+    const double end_zone = along.end_zone(c.trace_trim_mm * 1e-3);
     double finished_at = -1.0;
     run_until(*robot, cap, contacts, records, [&] {
       if (finished_at < 0.0 && robot->operator_finished()) finished_at = robot->loop_time();
@@ -306,7 +305,7 @@ int run(const RobotConfig& c) {
              (finished_at >= 0.0 && robot->loop_time() > finished_at + 2.0);
     });
     run_until(*robot, robot->loop_time() + 0.1, contacts, records, [] { return false; });
-    const TraceMetrics m = trace_metrics(records, t0, path, c.trace_trim_mm * 1e-3);
+    const TraceMetrics m = trace_metrics(records, t0, along, c.trace_trim_mm * 1e-3);
     report["trace"] = {{"tracking_rms_mm", m.rms_mm},
                        {"completion_time_s", m.completed ? m.completion_time_s : -1.0},
                        {"completed", m.completed},

@@ -15,9 +15,8 @@ PhantomContact::PhantomContact(geometry::TriangleMesh mesh_m, const ContactOptio
 }
 
 geometry::TriangleMesh PhantomContact::deformed_mesh_m(const phantom::Phantom& ph) {
-  geometry::TriangleMesh m = ph.model;
-  m.vertices = ph.deform(ph.model.vertices) * 1e-3;  // the known deformation, mm → m
-  geometry::compute_normals(m);
+  geometry::TriangleMesh m = ph.deformed_mesh();
+  m.vertices *= 1e-3;  // mm → m (the normals stay)
   return m;
 }
 

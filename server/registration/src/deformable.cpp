@@ -98,7 +98,7 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
     const auto& rs = std::get<RigidStage>(rigid.transform.stages().front());
     no.moving_normals = Y.has_normals()
                             ? rs.similarity.apply_to_normals(Y.normals)
-                            : Points(geometry::estimate_normals(rigid.moved));
+                            : geometry::estimate_normals(rigid.moved);
   }
   relay(no.progress, "nonrigid");
   RegistrationResult r = register_nonrigid(X.points, rigid.moved, no);

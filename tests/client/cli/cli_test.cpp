@@ -9,7 +9,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
+
 #include "vfreg/geometry/io/io.hpp"
+#include "vfreg/geometry/mesh_closest_point.hpp"
+#include "vfreg/geometry/polyline.hpp"
 
 namespace {
 
@@ -42,11 +46,65 @@ fs::path Cli::dir_;
 TEST_F(Cli, PhantomWritesEveryFile) {
   for (const char* f : {"model.stl", "model_points.ply", "curve_model.csv", "laser_scan.ply",
                         "curve_digitized.mrk.json", "exploration.ply", "curve_truth.csv",
-                        "model_points_truth.ply", "phantom.json"}) {
+                        "model_points_truth.ply", "phantom.json", "tissue.stl",
+                        "laser_scan_deformed.csv", "curve_truth_digitized.csv"}) {
     EXPECT_TRUE(fs::exists(dir_ / f)) << f;
   }
   EXPECT_EQ(read_json(dir_ / "phantom.json")["seed"], 3);
   EXPECT_GT(vfreg::geometry::read_point_set(p("exploration.ply")).normals.rows(), 0);
+  // The moved tissue carries the true curve and the dense scan of it; the digitized truth lies
+  // along the true curve within the digitizer's noise (0.1 mm).
+  const vfreg::geometry::MeshClosestPoint tissue(vfreg::geometry::read_mesh(p("tissue.stl")));
+  const vfreg::geometry::Points truth = vfreg::geometry::read_curve(p("curve_truth.csv"));
+  for (Eigen::Index i = 0; i < truth.rows(); i += 50)
+    EXPECT_LT(tissue.closest(truth.row(i).transpose()).distance, 0.05);  // 1 mm cells' chords
+  const vfreg::geometry::PointSet dense = vfreg::geometry::read_point_set(p("laser_scan_deformed.csv"));
+  EXPECT_EQ(dense.size(), 20000);
+  double sq = 0.0;
+  for (Eigen::Index i = 0; i < dense.size(); ++i)
+    sq += std::pow(tissue.closest(dense.points.row(i).transpose()).distance, 2);
+  EXPECT_NEAR(std::sqrt(sq / dense.size()), 0.1, 0.02);  // 0.1 mm a coordinate: 0.1 along n
+  const vfreg::geometry::Points dig = vfreg::geometry::read_curve(p("curve_truth_digitized.csv"));
+  for (Eigen::Index i = 0; i < dig.rows(); ++i)
+    EXPECT_LT(vfreg::geometry::closest_point_on_polyline(truth, dig.row(i).transpose()).distance,
+              0.6);
+}
+
+// --stop-after: the registration as it stood after K iterations, counted over DReg's stages.
+TEST_F(Cli, RegisterStopsAfterTheIterationItIsTold) {
+  const std::string args = "register --fixed " + p("exploration.ply") + " --moving " +
+                           p("model_points.ply") + " --out " + p("stopped.ply") + " --report ";
+  ASSERT_EQ(vfreg(args + p("stop3.json") + " --stop-after 3"), 0);
+  const auto r = read_json(dir_ / "stop3.json");
+  EXPECT_EQ(r["stats"]["iterations"], 3);
+  EXPECT_EQ(r["stats"]["termination"], "cancelled");
+  EXPECT_EQ(r["last_stage"], "rigid");
+  EXPECT_EQ(r["stop_after"], 3);
+  EXPECT_EQ(vfreg::geometry::read_point_set(p("stopped.ply")).size(), r["moving_points"]);
+  // Over the wire a cancelled call returns nothing: refused as a usage error before any work.
+  EXPECT_EQ(vfreg("--server 127.0.0.1:1 " + args + p("stop_remote.json") + " --stop-after 3"), 2);
+}
+
+// eps_gt of points lying exactly on a cubic (which a degree-10 Bernstein curve holds) is zero;
+// too few points for the degree is a bad input, named.
+TEST_F(Cli, EvalFitOfPointsOnAPolynomialIsZero) {
+  {
+    std::ofstream out(p("cubic.csv"));
+    out << "x,y,z\n";
+    for (int i = 0; i <= 40; ++i) {
+      const double t = i / 40.0;
+      out << 50 * t << "," << 20 * t * t << "," << 10 * t * t * t << "\n";
+    }
+  }
+  ASSERT_EQ(vfreg("eval fit --points " + p("cubic.csv") + " --out-curve " + p("cubic_fit.csv") +
+                  " --report " + p("fit.json")),
+            0);
+  const auto r = read_json(dir_ / "fit.json");
+  EXPECT_LT(r["eps_gt_mm"].get<double>(), 1e-3);
+  EXPECT_EQ(r["samples"], 41);
+  EXPECT_GT(vfreg::geometry::read_curve(p("cubic_fit.csv")).rows(), 100);  // 0.5 mm spacing
+  std::ofstream(p("five.csv")) << "0,0,0\n1,0,0\n2,1,0\n3,1,1\n4,2,1\n";
+  EXPECT_EQ(vfreg("eval fit --points " + p("five.csv")), 3);
 }
 
 TEST_F(Cli, RegisterWarpsTheCurveAndEvalScoresIt) {
@@ -99,6 +157,15 @@ TEST_F(Cli, ModelAndFixtureThroughTheStore) {
             vfreg::geometry::read_mesh(p("model.stl")).faces);
   EXPECT_EQ(vfreg("fixture get liver --version 3" + store), 3);
   EXPECT_EQ(vfreg("model show liver" + store + " --json"), 0);
+  // The model's own geometry: P_a (with normals) and C_a, as the store holds them.
+  ASSERT_EQ(vfreg("model show liver" + store + " --out-points " + p("Pa.csv") + " --out-curve " +
+                  p("Ca.csv")),
+            0);
+  const vfreg::geometry::PointSet Pa = vfreg::geometry::read_point_set(p("Pa.csv"));
+  EXPECT_EQ(Pa.size(), read_json(dir_ / "model.json")["model"]["points"].get<int>());
+  EXPECT_EQ(Pa.normals.rows(), Pa.size());
+  EXPECT_EQ(vfreg::geometry::read_curve(p("Ca.csv")).rows(),
+            read_json(dir_ / "model.json")["model"]["curve_points"].get<int>());
   EXPECT_EQ(vfreg("model list" + store), 0);
   EXPECT_EQ(vfreg("model create ../escape --mesh " + p("model.stl") + " --curve " +
                   p("curve_model.csv") + store),

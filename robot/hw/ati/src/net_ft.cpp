@@ -118,15 +118,13 @@ void NetFtSensor::read(double time) {
 }
 
 NetFtStats NetFtSensor::stats() const {
-  NetFtStats s;
-  s.received = received_.load();
-  s.malformed = malformed_.load();
-  s.lost = lost_.load();
-  s.reordered = reordered_.load();
-  s.status_errors = status_errors_.load();
-  s.stale_trips = stale_trips_.load();
-  s.rate_hz = rate_hz_.load();
-  return s;
+  return {.received = received_.load(),
+          .malformed = malformed_.load(),
+          .lost = lost_.load(),
+          .reordered = reordered_.load(),
+          .status_errors = status_errors_.load(),
+          .stale_trips = stale_trips_.load(),
+          .rate_hz = rate_hz_.load()};
 }
 
 }  // namespace vfreg::robot::ati

@@ -83,6 +83,7 @@ struct Member {
 
   Vec3 deform(const Vec3& model_point) const;  // the true map, model → robot frame
   Points deform(const Points& model_points) const;
+  geometry::TriangleMesh deformed_mesh() const;  // the model mesh moved by the true map (normals)
   bool explored(double x, double y) const;     // the coverage mask, model (x, y)
   double height(double x, double y) const;     // the undeformed surface
 };

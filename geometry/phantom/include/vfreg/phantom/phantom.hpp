@@ -58,6 +58,8 @@ struct Phantom {
   // The true map from the model frame to the deformed phantom in the robot frame.
   Vec3 deform(const Vec3& model_point) const;
   Points deform(const Points& model_points) const;
+  // The a-priori mesh moved by the true map: the tissue as it is now (robot frame, mm, normals).
+  geometry::TriangleMesh deformed_mesh() const;
   // Height of the undeformed surface above (x, y), model frame.
   double height(double x, double y) const;
 };

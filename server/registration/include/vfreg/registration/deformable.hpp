@@ -40,7 +40,8 @@ struct DeformableOptions {
 };
 
 // T with T(Y) ≈ X as a rigid stage followed by a nonrigid one. Y's normals are estimated from
-// its points (geometry/normals.hpp) where it has none; X's are not used. Throws RegistrationError for bad input, like register_nonrigid.
+// its points (geometry/normals.hpp) where it has none; X's are not used. Throws
+// RegistrationError for bad input, like register_nonrigid.
 RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
                                        const DeformableOptions& options = {});
 
