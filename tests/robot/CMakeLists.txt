@@ -27,3 +27,6 @@ vfreg_add_test(robot_server_link_test SOURCES server_link_test.cpp
 target_compile_definitions(robot_server_link_test PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>")
 add_dependencies(robot_server_link_test vfreg-server)
 vfreg_add_test(robot_ati_test SOURCES ati_test.cpp LIBS vfreg::robot_ati LABELS robot PREFIX ati.)
+vfreg_add_test(robot_dvrk_test SOURCES dvrk_test.cpp
+               LIBS vfreg::robot_dvrk vfreg::robot_net nlohmann_json::nlohmann_json vfreg_test_support
+               LABELS robot PREFIX dvrk.)

@@ -1,13 +1,6 @@
 #include "vfreg/robot/hw/ati/net_ft.hpp"
 
-#include <netdb.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <chrono>
-#include <cstring>
-#include <stdexcept>
 
 namespace vfreg::robot::ati {
 namespace {
@@ -21,35 +14,17 @@ std::int64_t now_ns() {
 }  // namespace
 
 NetFtSensor::NetFtSensor(const NetFtOptions& options) : o_(options) {
-  const std::string where = o_.host + ":" + std::to_string(o_.port);
-  addrinfo hints{};
-  hints.ai_family = AF_INET;
-  hints.ai_socktype = SOCK_DGRAM;
-  addrinfo* res = nullptr;
-  if (getaddrinfo(o_.host.c_str(), std::to_string(o_.port).c_str(), &hints, &res) != 0 || !res)
-    throw std::runtime_error("--ati " + where + ": cannot resolve the address");
-  fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
-  const bool ok = fd_ >= 0 && ::connect(fd_, res->ai_addr, res->ai_addrlen) == 0;
-  freeaddrinfo(res);
-  if (!ok) {
-    const std::string why = std::strerror(errno);
-    if (fd_ >= 0) ::close(fd_);
-    throw std::runtime_error("--ati " + where + ": " + why);
-  }
-  timeval tv{0, 20000};  // the receive thread wakes at least every 20 ms to see stop()
-  ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-  const int buffer = 1 << 20;  // ~1 s of records at 7 kHz, should the thread be held up
-  ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &buffer, sizeof buffer);
+  const std::string what = "--ati " + o_.host + ":" + std::to_string(o_.port);
+  socket_.connect(net::resolve(o_.host, o_.port, what), what);
+  socket_.set_receive_timeout(0.02);  // the receive thread wakes at least every 20 ms to see stop()
+  socket_.set_receive_buffer(1 << 20);  // ~1 s of records at 7 kHz, should the thread be held up
 }
 
-NetFtSensor::~NetFtSensor() {
-  stop();
-  if (fd_ >= 0) ::close(fd_);
-}
+NetFtSensor::~NetFtSensor() { stop(); }
 
 void NetFtSensor::send(RdtCommand command, std::uint32_t count) {
   const auto b = encode_request(command, count);
-  (void)::send(fd_, b.data(), b.size(), 0);
+  (void)socket_.send(b.data(), b.size());
 }
 
 void NetFtSensor::start() {
@@ -72,7 +47,7 @@ void NetFtSensor::receive_loop() {
   std::int64_t last_request = now_ns(), window_start = last_request;
   std::uint64_t window_count = 0;
   while (running_.load()) {
-    const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+    const long n = socket_.receive(buf, sizeof buf);
     const std::int64_t t = now_ns();
     if (t - last_request > static_cast<std::int64_t>(o_.keepalive_s * 1e9)) {
       send(RdtCommand::start_realtime, 0);  // the stream stays alive even if a request was lost

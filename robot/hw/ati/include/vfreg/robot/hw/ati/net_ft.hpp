@@ -13,6 +13,7 @@
 
 #include "vfreg/robot/hw/ati/rdt.hpp"
 #include "vfreg/robot/hw/force_sensor.hpp"
+#include "vfreg/robot/hw/net/udp.hpp"
 #include "vfreg/robot/rt/latest_value.hpp"
 
 namespace vfreg::robot::ati {
@@ -65,7 +66,7 @@ class NetFtSensor final : public ForceSensor {
   void send(RdtCommand command, std::uint32_t count);
 
   NetFtOptions o_;
-  int fd_ = -1;
+  net::UdpSocket socket_;
   std::thread thread_;
   std::atomic<bool> running_{false};
   rt::LatestValue<Sample> latest_;

@@ -1,0 +1,75 @@
+#include "vfreg/robot/hw/dvrk/psm_arm.hpp"
+
+#include "vfreg/robot/rt/rt_thread.hpp"
+
+namespace vfreg::robot::dvrk {
+
+DvrkPsm::DvrkPsm(const StreamerLinkOptions& options, const PsmKinematics& kinematics)
+    : arm_(options), k_(kinematics) {
+  js_.count = 6;
+}
+
+std::string DvrkPsm::not_ready_reason() {
+  std::string why = arm_.not_ready_reason();
+  if (!why.empty()) return why;
+  const ArmFeedback& a = arm_.arm();
+  const std::string who = arm_.link().options().name;
+  if (a.measured_js_time <= 0.0) return who + ": measured_js not valid yet";
+  if (a.measured_js.count != 6)
+    return who + ": measured_js has " + std::to_string(a.measured_js.count) + " joints, a PSM 6";
+  return {};
+}
+
+Capabilities DvrkPsm::capabilities() const {
+  Capabilities c;
+  c.rate_hz = 1500.0;  // the console's arm loop
+  c.has_orientation = true;
+  c.servo_jp = true;
+  return c;
+}
+
+void DvrkPsm::read(double time) {
+  (void)time;
+  arm_.update();
+  const ArmFeedback& a = arm_.arm();
+  const bool valid = arm_.fresh() && a.measured_js_time > 0.0 && a.measured_js.count == 6;
+  if (!valid) {
+    time_ = 0.0;
+    return;
+  }
+  js_ = a.measured_js;
+  const Vec6 q = js_.position.head<6>();
+  const Vec6 v = k_.jacobian(q, &measured_cp_) * js_.velocity.head<6>();
+  measured_cv_.linear = v.head<3>();
+  measured_cv_.angular = v.tail<3>();
+  time_ = a.measured_js_time;
+}
+
+Status DvrkPsm::servo_jp(const JointVector& goal) {
+  if (!goal.head<6>().allFinite()) return Status::invalid;
+  if (arm_.state() != OperatingState::enabled) return Status::not_ready;
+  const std::int64_t t = rt::monotonic_ns();
+  if (have_goal_ && t > goal_ns_) {
+    goal_velocity_.head<6>() = (goal.head<6>() - goal_.head<6>()) / (static_cast<double>(t - goal_ns_) * 1e-9);
+  } else {
+    goal_velocity_.setZero();
+  }
+  goal_ = goal;
+  goal_ns_ = t;
+  have_goal_ = true;
+  return Status::ok;
+}
+
+void DvrkPsm::write(double time) {
+  (void)time;
+  if (!have_goal_ || !commanding_) return;
+  ArmCommand c;
+  c.kind = ArmCommand::Kind::servo_jp;
+  c.joints = 6;
+  c.a = goal_;
+  c.b = goal_velocity_;
+  c.written_ns = rt::monotonic_ns();
+  arm_.link().command(c);
+}
+
+}  // namespace vfreg::robot::dvrk

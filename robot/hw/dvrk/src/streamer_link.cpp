@@ -1,0 +1,157 @@
+#include "vfreg/robot/hw/dvrk/streamer_link.hpp"
+
+#include <chrono>
+#include <cmath>
+
+namespace vfreg::robot::dvrk {
+namespace {
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string encode(const ArmCommand& c) {
+  switch (c.kind) {
+    case ArmCommand::Kind::servo_jp: return encode_servo_jp(c.a, c.b, c.joints);
+    case ArmCommand::Kind::servo_jf: return encode_servo_jf(c.a, c.joints);
+    case ArmCommand::Kind::servo_ci: return encode_servo_ci(c.impedance);
+    case ArmCommand::Kind::none: break;
+  }
+  return {};
+}
+
+}  // namespace
+
+StreamerLink::StreamerLink(const StreamerLinkOptions& options) : o_(options) {
+  const std::string what = o_.flag + " " + o_.listen;
+  socket_.bind(net::resolve(o_.listen, what), what + " (" + o_.name + ")");
+  socket_.set_receive_timeout(0.01);  // the receive thread wakes at least every 10 ms
+  socket_.set_receive_buffer(1 << 20);
+}
+
+StreamerLink::~StreamerLink() { stop(); }
+
+void StreamerLink::start() {
+  if (running_.exchange(true)) return;
+  rx_ = std::thread([this] { receive_loop(); });
+  tx_ = std::thread([this] { send_loop(); });
+}
+
+void StreamerLink::stop() {
+  if (!running_.exchange(false)) return;
+  if (rx_.joinable()) rx_.join();
+  if (tx_.joinable()) tx_.join();
+}
+
+void StreamerLink::receive_loop() {
+  // The streamer's datagrams are one command each (well under 1 KiB); 8 KiB takes any sane one,
+  // so that an oversized one is seen whole and counted rather than parsed in part.
+  static constexpr std::size_t kBuffer = 8192;
+  std::string buf(kBuffer, '\0');
+  StampedFeedback state;
+  bool stale = false;
+  double last_js = 0.0;
+  std::int64_t window_start = now_ns();
+  std::uint64_t window_count = 0;
+  const auto stale_ns = static_cast<std::int64_t>(o_.stale_s * 1e9);
+  while (running_.load()) {
+    net::Endpoint from;
+    bool truncated = false;
+    const long n = socket_.receive(buf.data(), buf.size(), &from, &truncated);
+    const std::int64_t t = now_ns();
+    if (t - window_start >= 1'000'000'000) {
+      rate_hz_.store(static_cast<double>(window_count) * 1e9 / static_cast<double>(t - window_start));
+      window_start = t;
+      window_count = 0;
+    }
+    if (state.received_ns != 0 && !stale && t - state.received_ns > stale_ns) {
+      stale = true;
+      stale_trips_.fetch_add(1, std::memory_order_relaxed);
+    }
+    if (n < 0) continue;
+    if (truncated) {
+      oversized_.fetch_add(1, std::memory_order_relaxed);
+      continue;
+    }
+    const double js_before = state.arm.measured_js_time;
+    const Parsed p = parse_datagram(std::string_view(buf.data(), static_cast<std::size_t>(n)), state.arm);
+    if (p == Parsed::malformed) {
+      malformed_.fetch_add(1, std::memory_order_relaxed);
+      continue;
+    }
+    if (p == Parsed::unknown) {
+      unknown_.fetch_add(1, std::memory_order_relaxed);
+      continue;
+    }
+    // The stream's source is where commands go (it changes when the console restarts).
+    streamer_.write(from);
+    streamer_known_.store(true, std::memory_order_release);
+    const double js = state.arm.measured_js_time;
+    if (js != js_before && js > 0.0) {
+      if (last_js > 0.0 && js < last_js) {
+        reordered_.fetch_add(1, std::memory_order_relaxed);
+        state.arm.measured_js_time = js_before;  // keep the newer one
+      } else {
+        const double gap = last_js > 0.0 ? js - last_js : 0.0;
+        if (gap > 1.5 * o_.expected_period_s)
+          lost_.fetch_add(static_cast<std::uint64_t>(std::lround(gap / o_.expected_period_s)) - 1,
+                          std::memory_order_relaxed);
+        last_js = js;
+      }
+    }
+    received_.fetch_add(1, std::memory_order_relaxed);
+    ++window_count;
+    stale = false;
+    state.received_ns = t;
+    feedback_.write(state);
+  }
+}
+
+void StreamerLink::send_loop() {
+  using clock = std::chrono::steady_clock;
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / o_.command_rate_hz));
+  const auto hold_ns = static_cast<std::int64_t>(o_.command_hold_s * 1e9);
+  auto next = clock::now();
+  ArmCommand c;
+  net::Endpoint to;
+  std::int64_t last_sent = 0;
+  while (running_.load()) {
+    next += period;
+    std::this_thread::sleep_until(next);
+    if (clock::now() - next > 10 * period) next = clock::now();  // after a stall, no burst
+    command_.read(c);
+    if (c.kind == ArmCommand::Kind::none || c.written_ns == last_sent ||
+        now_ns() - c.written_ns > hold_ns || !streamer_known_.load(std::memory_order_acquire))
+      continue;
+    streamer_.read(to);
+    const std::string d = encode(c);
+    if (d.empty()) {
+      encode_failures_.fetch_add(1, std::memory_order_relaxed);
+    } else if (socket_.send_to(d.data(), d.size(), to)) {
+      sent_.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      send_failures_.fetch_add(1, std::memory_order_relaxed);
+    }
+    last_sent = c.written_ns;
+  }
+}
+
+LinkStats StreamerLink::stats() const {
+  LinkStats s;
+  s.received = received_.load();
+  s.malformed = malformed_.load();
+  s.unknown = unknown_.load();
+  s.oversized = oversized_.load();
+  s.lost = lost_.load();
+  s.reordered = reordered_.load();
+  s.stale_trips = stale_trips_.load();
+  s.sent = sent_.load();
+  s.send_failures = send_failures_.load();
+  s.encode_failures = encode_failures_.load();
+  s.rate_hz = rate_hz_.load();
+  return s;
+}
+
+}  // namespace vfreg::robot::dvrk
