@@ -2,14 +2,20 @@
 # link — never the registration engine, the fixture pipeline, TBB or CHOLMOD (tested).
 add_library(vfreg_robot_app STATIC src/config.cpp src/robot_process.cpp src/recording.cpp
                                    src/metrics.cpp src/server_link.cpp src/scenario.cpp
-                                   src/scan_region.cpp src/console.cpp)
+                                   src/scan_region.cpp src/console.cpp src/tissue.cpp
+                                   src/backend.cpp src/stage_server.cpp)
 target_include_directories(vfreg_robot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vfreg_robot_app
   PUBLIC vfreg::robot_teleop vfreg::robot_rt vfreg::robot_sim vfreg::robot_model vfreg::phantom
+         vfreg::robot_dvrk vfreg::robot_ati vfreg::robot_cartesian
          vfreg::fixture_link vfreg::geometry
-  PRIVATE tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json spdlog::spdlog vfreg::warnings)
+         nlohmann_json::nlohmann_json
+  PRIVATE tomlplusplus::tomlplusplus spdlog::spdlog vfreg::warnings)
 add_executable(vfreg-robot src/main.cpp)
 target_link_libraries(vfreg-robot PRIVATE vfreg_robot_app CLI11::CLI11 spdlog::spdlog vfreg::warnings)
 if(VFREG_CYCLE_HOOKS)
   target_link_libraries(vfreg-robot PRIVATE vfreg::robot_rt_hooks)
 endif()
+# vfreg-stage-sim: the simulated Cartesian stage behind vfreg's stage protocol (a real socket).
+add_executable(vfreg-stage-sim src/stage_sim_main.cpp)
+target_link_libraries(vfreg-stage-sim PRIVATE vfreg_robot_app CLI11::CLI11 vfreg::warnings)

@@ -40,6 +40,46 @@ void non_negative(double v, const char* name) {
   if (!(v >= 0.0) || !std::isfinite(v)) throw ConfigError(std::string(name) + ": must be >= 0");
 }
 
+void validate_hardware(const RobotConfig& c) {
+  const bool hw = c.backend != "sim";
+  if (c.backend == "dvrk" && c.dvrk_psm_listen.empty())
+    throw ConfigError("--backend dvrk: needs --dvrk-psm-listen HOST:PORT (the PSM streamer's ip/port)");
+  if (c.backend == "dvrk" && c.slave != "psm") throw ConfigError("--backend dvrk: the slave is the PSM");
+  if (c.backend == "cartesian" && c.stage.empty())
+    throw ConfigError("--backend cartesian: needs --stage HOST:PORT");
+  if (c.backend == "cartesian" && c.slave != "stage")
+    throw ConfigError("--backend cartesian: the slave is the stage (--slave stage)");
+  if (c.backend != "dvrk" && !c.dvrk_psm_listen.empty())
+    throw ConfigError("--dvrk-psm-listen: only with --backend dvrk");
+  if (!hw && !c.dvrk_mtm_listen.empty())
+    throw ConfigError("--dvrk-mtm-listen: only with --backend dvrk or cartesian");
+  if (c.backend != "cartesian" && !c.stage.empty()) throw ConfigError("--stage: only with --backend cartesian");
+  if (!hw && !c.ati.empty()) throw ConfigError("--ati: only with --backend dvrk or cartesian");
+  const bool counts = c.ati_counts_per_force != 0.0 || c.ati_counts_per_torque != 0.0;
+  if (!c.ati.empty()) {
+    if (counts && !c.ati_calibration.empty())
+      throw ConfigError("--ati: give the counts or --ati-calibration, not both");
+    if (!counts && c.ati_calibration.empty())
+      throw ConfigError("--ati: needs --ati-counts-per-force and --ati-counts-per-torque, or --ati-calibration");
+    if (counts) {
+      positive(c.ati_counts_per_force, "--ati-counts-per-force");
+      positive(c.ati_counts_per_torque, "--ati-counts-per-torque");
+    }
+  } else if (counts || !c.ati_calibration.empty() || c.ati_bias) {
+    throw ConfigError("--ati-*: needs --ati HOST:PORT");
+  }
+  for (double v : c.ati_tool)
+    if (!std::isfinite(v)) throw ConfigError("ati_tool: not finite");
+  positive(c.dvrk_command_rate_hz, "dvrk_command_rate");
+  if (c.dvrk_command_rate_hz > 2000.0) throw ConfigError("dvrk_command_rate: at most 2000 Hz");
+  positive(c.dvrk_period_s, "dvrk_period");
+  positive(c.stale_s, "stale");
+  positive(c.ready_timeout_s, "ready_timeout");
+  // Force control needs a force sensor: the dVRK streams none of its own.
+  if (c.backend == "dvrk" && c.ati.empty() && (c.scenario == "explore" || c.scenario == "full"))
+    throw ConfigError("--scenario " + c.scenario + " with --backend dvrk: needs --ati (force control)");
+}
+
 }  // namespace
 
 void load_toml(const std::string& path, RobotConfig& c) {
@@ -54,7 +94,10 @@ void load_toml(const std::string& path, RobotConfig& c) {
       "scan_region", "scan_margin", "duration_s", "out_scan", "out_plan", "record", "report", "stats",
       "server", "model", "token_file", "tls_ca", "vf", "force", "scale", "tissue_stiffness",
       "stiffness", "placement", "placement_yaw", "realtime", "console", "trace_trim", "watch_backoff",
-      "update_timeout", "stale_cycles", "log_level", "operator"};
+      "update_timeout", "stale_cycles", "log_level", "operator", "dvrk_psm_listen",
+      "dvrk_mtm_listen", "dvrk_command_rate", "dvrk_period", "ati", "ati_counts_per_force",
+      "ati_counts_per_torque", "ati_calibration", "ati_bias", "ati_tool", "stage", "stale",
+      "ready_timeout"};
   for (const auto& [k, v] : t) {
     bool ok = false;
     for (const char* name : known) ok |= k.str() == name;
@@ -93,6 +136,19 @@ void load_toml(const std::string& path, RobotConfig& c) {
   take(t, "update_timeout", c.update_timeout_s);
   take(t, "stale_cycles", c.stale_cycles);
   take(t, "log_level", c.log_level);
+  take(t, "dvrk_psm_listen", c.dvrk_psm_listen);
+  take(t, "dvrk_mtm_listen", c.dvrk_mtm_listen);
+  take(t, "dvrk_command_rate", c.dvrk_command_rate_hz);
+  take(t, "dvrk_period", c.dvrk_period_s);
+  take(t, "ati", c.ati);
+  take(t, "ati_counts_per_force", c.ati_counts_per_force);
+  take(t, "ati_counts_per_torque", c.ati_counts_per_torque);
+  take(t, "ati_calibration", c.ati_calibration);
+  take(t, "ati_bias", c.ati_bias);
+  take(t, "ati_tool", c.ati_tool);
+  take(t, "stage", c.stage);
+  take(t, "stale", c.stale_s);
+  take(t, "ready_timeout", c.ready_timeout_s);
   if (const toml::node* n = t.get("operator")) {
     const toml::table* o = n->as_table();
     if (!o) throw ConfigError("operator: expected a table");
@@ -152,9 +208,7 @@ void validate(const RobotConfig& c) {
   if ((c.scenario == "full") && (c.server.empty() || c.model.empty()))
     throw ConfigError("--scenario full: needs --server and --model");
   if (!c.model.empty() && c.server.empty()) throw ConfigError("--model: needs --server");
-  if (c.backend != "sim")
-    throw ConfigError("--backend " + c.backend +
-                      ": this build has the simulated backend only (hardware backends: issue 13)");
+  validate_hardware(c);
 }
 
 }  // namespace vfreg::robot::app

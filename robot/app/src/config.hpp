@@ -51,6 +51,18 @@ struct RobotConfig {
   int stale_cycles = 20;              // device data unchanged this many cycles: FAULT
   OperatorConfig op;
   std::string log_level = "info";
+  // Hardware (--backend dvrk | cartesian).
+  std::string dvrk_psm_listen, dvrk_mtm_listen;  // HOST:PORT the console's streamers send to
+  double dvrk_command_rate_hz = 500.0;  // commands a second at most (the streamer's 1/Period)
+  double dvrk_period_s = 0.002;         // the streamers' Period, for the loss count
+  std::string ati;                      // HOST:PORT of a Net F/T
+  double ati_counts_per_force = 0.0, ati_counts_per_torque = 0.0;  // or the calibration file:
+  std::string ati_calibration;          // the sensor's netftapi2.xml
+  bool ati_bias = false;                // bias the sensor at start
+  std::array<double, 6> ati_tool{0, 0, 0, 0, 0, 0};  // probe tip in the sensor frame: mm, deg (xyz)
+  std::string stage;                    // HOST:PORT of a Cartesian stage (docs/stage-protocol.md)
+  double stale_s = 0.05;                // a device silent this long is stale
+  double ready_timeout_s = 30.0;        // how long to wait for the arms to be ready
 };
 
 // Reads `path` into `c` (unknown keys and wrong types are ConfigErrors naming the key).

@@ -1,7 +1,9 @@
-// vfreg-robot: the robot-side process. Runs the master/slave loops (simulated devices in this
-// build), renders the current fixture, explores the tissue under force control, and swaps new
-// fixture versions from vfreg-server in while it runs. Exit: 0 done, 2 bad config, 3 bad input
-// file, 5 server unreachable, 6 ended in FAULT (stats and report still written).
+// vfreg-robot: the robot-side process. Runs the master/slave loops on simulated devices or on
+// hardware (a dVRK console over sawSocketStreamer, a Cartesian stage over vfreg's stage protocol,
+// an ATI Net F/T), renders the current fixture, explores the tissue under force control, and
+// swaps new fixture versions from vfreg-server in while it runs. Exit: 0 done, 2 bad config,
+// 3 bad input file, 4 devices not ready in time, 5 server unreachable, 6 ended in FAULT (stats
+// and report still written).
 
 #include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
@@ -15,11 +17,21 @@ using namespace vfreg::robot::app;
 
 int main(int argc, char** argv) {
   RobotConfig c;
-  CLI::App cli{"vfreg-robot: the real-time robot process (simulated devices)"};
+  CLI::App cli{"vfreg-robot: the real-time robot process (simulated devices or dVRK / stage hardware)"};
   std::string config_file, vf = "on", region;
   cli.add_option("--config", config_file, "TOML file (keys: the flags' names with '_')");
   cli.add_option("--backend", c.backend, "sim | dvrk | cartesian");
-  cli.add_option("--slave", c.slave, "sim: psm | stage");
+  cli.add_option("--slave", c.slave, "psm | stage (cartesian: stage)");
+  cli.add_option("--dvrk-psm-listen", c.dvrk_psm_listen, "HOST:PORT the PSM's streamer sends to");
+  cli.add_option("--dvrk-mtm-listen", c.dvrk_mtm_listen, "HOST:PORT the MTM's streamer sends to");
+  cli.add_option("--dvrk-command-rate", c.dvrk_command_rate_hz, "dVRK commands a second at most");
+  cli.add_option("--ati", c.ati, "the Net F/T's HOST[:PORT] (RDT, default port 49152)");
+  cli.add_option("--ati-counts-per-force", c.ati_counts_per_force, "Net F/T counts per N");
+  cli.add_option("--ati-counts-per-torque", c.ati_counts_per_torque, "Net F/T counts per N·m");
+  cli.add_option("--ati-calibration", c.ati_calibration, "the sensor's netftapi2.xml");
+  cli.add_flag("--ati-bias", c.ati_bias, "bias the Net F/T at start");
+  cli.add_option("--stage", c.stage, "the Cartesian stage's HOST:PORT");
+  cli.add_option("--ready-timeout", c.ready_timeout_s, "seconds to wait for the devices");
   cli.add_option("--scenario", c.scenario, "explore | trace | full | hold");
   cli.add_option("--phantom", c.phantom, "the deformed tissue mesh (mm)");
   cli.add_option("--true-curve", c.true_curve, "the path the operator aims at (mm)");

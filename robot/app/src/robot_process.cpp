@@ -3,6 +3,8 @@
 #include <unistd.h>
 
 #include <sstream>
+
+#include "vfreg/robot/control/vf_law.hpp"
 #include <stdexcept>
 
 namespace vfreg::robot::app {
@@ -64,31 +66,44 @@ struct RobotProcess::MasterMlc final : rt::CycleTask {
   RobotProcess& p;
   Freshness fresh{rt::FaultReason::stale_master, 1};
   void cycle(const rt::CycleContext& c) override {
-    p.mtm_.read(c.time_s);
-    fresh.check(p.mtm_.measured_time(), p.o_.stale_cycles, p.fault_);
-    MasterState s;
-    s.p = p.mtm_.measured_cp().translation();
-    s.v = p.mtm_.measured_cv().linear;
-    s.force = p.mtm_.rendered_force();
-    s.time = c.time_s;
-    p.master_state_.write(s);
+    MasterArm& m = *p.master_;
+    m.read(c.time_s);
+    fresh.check(m.measured_time(), p.o_.stale_cycles, p.fault_);
+    if (m.operating_state() != OperatingState::enabled)
+      p.fault_.trip(rt::FaultReason::device_fault, rt::monotonic_ns(), 1);
     MasterCommand cmd;
     p.master_cmd_.read(cmd);
+    MasterState s;
+    s.p = m.measured_cp().translation();
+    s.v = m.measured_cv().linear;
+    // What the motors applied (sim), or what the console renders of the last spec (hardware).
+    s.force = p.master_ == &p.mtm_ ? p.mtm_.rendered_force()
+              : p.fault_.tripped()  ? Vec3::Zero()
+                                    : vf_force(cmd.spec, s.p, s.v);
+    s.time = c.time_s;
+    p.master_state_.write(s);
     if (p.fault_.tripped() || !cmd.spec.enabled) {
-      p.mtm_.servo_cf(Wrench{});
+      m.servo_cf(Wrench{});
     } else {
-      p.mtm_.servo_ci(cmd.spec);
+      m.servo_ci(cmd.spec);
     }
-    p.mtm_.write(c.time_s);
+    m.write(c.time_s);
   }
 };
 
-// The slave's LLC at 1 kHz (sim): integrate the arm under its last command and the tissue's
-// force, sample the F/T sensor, read the arm.
+// The slave's LLC at 1 kHz. Sim: integrate the arm under its last command and the tissue's
+// force, sample the F/T sensor, read the arm. Hardware: sample the sensor, read the arm, hand
+// its command to the backend (the device runs its own LLC).
 struct RobotProcess::SlaveLlc final : rt::CycleTask {
   explicit SlaveLlc(RobotProcess& p) : p(p) {}
   RobotProcess& p;
   void cycle(const rt::CycleContext& c) override {
+    if (!p.tissue_) {
+      p.force_->read(c.time_s);
+      p.slave_->read(c.time_s);
+      p.slave_->write(c.time_s);
+      return;
+    }
     const Vec3 tip = p.psm_ ? p.psm_->true_tip() : p.stage_->position();
     const Vec3 vel = p.psm_ ? p.psm_->true_tip_velocity() : p.stage_->velocity();
     const ContactState contact = p.tissue_->contact(tip, vel);
@@ -115,7 +130,7 @@ struct RobotProcess::ContactTask final : rt::CycleTask {
   RobotProcess& p;
   Freshness fresh{rt::FaultReason::stale_sensor, 3};
   void cycle(const rt::CycleContext& c) override {
-    const StampedWrench w = p.sensor_.measured_cf();
+    const StampedWrench w = p.force_->measured_cf();
     fresh.check(w.time, p.o_.stale_cycles, p.fault_);
     SlaveState& s = p.slave_state_;
     p.mlc_->measure(*p.slave_, &s.p, &s.v);
@@ -183,6 +198,8 @@ struct RobotProcess::SlaveMlcTask final : rt::CycleTask {
   Freshness fresh{rt::FaultReason::stale_slave, 5};
   void cycle(const rt::CycleContext& c) override {
     fresh.check(p.slave_->measured_time(), p.o_.stale_cycles, p.fault_);
+    if (p.slave_->operating_state() != OperatingState::enabled)
+      p.fault_.trip(rt::FaultReason::device_fault, rt::monotonic_ns(), 5);
     p.mlc_->update(p.slave_cmd_, p.slave_state_, c.dt_s);
   }
 };
@@ -200,12 +217,24 @@ RobotProcess::RobotProcess(ProcessOptions options)
       master_thread_(thread_options("vfreg-master", 1500, o_.realtime, 80)),
       slave_thread_(thread_options("vfreg-slave", 1000, o_.realtime, 80)),
       baseline_thread_(thread_options("vfreg-baseline", 1000, o_.realtime, 80)) {
+  master_ = o_.master ? o_.master : &mtm_;
   Pose T_base_task = Pose::Identity();
+  if (o_.slave) {
+    slave_ = o_.slave;
+    force_ = o_.sensor ? o_.sensor : &no_sensor_;
+  } else if (o_.psm) {
+    psm_ = std::make_unique<SimPsm>(PsmSimOptions{}, o_.psm_kinematics);
+    slave_ = psm_.get();
+    force_ = &sensor_;
+  } else {
+    stage_ = std::make_unique<SimStage>();
+    slave_ = stage_.get();
+    force_ = &sensor_;
+  }
+  slave_->read(0.0);
   if (o_.psm) {
-    psm_ = std::make_unique<SimPsm>();
-    psm_->read(0.0);
     // The task frame: at the tool's start, z back up the shaft (out of the tissue below it).
-    const Pose T0 = psm_->measured_cp();
+    const Pose T0 = slave_->measured_cp();
     const Vec3 z = -T0.linear().col(2);
     Mat3 R;
     R.col(2) = z;
@@ -213,25 +242,24 @@ RobotProcess::RobotProcess(ProcessOptions options)
     R.col(1) = z.cross(R.col(0));
     T_base_task.linear() = R;
     T_base_task.translation() = T0.translation();
-    slave_ = psm_.get();
-    mlc_ = std::make_unique<PsmSlaveMlc>(*psm_, psm_->kinematics(), T_base_task);
+    mlc_ = std::make_unique<PsmSlaveMlc>(*slave_, o_.psm_kinematics, T_base_task);
   } else {
-    stage_ = std::make_unique<SimStage>();
-    slave_ = stage_.get();
-    mlc_ = std::make_unique<StageSlaveMlc>(*stage_);
+    mlc_ = std::make_unique<StageSlaveMlc>(*slave_);
   }
   geometry::TriangleMesh base = o_.tissue_task_m;
   base.vertices = (base.vertices * T_base_task.linear().transpose()).rowwise() +
                   T_base_task.translation().transpose();
   base.vertex_normals.resize(0, 3);
   base.face_normals.resize(0, 3);
-  tissue_ = std::make_unique<PhantomContact>(std::move(base), o_.contact);
+  if (!o_.slave) tissue_ = std::make_unique<PhantomContact>(std::move(base), o_.contact);
   if (o_.plan) {
     scan_ = std::make_unique<ScanController>(*o_.plan, o_.tissue_top_z_m, o_.scan);
     teleop_.set_scan(scan_.get());
   }
-  tasks_.push_back(std::make_unique<MasterLlc>(*this));
-  master_thread_.add(tasks_.back().get(), &master_llc_stats_, 1);
+  if (master_ == &mtm_) {  // a real master runs its own LLC
+    tasks_.push_back(std::make_unique<MasterLlc>(*this));
+    master_thread_.add(tasks_.back().get(), &master_llc_stats_, 1);
+  }
   tasks_.push_back(std::make_unique<MasterMlc>(*this));
   master_thread_.add(tasks_.back().get(), &master_mlc_stats_, 3);
   tasks_.push_back(std::make_unique<SlaveLlc>(*this));
@@ -267,6 +295,7 @@ void RobotProcess::stop() {
 }
 
 void RobotProcess::start_operator(geometry::Points path_master, const OperatorOptions& o) {
+  if (master_ != &mtm_) throw std::logic_error("start_operator: the master is real");
   if (operator_owned_) throw std::logic_error("start_operator: once per run");
   operator_owned_ = std::make_unique<OperatorModel>(std::move(path_master), o);
   operator_t0_.store(loop_time());

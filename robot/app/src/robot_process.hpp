@@ -31,6 +31,12 @@ namespace vfreg::robot::app {
 
 struct ProcessOptions {
   bool psm = true;                          // slave: PSM (else the Cartesian stage)
+  // Hardware in place of the simulators, owned by the caller and started before the process is
+  // built (a PSM's task frame and its MLC start from its measured state). Null: simulated.
+  MasterArm* master = nullptr;   // a real master: the surgeon's hand moves it, no operator model
+  SlaveArm* slave = nullptr;     // a real slave: no simulated tissue; `psm` picks its MLC
+  ForceSensor* sensor = nullptr; // with a real slave; null: none (zero force, always valid)
+  PsmKinematics psm_kinematics = PsmKinematics::large_needle_driver();
   geometry::TriangleMesh tissue_task_m;     // the simulated tissue, task frame, m
   ContactOptions contact;
   TeleOpOptions teleop;
@@ -92,7 +98,7 @@ class RobotProcess {
   void stall_slave(bool s);   // the slave arm stops delivering data
   void freeze_slave_thread(bool f) { slave_thread_.freeze(f); }
   const Pose& T_base_task() const { return mlc_->T_base_task(); }
-  SimPsm* psm() { return psm_.get(); }
+  SimPsm* psm() { return psm_.get(); }  // null unless simulated
   SimStage* stage() { return stage_.get(); }
   SimForceSensor& sensor() { return sensor_; }
 
@@ -108,12 +114,22 @@ class RobotProcess {
   };
 
   ProcessOptions o_;
-  // Devices (sim).
+  // A force sensor for a real slave without one: zero force, valid at every read.
+  struct NoForceSensor final : ForceSensor {
+    double time = 0.0;
+    double rate_hz() const override { return 1000.0; }
+    void read(double t) override { time = t; }
+    StampedWrench measured_cf() const override { return {Wrench{}, time}; }
+  };
+  // Devices: the simulators, or what the options lent.
   SimMtm mtm_;
+  MasterArm* master_ = nullptr;
   std::unique_ptr<SimPsm> psm_;
   std::unique_ptr<SimStage> stage_;
   SlaveArm* slave_ = nullptr;
   SimForceSensor sensor_;
+  NoForceSensor no_sensor_;
+  ForceSensor* force_ = nullptr;
   std::unique_ptr<PhantomContact> tissue_;
   std::unique_ptr<OperatorModel> operator_owned_;
   std::atomic<OperatorModel*> operator_{nullptr};

@@ -8,12 +8,14 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "backend.hpp"
 #include "console.hpp"
 #include "metrics.hpp"
 #include "recording.hpp"
 #include "robot_process.hpp"
 #include "scan_region.hpp"
 #include "server_link.hpp"
+#include "tissue.hpp"
 #include "vfreg/geometry/io/io.hpp"
 #include "vfreg/phantom/phantom.hpp"
 #include "vfreg/robot/rt/cycle_guard.hpp"
@@ -25,45 +27,6 @@ using nlohmann::json;
 
 namespace {
 
-struct InputError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
-struct Tissue {
-  geometry::TriangleMesh mesh_mm;  // the deformed tissue the simulator touches (its own frame)
-  geometry::Points curve_mm;       // the true path on it (empty when unknown)
-};
-
-Tissue load_tissue(const RobotConfig& c) {
-  Tissue t;
-  try {
-    if (c.phantom.empty()) {
-      const phantom::Phantom ph = phantom::make_phantom();
-      t.mesh_mm = ph.deformed_mesh();
-      t.curve_mm = ph.curve_deformed;
-    } else {
-      t.mesh_mm = geometry::read_mesh(c.phantom);
-    }
-    if (!c.true_curve.empty()) t.curve_mm = geometry::read_curve(c.true_curve);
-  } catch (const std::exception& e) {
-    throw InputError(e.what());
-  }
-  if (t.mesh_mm.face_count() == 0) throw InputError("--phantom: the mesh has no triangles");
-  geometry::compute_normals(t.mesh_mm);
-  return t;
-}
-
-// Default placement: the tissue's XY centre under the tool, its top a clearance below the probe.
-Placement place(const Tissue& t, const RobotConfig& c, double probe_radius_m) {
-  Placement p;
-  const double yaw = c.placement_yaw_deg * M_PI / 180.0;
-  p.R = Eigen::AngleAxisd(yaw, Vec3::UnitZ()).toRotationMatrix();
-  const geometry::Points v = (t.mesh_mm.vertices * 1e-3) * p.R.transpose();
-  const Vec3 lo = v.colwise().minCoeff().transpose(), hi = v.colwise().maxCoeff().transpose();
-  p.t = Vec3(-(lo.x() + hi.x()) / 2, -(lo.y() + hi.y()) / 2, -hi.z() - probe_radius_m - 0.005) +
-        Vec3(c.placement_mm[0], c.placement_mm[1], c.placement_mm[2]) * 1e-3;
-  return p;
-}
 
 // The raster's waypoints (Fig. 12a) in the tissue's frame, mm, at the height of its top.
 void write_plan(const std::string& path, const RasterPlan& plan, const Placement& p,
@@ -171,7 +134,7 @@ OperatorOptions operator_options(const RobotConfig& c) {
 int run(const RobotConfig& c) {
   Tissue tissue;
   try {
-    tissue = load_tissue(c);
+    tissue = load_tissue(c.phantom, c.true_curve);
     if ((c.scenario == "trace" || c.scenario == "full") && tissue.curve_mm.rows() < 2)
       throw InputError("--scenario " + c.scenario + " needs the true curve (--true-curve)");
   } catch (const InputError& e) {
@@ -185,7 +148,7 @@ int run(const RobotConfig& c) {
   po.realtime = c.realtime;
   po.stale_cycles = c.stale_cycles;
   po.contact.stiffness_N_m = c.tissue_stiffness_N_m;
-  const Placement placement = place(tissue, c, po.contact.probe_radius_m);
+  const Placement placement = place(tissue, c.placement_mm, c.placement_yaw_deg, po.contact.probe_radius_m);
   po.tissue_task_m = tissue.mesh_mm;
   po.tissue_task_m.vertices = placement.to_task(tissue.mesh_mm.vertices);
   po.tissue_top_z_m = po.tissue_task_m.vertices.col(2).maxCoeff();
@@ -208,6 +171,27 @@ int run(const RobotConfig& c) {
   const geometry::MeshClosestPoint truth(po.tissue_task_m);
   const geometry::Points curve_task =
       tissue.curve_mm.rows() ? placement.to_task(tissue.curve_mm) : geometry::Points();
+
+  std::unique_ptr<Backend> backend;
+  try {
+    backend = std::make_unique<Backend>(c);
+  } catch (const std::exception& e) {  // a bad address, a port taken, a bad calibration file
+    std::fprintf(stderr, "vfreg-robot: %s\n", e.what());
+    return 2;
+  }
+  if (backend->hardware()) {
+    backend->start();
+    std::string why;
+    if (!backend->wait_ready(c.ready_timeout_s, &why)) {
+      std::fprintf(stderr, "vfreg-robot: not ready after %.0f s: %s\n", c.ready_timeout_s, why.c_str());
+      return 4;
+    }
+    spdlog::info("devices ready");
+    po.master = backend->master();
+    po.slave = backend->slave();
+    po.sensor = backend->sensor();
+    po.psm_kinematics = backend->psm_kinematics();
+  }
 
   std::unique_ptr<RobotProcess> robot;
   std::unique_ptr<ServerLink> link;
@@ -294,7 +278,11 @@ int run(const RobotConfig& c) {
     for (Eigen::Index i = 0; i < path.rows(); ++i)
       master_path.row(i) = (m0 + (path.row(i).transpose() - s0) / c.scale).transpose();
     const double t0 = robot->loop_time();
-    robot->start_operator(master_path, operator_options(c));
+    if (!backend->master()) {
+      robot->start_operator(master_path, operator_options(c));
+    } else {
+      spdlog::info("trace: the master is real; trace the curve by hand");
+    }
     // Until the slave is into the curve's end zone, or 2 s after the operator meant to be there.
     const CurveProjection along(path);
     const double end_zone = along.end_zone(c.trace_trim_mm * 1e-3);
@@ -359,8 +347,13 @@ int run(const RobotConfig& c) {
     } else {
       run_until(*robot, cap > 0.0 ? cap : 5.0, contacts, records, [] { return false; });
     }
+    // As the sensor gives it: the loops hold it in the task frame.
+    const Mat3 R_bt = robot->T_base_task().linear();
     std::vector<double> fx, fy, fz;
-    for (const RecordSample& r : records) fx.push_back(r.slave_force.x()), fy.push_back(r.slave_force.y()), fz.push_back(r.slave_force.z());
+    for (const RecordSample& r : records) {
+      const Vec3 f = R_bt * r.slave_force;
+      fx.push_back(f.x()), fy.push_back(f.y()), fz.push_back(f.z());
+    }
     const MeanSd x = mean_sd(fx), y = mean_sd(fy), z = mean_sd(fz);
     report["hold"] = {{"slave_drift_mm", (robot->status().slave_p - p0).norm() * 1e3},
                       {"force_mean_N", {x.mean, y.mean, z.mean}},
@@ -368,6 +361,7 @@ int run(const RobotConfig& c) {
   }
   if (link) link->stop();
   robot->stop();
+  backend->stop();
   robot->drain(&contacts, &records);
 
   // Outputs, then the figures.
@@ -390,11 +384,13 @@ int run(const RobotConfig& c) {
                  {"locks_in_cycles", rt::hooks_installed() ? json(counts.locks - locks_before) : json(nullptr)},
                  {"fixture_swaps", robot->fixtures().swaps()},
                  {"dropped_samples", robot->dropped_samples()},
+                 {"devices", backend->devices_json()},
                  {"granted", {{"mlockall", pg.mlockall}, {"threads", robot->grants()}}}};
       write_json(c.stats, st);
     }
     report["scenario"] = c.scenario;
     report["slave"] = c.slave;
+    report["backend"] = c.backend;
     report["loop_time_s"] = robot->loop_time();
     report["fault"] = robot->fault().tripped() ? rt::to_string(robot->fault().reason()) : "none";
     if (!c.report.empty()) write_json(c.report, report);

@@ -128,21 +128,4 @@ Wrench to_tip(const Wrench& s, const Pose& T_sensor_tip) {
   return {R.transpose() * s.force, R.transpose() * (s.torque - p.cross(s.force))};
 }
 
-bool SequenceTracker::accept(std::uint32_t sequence) {
-  if (!started_) {
-    started_ = true;
-    last_ = sequence;
-    return true;
-  }
-  const auto ahead = static_cast<std::int32_t>(sequence - last_);  // modulo 2³²
-  if (ahead > 0) {
-    lost_ += static_cast<std::uint64_t>(ahead - 1);
-    last_ = sequence;
-    return true;
-  }
-  ++reordered_;  // late or repeated: counted as lost when its successor came, so not lost after all
-  if (ahead < 0 && lost_ > 0) --lost_;
-  return false;
-}
-
 }  // namespace vfreg::robot::ati

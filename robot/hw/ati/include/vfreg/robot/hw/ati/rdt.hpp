@@ -10,6 +10,7 @@
 #include <optional>
 #include <string>
 
+#include "vfreg/robot/hw/net/sequence.hpp"
 #include "vfreg/robot/hw/types.hpp"
 
 namespace vfreg::robot::ati {
@@ -67,19 +68,7 @@ std::array<std::int32_t, 6> to_counts(const Wrench& w, const Calibration& c);
 // the tip's frame: f_t = Rᵀ·f, τ_t = Rᵀ·(τ − p × f). RT-safe.
 Wrench to_tip(const Wrench& at_sensor, const Pose& T_sensor_tip);
 
-// Lost and out-of-order records from their RDT sequence numbers (modulo 2³²). RT-safe.
-class SequenceTracker {
- public:
-  // True when the record is newer than every one before it (use it); false: late, drop it.
-  bool accept(std::uint32_t sequence);
-  std::uint64_t lost() const { return lost_; }
-  std::uint64_t reordered() const { return reordered_; }
-  void restart() { started_ = false; }  // a new stream: its numbering starts again
-
- private:
-  bool started_ = false;
-  std::uint32_t last_ = 0;
-  std::uint64_t lost_ = 0, reordered_ = 0;
-};
+// Lost and out-of-order records from their RDT sequence numbers (net/sequence.hpp).
+using net::SequenceTracker;
 
 }  // namespace vfreg::robot::ati

@@ -1,0 +1,178 @@
+#include "backend.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <thread>
+
+#include "vfreg/robot/hw/ati/net_ft.hpp"
+#include "vfreg/robot/hw/cartesian/stage_client.hpp"
+#include "vfreg/robot/hw/dvrk/mtm_arm.hpp"
+#include "vfreg/robot/hw/dvrk/psm_arm.hpp"
+
+namespace vfreg::robot::app {
+namespace {
+
+dvrk::StreamerLinkOptions link_options(const RobotConfig& c, const char* name, const char* flag,
+                                       const std::string& listen) {
+  dvrk::StreamerLinkOptions o;
+  o.name = name;
+  o.flag = flag;
+  o.listen = listen;
+  o.stale_s = c.stale_s;
+  o.command_rate_hz = c.dvrk_command_rate_hz;
+  o.expected_period_s = c.dvrk_period_s;
+  return o;
+}
+
+ati::NetFtOptions ati_options(const RobotConfig& c) {
+  ati::NetFtOptions o;
+  const std::size_t colon = c.ati.rfind(':');
+  o.host = colon == std::string::npos ? c.ati : c.ati.substr(0, colon);
+  if (colon != std::string::npos) {
+    const std::string port = c.ati.substr(colon + 1);
+    if (port.empty() || port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5)
+      throw ConfigError("--ati " + c.ati + ": the port is not a number");
+    o.port = std::stoi(port);
+  }
+  if (!c.ati_calibration.empty()) {
+    try {
+      o.calibration = ati::read_calibration_xml(c.ati_calibration);
+    } catch (const std::exception& e) {
+      throw ConfigError(std::string("--ati-calibration: ") + e.what());
+    }
+  } else {
+    o.calibration.counts_per_force = c.ati_counts_per_force;
+    o.calibration.counts_per_torque = c.ati_counts_per_torque;
+  }
+  const auto& t = c.ati_tool;  // the probe tip in the sensor frame: mm and degrees (x, y, z)
+  o.T_sensor_tip = Pose::Identity();
+  o.T_sensor_tip.linear() = (Eigen::AngleAxisd(t[5] * M_PI / 180, Vec3::UnitZ()) *
+                             Eigen::AngleAxisd(t[4] * M_PI / 180, Vec3::UnitY()) *
+                             Eigen::AngleAxisd(t[3] * M_PI / 180, Vec3::UnitX()))
+                                .toRotationMatrix();
+  o.T_sensor_tip.translation() = Vec3(t[0], t[1], t[2]) * 1e-3;
+  o.bias_at_start = c.ati_bias;
+  o.stale_s = c.stale_s;
+  return o;
+}
+
+nlohmann::json entry(const std::string& name, std::uint64_t received, std::uint64_t malformed,
+                     std::uint64_t lost, std::uint64_t reordered, std::uint64_t stale_trips,
+                     double rate_hz) {
+  return {{"name", name},         {"received", received},       {"malformed", malformed},
+          {"lost", lost},         {"reordered", reordered},     {"stale_trips", stale_trips},
+          {"rate_hz", rate_hz}};
+}
+
+}  // namespace
+
+struct Backend::Devices {
+  std::unique_ptr<dvrk::DvrkPsm> psm;
+  std::unique_ptr<dvrk::DvrkMtm> mtm;
+  std::unique_ptr<cartesian::StageClient> stage;
+  std::unique_ptr<ati::NetFtSensor> ft;
+};
+
+Backend::Backend(const RobotConfig& c) : d_(std::make_unique<Devices>()) {
+  if (c.backend == "dvrk")
+    d_->psm = std::make_unique<dvrk::DvrkPsm>(link_options(c, "PSM1", "--dvrk-psm-listen", c.dvrk_psm_listen));
+  if (!c.dvrk_mtm_listen.empty())
+    d_->mtm = std::make_unique<dvrk::DvrkMtm>(link_options(c, "MTMR", "--dvrk-mtm-listen", c.dvrk_mtm_listen));
+  if (c.backend == "cartesian") {
+    cartesian::StageClientOptions o;
+    o.address = c.stage;
+    o.stale_s = c.stale_s;
+    d_->stage = std::make_unique<cartesian::StageClient>(o);
+  }
+  if (!c.ati.empty()) d_->ft = std::make_unique<ati::NetFtSensor>(ati_options(c));
+}
+
+Backend::~Backend() { stop(); }
+
+bool Backend::hardware() const { return d_->psm || d_->stage; }
+
+void Backend::start() {
+  if (d_->psm) d_->psm->start();
+  if (d_->mtm) d_->mtm->start();
+  if (d_->stage) d_->stage->start();
+  if (d_->ft) d_->ft->start();
+}
+
+void Backend::stop() {
+  if (d_->psm) d_->psm->stop();
+  if (d_->mtm) d_->mtm->stop();
+  if (d_->stage) d_->stage->stop();
+  if (d_->ft) d_->ft->stop();
+}
+
+bool Backend::wait_ready(double timeout_s, std::string* why) {
+  using clock = std::chrono::steady_clock;
+  const auto start = clock::now();
+  auto said = start - std::chrono::seconds(10);
+  while (true) {
+    std::string reason;
+    if (d_->psm && reason.empty()) reason = d_->psm->not_ready_reason();
+    if (d_->mtm && reason.empty()) reason = d_->mtm->not_ready_reason();
+    if (d_->stage && reason.empty()) reason = d_->stage->not_ready_reason();
+    if (d_->ft && reason.empty()) {
+      d_->ft->read(1.0);
+      if (d_->ft->faulted())
+        reason = "Net F/T (--ati): " + std::string(d_->ft->stats().received ? "status error or stale" : "no records yet");
+    }
+    if (reason.empty()) return true;
+    if (why) *why = reason;
+    const auto now = clock::now();
+    if (now - start > std::chrono::duration<double>(timeout_s)) return false;
+    if (now - said > std::chrono::seconds(2)) {
+      spdlog::info("waiting for {}", reason);
+      said = now;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
+MasterArm* Backend::master() { return d_->mtm.get(); }
+
+SlaveArm* Backend::slave() {
+  if (d_->psm) return d_->psm.get();
+  return d_->stage.get();
+}
+
+ForceSensor* Backend::sensor() {
+  if (d_->ft) return d_->ft.get();
+  if (d_->stage) return &d_->stage->force();
+  return nullptr;
+}
+
+nlohmann::json Backend::devices_json() const {
+  nlohmann::json out = nlohmann::json::array();
+  for (const dvrk::StreamerLink* l : {d_->psm ? &d_->psm->link() : nullptr, d_->mtm ? &d_->mtm->link() : nullptr}) {
+    if (!l) continue;
+    const dvrk::LinkStats s = l->stats();
+    nlohmann::json e = entry(l->options().name, s.received, s.malformed, s.lost, s.reordered,
+                             s.stale_trips, s.rate_hz);
+    e["unknown"] = s.unknown;
+    e["oversized"] = s.oversized;
+    e["commands_sent"] = s.sent;
+    e["send_failures"] = s.send_failures;
+    e["encode_failures"] = s.encode_failures;
+    out.push_back(e);
+  }
+  if (d_->stage) {
+    const cartesian::StageStats s = d_->stage->stats();
+    nlohmann::json e = entry("stage", s.received, s.malformed, s.lost, s.reordered, s.stale_trips, s.rate_hz);
+    e["commands_sent"] = s.sent;
+    e["send_failures"] = s.send_failures;
+    out.push_back(e);
+  }
+  if (d_->ft) {
+    const ati::NetFtStats s = d_->ft->stats();
+    nlohmann::json e = entry("net_ft", s.received, s.malformed, s.lost, s.reordered, s.stale_trips, s.rate_hz);
+    e["status_errors"] = s.status_errors;
+    out.push_back(e);
+  }
+  return out;
+}
+
+}  // namespace vfreg::robot::app

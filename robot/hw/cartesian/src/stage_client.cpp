@@ -1,0 +1,209 @@
+#include "vfreg/robot/hw/cartesian/stage_client.hpp"
+
+#include <chrono>
+
+#include "vfreg/robot/rt/rt_thread.hpp"
+
+namespace vfreg::robot::cartesian {
+
+StageClient::StageClient(const StageClientOptions& options) : o_(options) {
+  const std::string what = "--stage " + o_.address;
+  socket_.connect(net::resolve(o_.address, what), what);
+  socket_.set_receive_timeout(0.01);
+  socket_.set_receive_buffer(1 << 20);
+}
+
+StageClient::~StageClient() { stop(); }
+
+void StageClient::start() {
+  if (running_.exchange(true)) return;
+  rx_ = std::thread([this] { receive_loop(); });
+  tx_ = std::thread([this] { send_loop(); });
+}
+
+void StageClient::stop() {
+  if (!running_.exchange(false)) return;
+  if (rx_.joinable()) rx_.join();
+  if (tx_.joinable()) tx_.join();
+}
+
+void StageClient::receive_loop() {
+  std::uint8_t buf[2048];
+  std::int64_t window_start = rt::monotonic_ns(), last_ns = 0;
+  std::uint64_t window_count = 0;
+  bool stale = false;
+  const auto stale_ns = static_cast<std::int64_t>(o_.stale_s * 1e9);
+  while (running_.load()) {
+    bool truncated = false;
+    const long n = socket_.receive(buf, sizeof buf, nullptr, &truncated);
+    const std::int64_t t = rt::monotonic_ns();
+    if (t - window_start >= 1'000'000'000) {
+      rate_hz_.store(static_cast<double>(window_count) * 1e9 / static_cast<double>(t - window_start));
+      window_start = t;
+      window_count = 0;
+    }
+    if (last_ns && !stale && t - last_ns > stale_ns) {
+      stale = true;
+      stale_trips_.fetch_add(1, std::memory_order_relaxed);
+    }
+    if (n < 0) continue;  // timeout, or the stage's port refused
+    const auto fb = truncated ? std::nullopt : decode_feedback(buf, static_cast<std::size_t>(n));
+    if (!fb) {
+      malformed_.fetch_add(1, std::memory_order_relaxed);
+      continue;
+    }
+    const bool newer = sequence_.accept(fb->sequence);
+    lost_.store(sequence_.lost(), std::memory_order_relaxed);
+    reordered_.store(sequence_.reordered(), std::memory_order_relaxed);
+    if (!newer) continue;
+    received_.fetch_add(1, std::memory_order_relaxed);
+    ++window_count;
+    stale = false;
+    last_ns = t;
+    latest_.write({*fb, t});
+  }
+}
+
+void StageClient::send_loop() {
+  using clock = std::chrono::steady_clock;
+  const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / o_.command_rate_hz));
+  const auto hold_ns = static_cast<std::int64_t>(o_.command_hold_s * 1e9);
+  const auto keepalive_ns = static_cast<std::int64_t>(o_.keepalive_s * 1e9);
+  auto next = clock::now();
+  LoopCommand lc;
+  std::int64_t last_written = 0, last_sent_ns = 0;
+  std::uint32_t sequence = 0;
+  while (running_.load()) {
+    next += period;
+    std::this_thread::sleep_until(next);
+    if (clock::now() - next > 10 * period) next = clock::now();
+    const std::int64_t now = rt::monotonic_ns();
+    if (const StateCommand s = send_state_.exchange(StateCommand{}); s != StateCommand{}) {
+      const auto b = encode(s, ++sequence);
+      (void)socket_.send(b.data(), b.size());
+    }
+    command_.read(lc);
+    Command c;
+    const bool loops = lc.written_ns != 0 && now - lc.written_ns <= hold_ns;
+    if (loops && lc.written_ns != last_written) {
+      c = lc.c;
+      last_written = lc.written_ns;
+    } else if (!loops && now - last_sent_ns >= keepalive_ns) {
+      c.mode = CommandMode::hold;  // keep-alive: the stage streams here and holds
+    } else {
+      continue;
+    }
+    c.sequence = ++sequence;
+    c.time = static_cast<double>(now) * 1e-9;
+    const auto b = encode(c);
+    if (socket_.send(b.data(), b.size())) {
+      sent_.fetch_add(1, std::memory_order_relaxed);
+    } else {
+      send_failures_.fetch_add(1, std::memory_order_relaxed);
+    }
+    last_sent_ns = now;
+  }
+}
+
+std::string StageClient::not_ready_reason() {
+  const Stamped s = latest_.read();
+  const std::string who = "stage (--stage " + o_.address + ")";
+  if (s.received_ns == 0) return who + ": no feedback from the stage yet";
+  if (rt::monotonic_ns() - s.received_ns > static_cast<std::int64_t>(o_.stale_s * 1e9))
+    return who + ": the feedback went quiet";
+  if (s.fb.state != OperatingState::enabled) return who + ": not ENABLED";
+  if (!s.fb.homed) return who + ": ENABLED but not homed";
+  if (!s.fb.position_valid) return who + ": position not valid";
+  return {};
+}
+
+void StageClient::send_state_command(StateCommand s) { send_state_.store(s); }
+
+StageStats StageClient::stats() const {
+  StageStats s;
+  s.received = received_.load();
+  s.malformed = malformed_.load();
+  s.lost = lost_.load();
+  s.reordered = reordered_.load();
+  s.stale_trips = stale_trips_.load();
+  s.sent = sent_.load();
+  s.send_failures = send_failures_.load();
+  s.rate_hz = rate_hz_.load();
+  return s;
+}
+
+Capabilities StageClient::capabilities() const {
+  Capabilities c;
+  c.rate_hz = o_.rate_hz;
+  c.has_orientation = false;
+  c.servo_cp = c.servo_cv = c.servo_cf = true;
+  return c;
+}
+
+void StageClient::read(double time) {
+  (void)time;
+  latest_.read(last_);
+  fresh_ = last_.received_ns != 0 &&
+           rt::monotonic_ns() - last_.received_ns <= static_cast<std::int64_t>(o_.stale_s * 1e9);
+  if (!fresh_ || !last_.fb.position_valid) {
+    time_ = 0.0;
+    return;
+  }
+  fb_ = last_.fb;
+  time_ = fb_.time;
+}
+
+JointState StageClient::measured_js() const {
+  JointState s;
+  s.count = 3;
+  s.position.head<3>() = fb_.position;
+  s.velocity.head<3>() = fb_.velocity;
+  return s;
+}
+
+OperatingState StageClient::operating_state() const {
+  if (last_.received_ns == 0) return OperatingState::disabled;
+  const OperatingState st = last_.fb.state;
+  return st == OperatingState::enabled && !last_.fb.homed ? OperatingState::disabled : st;
+}
+
+Status StageClient::servo_cp(const Pose& goal) {
+  if (!goal.translation().allFinite()) return Status::invalid;
+  if (operating_state() != OperatingState::enabled) return Status::not_ready;
+  pending_.mode = CommandMode::position;
+  pending_.position = goal.translation();
+  have_command_ = true;
+  return Status::ok;
+}
+
+Status StageClient::servo_cv(const Twist& v) {
+  if (!v.linear.allFinite()) return Status::invalid;
+  if (operating_state() != OperatingState::enabled) return Status::not_ready;
+  pending_.mode = CommandMode::velocity_force;
+  pending_.velocity = v.linear;
+  have_command_ = true;
+  return Status::ok;
+}
+
+Status StageClient::servo_cf(const Wrench& w) {
+  if (!w.force.allFinite()) return Status::invalid;
+  if (operating_state() != OperatingState::enabled) return Status::not_ready;
+  pending_.mode = CommandMode::velocity_force;
+  pending_.force = w.force;
+  have_command_ = true;
+  return Status::ok;
+}
+
+void StageClient::write(double time) {
+  (void)time;
+  if (!have_command_) return;
+  command_.write({pending_, rt::monotonic_ns()});
+}
+
+StampedWrench StageClient::Force::measured_cf() const {
+  const Stamped& l = s->last_;
+  if (!s->fresh_ || !l.fb.force_valid) return {};
+  return {Wrench{l.fb.force, Vec3::Zero()}, l.fb.time};
+}
+
+}  // namespace vfreg::robot::cartesian

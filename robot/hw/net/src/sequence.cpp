@@ -1,0 +1,22 @@
+#include "vfreg/robot/hw/net/sequence.hpp"
+
+namespace vfreg::robot::net {
+
+bool SequenceTracker::accept(std::uint32_t sequence) {
+  if (!started_) {
+    started_ = true;
+    last_ = sequence;
+    return true;
+  }
+  const auto ahead = static_cast<std::int32_t>(sequence - last_);  // modulo 2³²
+  if (ahead > 0) {
+    lost_ += static_cast<std::uint64_t>(ahead - 1);
+    last_ = sequence;
+    return true;
+  }
+  ++reordered_;  // late or repeated: counted as lost when its successor came, so not lost after all
+  if (ahead < 0 && lost_ > 0) --lost_;
+  return false;
+}
+
+}  // namespace vfreg::robot::net
