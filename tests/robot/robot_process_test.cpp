@@ -17,6 +17,7 @@
 #include "recording.hpp"
 #include "robot_process.hpp"
 #include "support/command.hpp"
+#include "support/cycle_stats.hpp"
 #include "support/server_process.hpp"
 #include "vfreg/client/client.hpp"
 #include "vfreg/geometry/io/io.hpp"
@@ -45,17 +46,7 @@ nlohmann::json read_json(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
-// The interposer counts only where it is linked: not in sanitizer builds, whose runtimes own
-// malloc (there the stats say null).
-void expect_no_allocation_or_lock_in_cycles(const nlohmann::json& stats) {
-#if VFREG_CYCLE_HOOKS
-  EXPECT_EQ(stats["allocations_in_cycles"].get<long>(), 0);
-  EXPECT_EQ(stats["locks_in_cycles"].get<long>(), 0);
-#else
-  EXPECT_TRUE(stats["allocations_in_cycles"].is_null());
-  EXPECT_TRUE(stats["locks_in_cycles"].is_null());
-#endif
-}
+using vfreg::testing::expect_no_allocation_or_lock_in_cycles;
 
 TEST(VfregRobot, LinksNeitherTbbNorCholmod) {
   int code = 0;

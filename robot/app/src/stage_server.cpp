@@ -3,6 +3,7 @@
 #include <chrono>
 
 #include "vfreg/robot/hw/cartesian/stage_protocol.hpp"
+#include "vfreg/robot/rt/rt_thread.hpp"
 
 namespace vfreg::robot::app {
 
@@ -31,6 +32,11 @@ StageServerStats StageServer::stats() const {
 
 Vec3 StageServer::position() const { return {x_.load(), y_.load(), z_.load()}; }
 
+double StageServer::idle_s() const {
+  const std::int64_t last = last_datagram_ns_.load();
+  return last == 0 ? -1.0 : static_cast<double>(rt::monotonic_ns() - last) * 1e-9;
+}
+
 void StageServer::loop() {
   using clock = std::chrono::steady_clock;
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / o_.rate_hz));
@@ -52,6 +58,7 @@ void StageServer::loop() {
     bool truncated = false;
     long n;
     while ((n = socket_.try_receive(buf, sizeof buf, &from, &truncated)) >= 0) {
+      last_datagram_ns_.store(rt::monotonic_ns(), std::memory_order_relaxed);
       const auto type = truncated ? std::nullopt : cartesian::message_type(buf, static_cast<std::size_t>(n));
       if (type == cartesian::MessageType::command) {
         if (const auto c = cartesian::decode_command(buf, static_cast<std::size_t>(n))) {

@@ -42,6 +42,8 @@ class StageServer {
   net::Endpoint address() const { return socket_.local(); }
   StageServerStats stats() const;
   Vec3 position() const;  // any thread (approximately: the last cycle's)
+  // Seconds since the last datagram from a client; negative before the first.
+  double idle_s() const;
 
  private:
   void loop();
@@ -54,6 +56,7 @@ class StageServer {
   std::atomic<bool> running_{false};
   std::atomic<std::uint64_t> commands_{0}, state_commands_{0}, malformed_{0}, sent_{0}, timeouts_{0};
   std::atomic<double> x_{0.0}, y_{0.0}, z_{0.0};
+  std::atomic<std::int64_t> last_datagram_ns_{0};
 };
 
 }  // namespace vfreg::robot::app

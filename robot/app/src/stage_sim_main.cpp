@@ -1,7 +1,7 @@
 // vfreg-stage-sim: the simulated Cartesian stage behind vfreg's stage protocol (UDP, version 1,
 // docs/stage-protocol.md), touching the phantom (or --phantom) placed where vfreg-robot expects
 // it. Prints "vfreg-stage-sim: listening on HOST:PORT" once bound, then runs until --duration-s,
-// SIGINT or SIGTERM. Exit: 0, 2 bad flags or a port taken, 3 bad input file.
+// --idle-exit after its client went quiet, SIGINT or SIGTERM. Exit: 0, 2 bad flags or a port taken, 3 bad input file.
 
 #include <CLI/CLI.hpp>
 
@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
   CLI::App cli{"vfreg-stage-sim: a simulated Cartesian stage behind vfreg's stage protocol"};
   StageServerOptions o;
   std::string phantom, placement = "0,0,0";
-  double yaw_deg = 0.0, duration_s = 0.0;
+  double yaw_deg = 0.0, duration_s = 0.0, idle_exit_s = 0.0;
   bool disabled = false, not_homed = false;
   cli.add_option("--listen", o.listen, "HOST:PORT to serve (port 0: ephemeral)");
   cli.add_option("--phantom", phantom, "the deformed tissue mesh (mm); default: the phantom");
@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
   cli.add_option("--placement-yaw", yaw_deg, "turn of the tissue about z, degrees");
   cli.add_option("--tissue-stiffness", o.contact.stiffness_N_m, "N/m");
   cli.add_option("--duration-s", duration_s, "exit after this long (0: until a signal)");
+  cli.add_option("--idle-exit", idle_exit_s, "exit once a client has been quiet this long (0: never)");
   cli.add_option("--silent-after", o.silent_after_s, "stop sending feedback after this long (tests)");
   cli.add_flag("--disabled", disabled, "start DISABLED (a state command enables it)");
   cli.add_flag("--not-homed", not_homed, "report the stage as not homed");
@@ -72,8 +73,10 @@ int main(int argc, char** argv) {
   std::fflush(stdout);
   const auto t0 = std::chrono::steady_clock::now();
   while (!g_stop && (duration_s <= 0.0 || std::chrono::steady_clock::now() - t0 <
-                                              std::chrono::duration<double>(duration_s)))
+                                              std::chrono::duration<double>(duration_s))) {
+    if (idle_exit_s > 0.0 && server->idle_s() > idle_exit_s) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   server->stop();
   const StageServerStats s = server->stats();
   std::fprintf(stderr, "vfreg-stage-sim: %llu commands, %llu malformed, %llu feedback sent, %llu timeouts\n",

@@ -1,0 +1,164 @@
+// vfreg-robot --backend dvrk as a whole (ctest -R dvrk): the real process against a fake console
+// (a kinematic PSM and an MTM behind the streamer's format) and a fake Net F/T on loopback — a
+// clean hold, a stream that goes silent mid-run (FAULT, exit 6, the reason in the stats), arms
+// that are not ready, and flags that do not fit together.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "robot/fake_dvrk_console.hpp"
+#include "robot/fake_net_ft.hpp"
+#include "support/command.hpp"
+#include "support/cycle_stats.hpp"
+
+namespace vfreg::robot {
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using testing::FakeStreamer;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("vfreg_dvrk_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+struct Console {
+  int psm_port = testing::free_udp_port(), mtm_port = testing::free_udp_port();
+  FakeStreamer psm{FakeStreamer::Arm::psm, psm_port}, mtm{FakeStreamer::Arm::mtm, mtm_port};
+  testing::FakeNetFt ft{ati::Calibration{}};
+  std::string flags() const {
+    return std::string(" --backend dvrk --dvrk-psm-listen 127.0.0.1:") + std::to_string(psm_port) +
+           " --dvrk-mtm-listen 127.0.0.1:" + std::to_string(mtm_port) + " --ati 127.0.0.1:" +
+           std::to_string(ft.port()) + " --ati-counts-per-force 1000000 --ati-counts-per-torque 1000000";
+  }
+};
+
+const nlohmann::json* device(const nlohmann::json& stats, const std::string& name) {
+  for (const auto& d : stats["devices"])
+    if (d["name"] == name) return &d;
+  return nullptr;
+}
+
+TEST(DvrkHold, CleanRunAgainstAFakeConsoleAndNetFt) {
+  Console c;
+  Wrench w;
+  w.force = Vec3(0.2, -0.1, 0.5);
+  w.torque = Vec3(0.01, 0.0, -0.02);
+  c.ft.set_wrench(w);
+  const robot::Vec6 q0 = c.psm.q();
+  const fs::path d = temp_dir("hold");
+  int code = 0;
+  const std::string out = testing::run_command(
+      std::string(VFREG_ROBOT) + c.flags() + " --scenario hold --duration-s 2 --no-realtime --stats " +
+          (d / "stats.json").string() + " --report " + (d / "report.json").string(),
+      &code);
+  ASSERT_EQ(code, 0) << out;
+  const nlohmann::json s = read_json(d / "stats.json"), r = read_json(d / "report.json");
+  EXPECT_EQ(s["fault"], "none");
+  EXPECT_EQ(s["watchdog_trips"].get<int>(), 0);
+  testing::expect_no_allocation_or_lock_in_cycles(s);
+  // The force as the sensor gives it (no bias, no tool transform): the fake's wrench.
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(r["hold"]["force_mean_N"][i].get<double>(), w.force[i], 1e-5);
+    EXPECT_LT(r["hold"]["force_sd_N"][i].get<double>(), 1e-5);
+  }
+  // The slave held where it was: the MLC kept sending the held goal, the arm did not move.
+  EXPECT_LT(r["hold"]["slave_drift_mm"].get<double>(), 0.05);
+  EXPECT_LT((c.psm.q() - q0).norm(), 1e-4);
+  EXPECT_GT(c.psm.accepted.load(), 500);  // ~500 a second for 2 s, fewer on a loaded machine
+  EXPECT_EQ(c.psm.rejected.load(), 0) << c.psm.last_error();
+  // The master rendered zero force: servo_ci with zero gains.
+  EXPECT_GT(c.mtm.accepted.load(), 500);
+  EXPECT_EQ(c.mtm.rejected.load(), 0) << c.mtm.last_error();
+  EXPECT_EQ(c.mtm.last_command()["PositionPositive"]["P"], nlohmann::json::parse("[0,0,0]"));
+  // One entry per device.
+  for (const char* name : {"PSM1", "MTMR", "net_ft"}) {
+    const nlohmann::json* e = device(s, name);
+    ASSERT_TRUE(e) << name << " " << s["devices"].dump();
+    for (const char* k : {"received", "malformed", "lost", "reordered", "stale_trips", "rate_hz"})
+      EXPECT_TRUE(e->contains(k)) << name << " " << k;
+    EXPECT_GT((*e)["received"].get<long>(), 1000) << name;
+    EXPECT_EQ((*e)["malformed"].get<long>(), 0) << name;
+    EXPECT_EQ((*e)["stale_trips"].get<long>(), 0) << name;
+    EXPECT_GT((*e)["rate_hz"].get<double>(), 0.0) << name;
+  }
+}
+
+TEST(DvrkHold, StreamGoingSilentEndsInFaultWithExitSix) {
+  Console c;
+  const fs::path d = temp_dir("silent");
+  int code = 0;
+  std::string out;
+  std::thread robot([&] {
+    out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() +
+                                   " --scenario hold --duration-s 3 --no-realtime --stats " +
+                                   (d / "stats.json").string() + " --report " + (d / "report.json").string(),
+                               &code);
+  });
+  // Once the PSM is being commanded, its stream stops.
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  while (c.psm.accepted.load() < 100 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+  c.psm.silent = true;
+  robot.join();
+  ASSERT_EQ(code, 6) << out;
+  EXPECT_NE(out.find("FAULT"), std::string::npos) << out;
+  const nlohmann::json s = read_json(d / "stats.json"), r = read_json(d / "report.json");
+  EXPECT_EQ(s["fault"], "stale_slave");
+  EXPECT_EQ(r["fault"], "stale_slave");
+  const nlohmann::json* psm = device(s, "PSM1");
+  ASSERT_TRUE(psm);
+  EXPECT_GE((*psm)["stale_trips"].get<long>(), 1);
+  EXPECT_EQ((*device(s, "MTMR"))["stale_trips"].get<long>(), 0);
+}
+
+TEST(DvrkHold, WaitsForTheArmsAndSaysWhichAndWhy) {
+  Console c;
+  c.psm.set_state("DISABLED");
+  int code = 0;
+  std::string out = testing::run_command(
+      std::string(VFREG_ROBOT) + c.flags() + " --scenario hold --duration-s 1 --ready-timeout 1 --no-realtime", &code);
+  EXPECT_EQ(code, 4) << out;
+  EXPECT_NE(out.find("PSM1"), std::string::npos) << out;
+  EXPECT_NE(out.find("DISABLED"), std::string::npos) << out;
+  c.psm.set_state("ENABLED");
+  c.mtm.homed = false;
+  out = testing::run_command(
+      std::string(VFREG_ROBOT) + c.flags() + " --scenario hold --duration-s 1 --ready-timeout 1 --no-realtime", &code);
+  EXPECT_EQ(code, 4) << out;
+  EXPECT_NE(out.find("MTMR"), std::string::npos) << out;
+  EXPECT_NE(out.find("not homed"), std::string::npos) << out;
+}
+
+TEST(DvrkHold, FlagsThatDoNotFitAreConfigErrors) {
+  const std::string robot = VFREG_ROBOT;
+  for (const std::string& args :
+       {std::string(" --backend dvrk --scenario hold"),                                  // no PSM address
+        std::string(" --backend dvrk --dvrk-psm-listen 127.0.0.1:1 --ati 127.0.0.1"),    // no counts
+        std::string(" --backend dvrk --dvrk-psm-listen 127.0.0.1:1 --ati 127.0.0.1 --ati-counts-per-force 1"
+                    " --ati-counts-per-torque 1 --ati-calibration x.xml"),               // both
+        std::string(" --backend dvrk --dvrk-psm-listen 127.0.0.1:1 --scenario explore"), // no sensor
+        std::string(" --backend dvrk --dvrk-psm-listen nowhere --scenario hold"),        // no port
+        std::string(" --ati 127.0.0.1 --ati-counts-per-force 1 --ati-counts-per-torque 1"),  // sim
+        std::string(" --backend dvrk --dvrk-psm-listen 127.0.0.1:1 --ati 127.0.0.1 "
+                    "--ati-calibration /nonexistent/netftapi2.xml --scenario hold")}) {
+    int code = 0;
+    const std::string out = testing::run_command(robot + args + " --no-realtime --ready-timeout 1", &code);
+    EXPECT_EQ(code, 2) << args << "\n" << out;
+    EXPECT_NE(out.find("vfreg-robot: "), std::string::npos) << out;
+  }
+}
+
+}  // namespace
+}  // namespace vfreg::robot
