@@ -45,3 +45,6 @@ foreach(t robot_dvrk_loop_test robot_stage_loop_test)
                                           VFREG_CYCLE_HOOKS=$<BOOL:${VFREG_CYCLE_HOOKS}>)
   add_dependencies(${t} vfreg-robot vfreg-stage-sim)
 endforeach()
+vfreg_add_test(robot_shipped_configs_test SOURCES shipped_configs_test.cpp
+               LIBS vfreg_robot_app nlohmann_json::nlohmann_json LABELS robot PREFIX dvrk.)
+target_compile_definitions(robot_shipped_configs_test PRIVATE VFREG_SHARE_DIR="${PROJECT_SOURCE_DIR}/share")
