@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <thread>
 
@@ -62,12 +63,25 @@ TEST(DvrkHold, CleanRunAgainstAFakeConsoleAndNetFt) {
   int code = 0;
   const std::string out = testing::run_command(
       std::string(VFREG_ROBOT) + c.flags() + " --scenario hold --duration-s 2 --no-realtime --stats " +
-          (d / "stats.json").string() + " --report " + (d / "report.json").string(),
+          (d / "stats.json").string() + " --report " + (d / "report.json").string() + " --record " +
+          (d / "record.csv").string(),
       &code);
   ASSERT_EQ(code, 0) << out;
   const nlohmann::json s = read_json(d / "stats.json"), r = read_json(d / "report.json");
   EXPECT_EQ(s["fault"], "none");
   EXPECT_EQ(s["watchdog_trips"].get<int>(), 0);
+  // The loops turn the tool-mounted sensor's force into the task frame, whose z points back up
+  // the shaft: the sensor's +z (along the tool) is the task's -z; the magnitude stays.
+  std::ifstream rec(d / "record.csv");
+  std::string line, last;
+  while (std::getline(rec, line)) last = line;
+  std::vector<double> cols;
+  std::stringstream ls(last);
+  for (std::string v; std::getline(ls, v, ',');) cols.push_back(std::atof(v.c_str()));
+  ASSERT_GE(cols.size(), 3u);
+  const Vec3 f_task(cols[cols.size() - 3], cols[cols.size() - 2], cols[cols.size() - 1]);
+  EXPECT_NEAR(f_task.z(), -w.force.z(), 1e-4);
+  EXPECT_NEAR(f_task.norm(), w.force.norm(), 1e-4);
   testing::expect_no_allocation_or_lock_in_cycles(s);
   // The force as the sensor gives it (no bias, no tool transform): the fake's wrench.
   for (int i = 0; i < 3; ++i) {

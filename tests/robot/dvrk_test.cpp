@@ -291,6 +291,24 @@ TEST(DvrkPsm, GarbageOversizedAndUnknownAreCountedAndDropped) {
   EXPECT_NEAR((psm.measured_js().position.head<6>() - console.q()).norm(), 0.0, 1e-3);
 }
 
+TEST(DvrkPsm, AnOlderStateIsCountedAsReorderedAndNotUsed) {
+  const int port = testing::free_udp_port();
+  DvrkPsm psm(psm_link(port));
+  psm.start();
+  FakeStreamer console(FakeStreamer::Arm::psm, port);
+  ASSERT_TRUE(wait_for([&] { return psm.not_ready_reason().empty(); }));
+  // A measured_js stamped long before the stream's (the fake's clock starts at 100 s).
+  console.send_raw(R"({"measured_js":{"Effort":null,"Name":null,"Position":[0.9,0.9,0.2,0.9,0.9,0.9],)"
+                   R"("Timestamp":1.0,"Valid":true,"Velocity":null}})");
+  ASSERT_TRUE(wait_for([&] { return psm.link().stats().reordered >= 1; }));
+  for (int i = 0; i < 20; ++i) {
+    psm.read(0.0);
+    EXPECT_GT(psm.measured_time(), 100.0);
+    EXPECT_NEAR(psm.measured_js().position[0], 0.0, 1e-9);  // never the late one
+    std::this_thread::sleep_for(1ms);
+  }
+}
+
 TEST(DvrkPsm, ControlCallsAllocateNothing) {
   const int port = testing::free_udp_port();
   DvrkPsm psm(psm_link(port));

@@ -201,6 +201,20 @@ TEST(StageClient, SilenceIsStaleAndGarbageIsCounted) {
   peer.send_to(b.data(), b.size(), from);
   EXPECT_TRUE(wait_for([&] { return client.stats().malformed == 2; }));
   EXPECT_EQ(client.stats().received, 0u);
+  // Sequence numbers: 5, then 9 (three lost), then 7 (late: reordered, not used).
+  f.state = OperatingState::enabled;
+  f.homed = true;
+  for (const std::uint32_t seq : {5u, 9u, 7u}) {
+    f.sequence = seq;
+    f.time = seq;
+    const FeedbackBytes fb = encode(f);
+    peer.send_to(fb.data(), fb.size(), from);
+  }
+  ASSERT_TRUE(wait_for([&] { return client.stats().reordered == 1; }));
+  EXPECT_EQ(client.stats().received, 2u);
+  EXPECT_EQ(client.stats().lost, 2u);  // 6 and 8: 7 came after all
+  client.read(0.0);
+  EXPECT_EQ(client.measured_time(), 9.0);
 }
 
 TEST(StageClient, ControlCallsAllocateNothing) {

@@ -68,6 +68,8 @@ void validate_hardware(const RobotConfig& c) {
   } else if (counts || !c.ati_calibration.empty() || c.ati_bias) {
     throw ConfigError("--ati-*: needs --ati HOST:PORT");
   }
+  if (c.ati_mount != "tool" && c.ati_mount != "base")
+    throw ConfigError("--ati-mount: '" + c.ati_mount + "' is not tool or base");
   for (double v : c.ati_tool)
     if (!std::isfinite(v)) throw ConfigError("ati_tool: not finite");
   positive(c.dvrk_command_rate_hz, "dvrk_command_rate");
@@ -96,7 +98,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
       "stiffness", "placement", "placement_yaw", "realtime", "console", "trace_trim", "watch_backoff",
       "update_timeout", "stale_cycles", "log_level", "operator", "dvrk_psm_listen",
       "dvrk_mtm_listen", "dvrk_command_rate", "dvrk_period", "ati", "ati_counts_per_force",
-      "ati_counts_per_torque", "ati_calibration", "ati_bias", "ati_tool", "stage", "stale",
+      "ati_counts_per_torque", "ati_calibration", "ati_bias", "ati_tool", "ati_mount", "stage", "stale",
       "ready_timeout"};
   for (const auto& [k, v] : t) {
     bool ok = false;
@@ -146,6 +148,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
   take(t, "ati_calibration", c.ati_calibration);
   take(t, "ati_bias", c.ati_bias);
   take(t, "ati_tool", c.ati_tool);
+  take(t, "ati_mount", c.ati_mount);
   take(t, "stage", c.stage);
   take(t, "stale", c.stale_s);
   take(t, "ready_timeout", c.ready_timeout_s);

@@ -60,6 +60,7 @@ struct RobotConfig {
   std::string ati_calibration;          // the sensor's netftapi2.xml
   bool ati_bias = false;                // bias the sensor at start
   std::array<double, 6> ati_tool{0, 0, 0, 0, 0, 0};  // probe tip in the sensor frame: mm, deg (xyz)
+  std::string ati_mount = "tool";       // tool: turns with the tool (PSM); base: fixed axes (stage)
   std::string stage;                    // HOST:PORT of a Cartesian stage (docs/stage-protocol.md)
   double stale_s = 0.05;                // a device silent this long is stale
   double ready_timeout_s = 30.0;        // how long to wait for the arms to be ready

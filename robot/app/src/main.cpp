@@ -30,6 +30,7 @@ int main(int argc, char** argv) {
   cli.add_option("--ati-counts-per-torque", c.ati_counts_per_torque, "Net F/T counts per N·m");
   cli.add_option("--ati-calibration", c.ati_calibration, "the sensor's netftapi2.xml");
   cli.add_flag("--ati-bias", c.ati_bias, "bias the Net F/T at start");
+  cli.add_option("--ati-mount", c.ati_mount, "tool (turns with the tool) | base (fixed axes)");
   cli.add_option("--stage", c.stage, "the Cartesian stage's HOST:PORT");
   cli.add_option("--ready-timeout", c.ready_timeout_s, "seconds to wait for the devices");
   cli.add_option("--scenario", c.scenario, "explore | trace | full | hold");

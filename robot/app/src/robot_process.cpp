@@ -134,7 +134,11 @@ struct RobotProcess::ContactTask final : rt::CycleTask {
     fresh.check(w.time, p.o_.stale_cycles, p.fault_);
     SlaveState& s = p.slave_state_;
     p.mlc_->measure(*p.slave_, &s.p, &s.v);
-    s.force = p.mlc_->to_task_vector(w.wrench.force);
+    s.sensor_force = w.wrench.force;
+    // A tool-mounted sensor measures in the tip's frame (NetFtOptions::T_sensor_tip done).
+    const Vec3 f_base = p.o_.sensor_on_tool ? Vec3(p.slave_->measured_cp().linear() * w.wrench.force)
+                                            : w.wrench.force;
+    s.force = p.mlc_->to_task_vector(f_base);
     s.contact = p.estimator_.update(s.force, s.p, s.v);
     s.time = c.time_s;
   }
@@ -172,6 +176,7 @@ struct RobotProcess::TeleOpTask final : rt::CycleTask {
     r.slave_p = in.slave.p;
     r.slave_cmd = out.slave.x_des;
     r.slave_force = in.slave.force;
+    r.sensor_force = in.slave.sensor_force;
     r.behavior = out.behavior;
     r.fixture_version = out.fixture_version;
     r.in_contact = in.slave.contact.in_contact;

@@ -36,6 +36,7 @@ struct ProcessOptions {
   MasterArm* master = nullptr;   // a real master: the surgeon's hand moves it, no operator model
   SlaveArm* slave = nullptr;     // a real slave: no simulated tissue; `psm` picks its MLC
   ForceSensor* sensor = nullptr; // with a real slave; null: none (zero force, always valid)
+  bool sensor_on_tool = false;   // the sensor turns with the tool: its frame is the tip's
   PsmKinematics psm_kinematics = PsmKinematics::large_needle_driver();
   geometry::TriangleMesh tissue_task_m;     // the simulated tissue, task frame, m
   ContactOptions contact;

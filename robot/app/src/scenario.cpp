@@ -191,6 +191,7 @@ int run(const RobotConfig& c) {
     po.slave = backend->slave();
     po.sensor = backend->sensor();
     po.psm_kinematics = backend->psm_kinematics();
+    po.sensor_on_tool = !c.ati.empty() && c.ati_mount == "tool";
   }
 
   std::unique_ptr<RobotProcess> robot;
@@ -347,13 +348,9 @@ int run(const RobotConfig& c) {
     } else {
       run_until(*robot, cap > 0.0 ? cap : 5.0, contacts, records, [] { return false; });
     }
-    // As the sensor gives it: the loops hold it in the task frame.
-    const Mat3 R_bt = robot->T_base_task().linear();
-    std::vector<double> fx, fy, fz;
-    for (const RecordSample& r : records) {
-      const Vec3 f = R_bt * r.slave_force;
-      fx.push_back(f.x()), fy.push_back(f.y()), fz.push_back(f.z());
-    }
+    std::vector<double> fx, fy, fz;  // as the sensor gives it, in its frame
+    for (const RecordSample& r : records)
+      fx.push_back(r.sensor_force.x()), fy.push_back(r.sensor_force.y()), fz.push_back(r.sensor_force.z());
     const MeanSd x = mean_sd(fx), y = mean_sd(fy), z = mean_sd(fz);
     report["hold"] = {{"slave_drift_mm", (robot->status().slave_p - p0).norm() * 1e3},
                       {"force_mean_N", {x.mean, y.mean, z.mean}},

@@ -75,6 +75,7 @@ void StreamerLink::receive_loop() {
       oversized_.fetch_add(1, std::memory_order_relaxed);
       continue;
     }
+    const JointState js_state_before = state.arm.measured_js;
     const double js_before = state.arm.measured_js_time;
     const Parsed p = parse_datagram(std::string_view(buf.data(), static_cast<std::size_t>(n)), state.arm);
     if (p == Parsed::malformed) {
@@ -92,7 +93,8 @@ void StreamerLink::receive_loop() {
     if (js != js_before && js > 0.0) {
       if (last_js > 0.0 && js < last_js) {
         reordered_.fetch_add(1, std::memory_order_relaxed);
-        state.arm.measured_js_time = js_before;  // keep the newer one
+        state.arm.measured_js = js_state_before;  // keep the newer one
+        state.arm.measured_js_time = js_before;
       } else {
         const double gap = last_js > 0.0 ? js - last_js : 0.0;
         if (gap > 1.5 * o_.expected_period_s)

@@ -23,6 +23,7 @@ struct MasterState {
 struct SlaveState {
   Vec3 p = Vec3::Zero(), v = Vec3::Zero();  // probe centre (encoders), task frame
   Vec3 force = Vec3::Zero();                 // sensed force on the probe, task frame, N
+  Vec3 sensor_force = Vec3::Zero();          // the same as the sensor gives it (its frame)
   ContactEstimate contact;                   // task frame
   double time = 0.0;
 };
@@ -52,6 +53,7 @@ struct RecordSample {
   double time = 0.0;
   Vec3 master_p = Vec3::Zero(), slave_p = Vec3::Zero(), slave_cmd = Vec3::Zero();
   Vec3 master_force = Vec3::Zero(), slave_force = Vec3::Zero();
+  Vec3 sensor_force = Vec3::Zero();  // sensor frame (not in the CSV)
   Behavior behavior = Behavior::hold;
   int fixture_version = -1;
   bool in_contact = false, fault = false;
