@@ -35,6 +35,15 @@ nlohmann::json read_json(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
+// For the runs that must end clean: this VM stalls as a whole for 50-80 ms now and then, more
+// under the sanitizers, which 50 ms of staleness would take for a dead device. The silence tests
+// keep the real limits.
+std::string tolerant(const fs::path& dir) {
+  const fs::path p = dir / "tolerant.toml";
+  std::ofstream(p) << "stale = 0.4\nstale_cycles = 200\n";
+  return " --config " + p.string();
+}
+
 struct Console {
   int psm_port = testing::free_udp_port(), mtm_port = testing::free_udp_port();
   FakeStreamer psm{FakeStreamer::Arm::psm, psm_port}, mtm{FakeStreamer::Arm::mtm, mtm_port};
@@ -62,7 +71,7 @@ TEST(DvrkHold, CleanRunAgainstAFakeConsoleAndNetFt) {
   const fs::path d = temp_dir("hold");
   int code = 0;
   const std::string out = testing::run_command(
-      std::string(VFREG_ROBOT) + c.flags() + " --scenario hold --duration-s 2 --no-realtime --stats " +
+      std::string(VFREG_ROBOT) + c.flags() + tolerant(d) + " --scenario hold --duration-s 2 --no-realtime --stats " +
           (d / "stats.json").string() + " --report " + (d / "report.json").string() + " --record " +
           (d / "record.csv").string(),
       &code);
@@ -105,7 +114,7 @@ TEST(DvrkHold, CleanRunAgainstAFakeConsoleAndNetFt) {
       EXPECT_TRUE(e->contains(k)) << name << " " << k;
     EXPECT_GT((*e)["received"].get<long>(), 1000) << name;
     EXPECT_EQ((*e)["malformed"].get<long>(), 0) << name;
-    EXPECT_EQ((*e)["stale_trips"].get<long>(), 0) << name;
+    EXPECT_EQ((*e)["stale_trips"].get<long>(), 0) << name << " (a VM stall of 0.4 s?)";
     EXPECT_GT((*e)["rate_hz"].get<double>(), 0.0) << name;
   }
 }

@@ -114,6 +114,9 @@ class FakeStreamer {
           {{"AutomaticTimestamp", true}, {"IsBusy", false}, {"IsHomed", homed.load()},
            {"State", state_}, {"SubState", ""}, {"Timestamp", t}, {"Valid", true}}}});
     if (arm_ == Arm::psm) put({{"setpoint_cp", pose_json(kin_.forward(goal_), t, valid, name, "PSM1_base")}});
+  }
+  void send_queued() {  // what the test asked to send, even while the arm's stream is silent
+    std::lock_guard<std::mutex> l(m_);
     for (const std::string& r : raw_) (void)socket_.send_to(r.data(), r.size(), client_);
     raw_.clear();
   }
@@ -234,6 +237,7 @@ class FakeStreamer {
       step();
       const double t = std::chrono::duration<double>(clock::now() - t0).count() + 100.0;
       if (!silent) send_state(t);
+      send_queued();
       drain();
     }
   }

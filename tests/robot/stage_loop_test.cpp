@@ -30,6 +30,15 @@ nlohmann::json read_json(const fs::path& p) {
   return nlohmann::json::parse(in);
 }
 
+// For the runs that must end clean: this VM stalls as a whole for 50-80 ms now and then, more
+// under the sanitizers, which 50 ms of staleness would take for a dead device. The silence tests
+// keep the real limits.
+std::string tolerant(const fs::path& dir) {
+  const fs::path p = dir / "tolerant.toml";
+  std::ofstream(p) << "stale = 0.4\nstale_cycles = 200\n";
+  return " --config " + p.string();
+}
+
 // vfreg-stage-sim on a free loopback port for the length of a test.
 struct StageSim {
   int port = testing::free_udp_port();
@@ -54,7 +63,7 @@ TEST(StageLoop, CleanHoldOverTheStageProtocol) {
   const fs::path d = temp_dir("hold");
   int code = 0;
   const std::string out = testing::run_command(
-      std::string(VFREG_ROBOT) + sim.flags() + " --scenario hold --duration-s 2 --no-realtime --stats " +
+      std::string(VFREG_ROBOT) + sim.flags() + tolerant(d) + " --scenario hold --duration-s 2 --no-realtime --stats " +
           (d / "stats.json").string() + " --report " + (d / "report.json").string(),
       &code);
   ASSERT_EQ(code, 0) << out;
@@ -77,7 +86,7 @@ TEST(StageLoop, ExplorationOverTheSocketFindsTheSurface) {
   const fs::path d = temp_dir("explore");
   int code = 0;
   const std::string out = testing::run_command(
-      std::string(VFREG_ROBOT) + sim.flags() +
+      std::string(VFREG_ROBOT) + sim.flags() + tolerant(d) +
           " --scenario explore --scan-region 10,10,30,20 --scan-spacing 5 --duration-s 30 --no-realtime"
           " --report " + (d / "report.json").string(),
       &code);

@@ -26,7 +26,7 @@ void DvrkMtm::read(double time) {
   (void)time;
   arm_.update();
   const ArmFeedback& a = arm_.arm();
-  if (!arm_.fresh() || a.measured_cp_time <= 0.0) {
+  if (!arm_.fresh(arm_.stamped().measured_cp_ns) || a.measured_cp_time <= 0.0) {
     time_ = 0.0;
     return;
   }

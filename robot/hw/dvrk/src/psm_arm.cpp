@@ -32,7 +32,8 @@ void DvrkPsm::read(double time) {
   (void)time;
   arm_.update();
   const ArmFeedback& a = arm_.arm();
-  const bool valid = arm_.fresh() && a.measured_js_time > 0.0 && a.measured_js.count == 6;
+  const bool valid = arm_.fresh(arm_.stamped().measured_js_ns) && a.measured_js_time > 0.0 &&
+                     a.measured_js.count == 6;
   if (!valid) {
     time_ = 0.0;
     return;

@@ -6,8 +6,11 @@ namespace vfreg::robot::dvrk {
 
 void StreamedArm::update() {
   fb_ = link_.feedback();
-  fresh_ = fb_.received_ns != 0 &&
-           rt::monotonic_ns() - fb_.received_ns <= static_cast<std::int64_t>(link_.options().stale_s * 1e9);
+  fresh_ = fresh(fb_.received_ns);
+}
+
+bool StreamedArm::fresh(std::int64_t ns) const {
+  return ns != 0 && rt::monotonic_ns() - ns <= static_cast<std::int64_t>(link_.options().stale_s * 1e9);
 }
 
 OperatingState StreamedArm::state() const {

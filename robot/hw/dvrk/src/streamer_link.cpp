@@ -76,7 +76,7 @@ void StreamerLink::receive_loop() {
       continue;
     }
     const JointState js_state_before = state.arm.measured_js;
-    const double js_before = state.arm.measured_js_time;
+    const double js_before = state.arm.measured_js_time, cp_before = state.arm.measured_cp_time;
     const Parsed p = parse_datagram(std::string_view(buf.data(), static_cast<std::size_t>(n)), state.arm);
     if (p == Parsed::malformed) {
       malformed_.fetch_add(1, std::memory_order_relaxed);
@@ -103,6 +103,8 @@ void StreamerLink::receive_loop() {
         last_js = js;
       }
     }
+    if (state.arm.measured_js_time != js_before) state.measured_js_ns = t;
+    if (state.arm.measured_cp_time != cp_before) state.measured_cp_ns = t;
     received_.fetch_add(1, std::memory_order_relaxed);
     ++window_count;
     stale = false;

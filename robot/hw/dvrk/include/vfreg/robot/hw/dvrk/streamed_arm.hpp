@@ -20,7 +20,10 @@ class StreamedArm {
   // RT-safe: takes the newest feedback; fresh() when a datagram came within stale_s.
   void update();
   const ArmFeedback& arm() const { return fb_.arm; }
+  const StampedFeedback& stamped() const { return fb_; }
   bool fresh() const { return fresh_; }
+  // Whether a datagram stamped `ns` (one of stamped()'s) came within stale_s. RT-safe.
+  bool fresh(std::int64_t ns) const;
   // CRTK's state as the loops see it: enabled only when ENABLED and homed; a console that was
   // never heard from is disabled. RT-safe.
   OperatingState state() const;

@@ -56,7 +56,9 @@ struct LinkStats {
 
 struct StampedFeedback {
   ArmFeedback arm;
-  std::int64_t received_ns = 0;  // monotonic; 0: nothing yet
+  std::int64_t received_ns = 0;  // monotonic, the last datagram; 0: nothing yet
+  // When measured_js / measured_cp last arrived: a stream can go on without one of them.
+  std::int64_t measured_js_ns = 0, measured_cp_ns = 0;
 };
 
 class StreamerLink {
