@@ -29,16 +29,16 @@ add_dependencies(robot_server_link_test vfreg-server)
 vfreg_add_test(robot_ati_test SOURCES ati_test.cpp LIBS vfreg::robot_ati LABELS robot PREFIX ati.)
 vfreg_add_test(robot_dvrk_test SOURCES dvrk_test.cpp
                LIBS vfreg::robot_dvrk vfreg::robot_net nlohmann_json::nlohmann_json vfreg_test_support
-               vfreg_test_support LABELS robot PREFIX dvrk.)
+               LABELS robot PREFIX dvrk.)
 vfreg_add_test(robot_stage_test SOURCES stage_test.cpp
                LIBS vfreg_robot_app vfreg::robot_cartesian vfreg_test_support LABELS robot PREFIX stage.)
 # The process against fakes (dvrk) and against vfreg-stage-sim (stage), on loopback.
 vfreg_add_test(robot_dvrk_loop_test SOURCES dvrk_loop_test.cpp
                LIBS vfreg::robot_dvrk vfreg::robot_ati vfreg::robot_net nlohmann_json::nlohmann_json
-               vfreg_test_support LABELS robot PREFIX dvrk.)
+               vfreg_test_support LABELS robot PREFIX dvrk. SERIAL)
 vfreg_add_test(robot_stage_loop_test SOURCES stage_loop_test.cpp
                LIBS vfreg::robot_net vfreg::robot_control nlohmann_json::nlohmann_json vfreg_test_support
-               LABELS robot PREFIX stage.)
+               LABELS robot PREFIX stage. SERIAL)
 foreach(t robot_dvrk_loop_test robot_stage_loop_test)
   target_compile_definitions(${t} PRIVATE VFREG_ROBOT="$<TARGET_FILE:vfreg-robot>"
                                           VFREG_STAGE_SIM="$<TARGET_FILE:vfreg-stage-sim>"
