@@ -54,7 +54,7 @@ struct StageSim {
   }
   ~StageSim() { thread.join(); }
   std::string flags() const {
-    return " --backend cartesian --slave stage --stage 127.0.0.1:" + std::to_string(port);
+    return " --backend cartesian --stage 127.0.0.1:" + std::to_string(port);  // the slave follows
   }
 };
 

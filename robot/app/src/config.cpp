@@ -172,6 +172,10 @@ void load_toml(const std::string& path, RobotConfig& c) {
   }
 }
 
+void apply_defaults(RobotConfig& c) {
+  if (c.slave.empty()) c.slave = c.backend == "cartesian" ? "stage" : "psm";
+}
+
 void validate(const RobotConfig& c) {
   if (c.backend != "sim" && c.backend != "dvrk" && c.backend != "cartesian")
     throw ConfigError("--backend: '" + c.backend + "' is not one of sim, dvrk, cartesian");

@@ -25,7 +25,7 @@ struct OperatorConfig {
 
 struct RobotConfig {
   std::string backend = "sim";        // sim | dvrk | cartesian
-  std::string slave = "psm";          // sim: psm | stage
+  std::string slave;                  // psm | stage; empty: the backend's (cartesian: stage, else psm)
   std::string scenario = "explore";   // explore | trace | full | hold
   std::string phantom;                // deformed tissue mesh (mm); empty: the generated phantom
   std::string true_curve;             // the path the operator aims at (mm); empty: generated
@@ -68,6 +68,8 @@ struct RobotConfig {
 
 // Reads `path` into `c` (unknown keys and wrong types are ConfigErrors naming the key).
 void load_toml(const std::string& path, RobotConfig& c);
+// Fills what depends on other values (the slave from the backend). Before validate().
+void apply_defaults(RobotConfig& c);
 // Checks every value; throws ConfigError naming the first bad one.
 void validate(const RobotConfig& c);
 

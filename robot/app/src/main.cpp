@@ -81,6 +81,7 @@ int main(int argc, char** argv) {
         throw ConfigError("--scan-region: expected x0,y0,x1,y1");
       c.scan_region_mm = {r[0], r[1], r[2], r[3]};
     }
+    apply_defaults(c);
     validate(c);
   } catch (const ConfigError& e) {
     std::fprintf(stderr, "vfreg-robot: %s\n", e.what());
