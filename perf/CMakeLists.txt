@@ -39,3 +39,7 @@ add_dependencies(robot_under_load vfreg-server vfreg-robot)
 
 add_executable(phantom_family phantom_family.cpp)
 target_link_libraries(phantom_family PRIVATE vfreg::fixture vfreg::phantom vfreg::warnings)
+
+add_executable(robot_hw_bench robot_hw_bench.cpp)
+target_link_libraries(robot_hw_bench PRIVATE vfreg::robot_dvrk vfreg::robot_cartesian benchmark::benchmark
+                                             vfreg::warnings)

@@ -221,6 +221,39 @@ TEST_P(ScanOnTiltedTissue, FitsTheStiffnessAndRecordsTheUnloadedSurface) {
 INSTANTIATE_TEST_SUITE_P(Slaves, ScanOnTiltedTissue, ::testing::Values(false, true),
                          [](const auto& i) { return i.param ? "Psm" : "Stage"; });
 
+// A scan whose start has no tissue under it: the approach reaches the floor, lifts off and the
+// scan ends, saying so — it does not wait at the floor for ever.
+TEST(RobotProcess, ScanWithNoTissueUnderItsStartEndsAndSaysSo) {
+  ProcessOptions o;
+  o.psm = false;
+  o.realtime = false;
+  // A 2 cm patch 10 cm away from the plan, its top 12 mm below the stage; the floor (which the
+  // free-space approach reaches slowly) 2 mm under the scan's start, 10 mm above that top.
+  o.tissue_task_m = robot::testing::plane_through(Vec3(0.1, 0.0, -0.012), Vec3::UnitZ(), 0.02);
+  o.tissue_top_z_m = -0.012;
+  o.scan.floor_z_m = -0.004;
+  geometry::Points refs(3, 3);
+  refs << -0.006, -0.004, 0, 0.006, -0.004, 0, 0.006, 0.004, 0;
+  RasterOptions ro;
+  ro.line_spacing_m = 0.004;
+  o.plan = plan_raster(refs, ro);
+  RobotProcess robot(std::move(o));
+  robot.start();
+  robot.send({Command::Kind::behavior, Behavior::scan, Vec3::Zero()});
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (robot.status().scan_phase != ScanPhase::done && !robot.fault().tripped() &&
+         std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const TeleOpStatus st = robot.status();
+  robot.stop();
+  std::vector<ContactSample> contacts;
+  robot.drain(&contacts, nullptr);
+  EXPECT_EQ(st.scan_phase, ScanPhase::done) << rt::to_string(robot.fault().reason());
+  EXPECT_TRUE(st.scan_missed_tissue);
+  EXPECT_TRUE(contacts.empty());
+  EXPECT_GT(st.slave_p.z(), -0.004 + 0.005);  // lifted off the floor
+}
+
 TEST(RobotProcess, StalledBackendTripsTheWatchdogIntoFault) {
   RobotProcess robot(small_world());
   robot.start();

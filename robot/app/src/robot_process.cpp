@@ -191,6 +191,7 @@ struct RobotProcess::TeleOpTask final : rt::CycleTask {
     st.stiffness_N_m = p.scan_ ? p.scan_->stiffness_N_m() : 0.0;
     st.stiffness_estimated = p.scan_ && p.scan_->stiffness_estimated();
     st.stiffness_fit_r2 = p.scan_ ? p.scan_->fit_r2() : 0.0;
+    st.scan_missed_tissue = p.scan_ && p.scan_->missed_tissue();
     st.time = c.time_s;
     p.status_.write(st);
   }

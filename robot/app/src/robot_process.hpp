@@ -59,6 +59,7 @@ struct TeleOpStatus {
   double stiffness_N_m = 0.0;
   bool stiffness_estimated = false;
   double stiffness_fit_r2 = 0.0;
+  bool scan_missed_tissue = false;  // the approach found nothing above the floor
   double time = 0.0;
 };
 

@@ -235,6 +235,9 @@ int run(const RobotConfig& c) {
     robot->send({Command::Kind::behavior, Behavior::scan, Vec3::Zero()});
     run_until(*robot, cap, contacts, records, [&] { return faulted() || robot->status().scan_phase == ScanPhase::done; });
     const TeleOpStatus st = robot->status();
+    if (st.scan_missed_tissue)
+      spdlog::error("explore: no tissue under the scan's start (the approach reached the floor); "
+                    "check --scan-region and the placement");
     std::vector<double> forces;
     double sq = 0.0;
     for (const ContactSample& s : contacts) {
@@ -250,7 +253,8 @@ int run(const RobotConfig& c) {
                          {"stiffness_N_m", st.stiffness_N_m},
                          {"stiffness_estimated", st.stiffness_estimated},
                          {"stiffness_fit_r2", st.stiffness_fit_r2},
-                         {"completed", st.scan_phase == ScanPhase::done}};
+                         {"completed", st.scan_phase == ScanPhase::done && !st.scan_missed_tissue},
+                         {"missed_tissue", st.scan_missed_tissue}};
   };
   auto scan_set = [&] {  // the exploration set in the tissue's own frame, mm
     geometry::PointSet s;

@@ -20,6 +20,8 @@ void ScanController::start(const SlaveState& s, double t) {
   normal_sum_ = Vec3::Zero();
   have_sample_ = false;
   touched_ = -1.0;
+  floor_t_ = -1.0;
+  missed_tissue_ = false;
 }
 
 void ScanController::fit() {
@@ -86,6 +88,14 @@ SlaveCommand ScanController::update(const SlaveState& s, double t, ContactSample
       if (s.p.z() < o_.floor_z_m) {  // no tissue where it should be: stop hunting
         c.n = Vec3::Zero();
         c.x_des.z() = o_.floor_z_m;
+        if (floor_t_ < 0.0) floor_t_ = t;
+        if (touched_ < 0.0 && t - floor_t_ > 1.0) {  // a second at the floor, nothing touched
+          missed_tissue_ = true;
+          phase_ = ScanPhase::lift;
+          phase_t0_ = t;
+          start_ = s.p + Vec3(0.0, 0.0, o_.lift_m);
+          return c;
+        }
       }
       if (phase_ == ScanPhase::settle && t - settled_ > o_.settle_s) {
         fit();

@@ -44,6 +44,9 @@ class ScanController {
   double stiffness_N_m() const { return stiffness_; }  // estimated (or configured)
   bool stiffness_estimated() const { return estimated_; }
   double fit_r2() const { return fit_r2_; }
+  // The approach reached floor_z without touching anything (no tissue under the plan's start):
+  // the scan lifted off and ended there instead of waiting at the floor.
+  bool missed_tissue() const { return missed_tissue_; }
   const RasterPlan& plan() const { return plan_; }
 
  private:
@@ -53,7 +56,8 @@ class ScanController {
   ScanOptions o_;
   ScanPhase phase_ = ScanPhase::idle;
   Vec3 start_ = Vec3::Zero(), travel_from_ = Vec3::Zero(), last_sample_ = Vec3::Zero();
-  double phase_t0_ = 0.0, settled_ = 0.0, travel_s_ = 0.0, touched_ = -1.0;
+  double phase_t0_ = 0.0, settled_ = 0.0, travel_s_ = 0.0, touched_ = -1.0, floor_t_ = -1.0;
+  bool missed_tissue_ = false;
   Vec3 normal_ = Vec3::UnitZ();
   bool have_sample_ = false;
   // Approach fit of f = s·d + c over d (travel along −z), f; the normal seen while settling.
