@@ -119,9 +119,18 @@ TEST(DvrkHold, CleanRunAgainstAFakeConsoleAndNetFt) {
   }
 }
 
-TEST(DvrkHold, StreamGoingSilentEndsInFaultWithExitSix) {
+// Mid-run, once the PSM is being commanded, something goes wrong at the console.
+struct MidRunFault {
+  const char* name;
+  void (*inflict)(FakeStreamer& psm);
+  const char* fault;  // what the stats must say
+};
+
+class DvrkHoldFault : public ::testing::TestWithParam<MidRunFault> {};
+
+TEST_P(DvrkHoldFault, EndsInFaultWithExitSixAndTheReason) {
   Console c;
-  const fs::path d = temp_dir("silent");
+  const fs::path d = temp_dir(GetParam().name);
   int code = 0;
   std::string out;
   std::thread robot([&] {
@@ -130,21 +139,27 @@ TEST(DvrkHold, StreamGoingSilentEndsInFaultWithExitSix) {
                                    (d / "stats.json").string() + " --report " + (d / "report.json").string(),
                                &code);
   });
-  // Once the PSM is being commanded, its stream stops.
   const auto end = std::chrono::steady_clock::now() + 20s;
   while (c.psm.accepted.load() < 100 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
-  c.psm.silent = true;
+  GetParam().inflict(c.psm);
   robot.join();
   ASSERT_EQ(code, 6) << out;
   EXPECT_NE(out.find("FAULT"), std::string::npos) << out;
   const nlohmann::json s = read_json(d / "stats.json"), r = read_json(d / "report.json");
-  EXPECT_EQ(s["fault"], "stale_slave");
-  EXPECT_EQ(r["fault"], "stale_slave");
-  const nlohmann::json* psm = device(s, "PSM1");
-  ASSERT_TRUE(psm);
-  EXPECT_GE((*psm)["stale_trips"].get<long>(), 1);
+  EXPECT_EQ(s["fault"], GetParam().fault);
+  EXPECT_EQ(r["fault"], GetParam().fault);
   EXPECT_EQ((*device(s, "MTMR"))["stale_trips"].get<long>(), 0);
+  if (std::string(GetParam().name) == "silent") {
+    EXPECT_GE((*device(s, "PSM1"))["stale_trips"].get<long>(), 1);
+  }
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    Console, DvrkHoldFault,
+    ::testing::Values(MidRunFault{"silent", [](FakeStreamer& p) { p.silent = true; }, "stale_slave"},
+                      MidRunFault{"invalid", [](FakeStreamer& p) { p.invalid = true; }, "stale_slave"},
+                      MidRunFault{"disabled", [](FakeStreamer& p) { p.set_state("DISABLED"); }, "device_fault"}),
+    [](const auto& i) { return std::string(i.param.name); });
 
 TEST(DvrkHold, WaitsForTheArmsAndSaysWhichAndWhy) {
   Console c;
