@@ -161,6 +161,23 @@ INSTANTIATE_TEST_SUITE_P(
                       MidRunFault{"disabled", [](FakeStreamer& p) { p.set_state("DISABLED"); }, "device_fault"}),
     [](const auto& i) { return std::string(i.param.name); });
 
+TEST(DvrkHold, JointEffortMasterRendersZeroAsServoJf) {
+  Console c;
+  const fs::path d = temp_dir("jf");
+  int code = 0;
+  const std::string out = testing::run_command(
+      std::string(VFREG_ROBOT) + c.flags() + tolerant(d) +
+          " --dvrk-mtm-effort jf --scenario hold --duration-s 1 --no-realtime --stats " + (d / "stats.json").string(),
+      &code);
+  ASSERT_EQ(code, 0) << out;
+  EXPECT_GT(c.mtm.accepted.load(), 100);
+  EXPECT_EQ(c.mtm.rejected.load(), 0) << c.mtm.last_error();
+  const nlohmann::json tau = c.mtm.last_command()["ForceTorque"];
+  ASSERT_EQ(tau.size(), 7u);
+  for (const auto& t : tau) EXPECT_EQ(t.get<double>(), 0.0);  // hold: no force on the hand
+  testing::expect_no_allocation_or_lock_in_cycles(read_json(d / "stats.json"));
+}
+
 TEST(DvrkHold, WaitsForTheArmsAndSaysWhichAndWhy) {
   Console c;
   c.psm.set_state("DISABLED");
@@ -188,6 +205,7 @@ TEST(DvrkHold, FlagsThatDoNotFitAreConfigErrors) {
                     " --ati-counts-per-torque 1 --ati-calibration x.xml"),               // both
         std::string(" --backend dvrk --dvrk-psm-listen 127.0.0.1:1 --scenario explore"), // no sensor
         std::string(" --backend dvrk --dvrk-psm-listen nowhere --scenario hold"),        // no port
+        std::string(" --backend dvrk --dvrk-psm-listen 127.0.0.1:1 --dvrk-mtm-effort torque"),
         std::string(" --ati 127.0.0.1 --ati-counts-per-force 1 --ati-counts-per-torque 1"),  // sim
         std::string(" --backend dvrk --dvrk-psm-listen 127.0.0.1:1 --ati 127.0.0.1 "
                     "--ati-calibration /nonexistent/netftapi2.xml --scenario hold")}) {

@@ -14,6 +14,7 @@
 #include "vfreg/robot/hw/dvrk/mtm_arm.hpp"
 #include "vfreg/robot/hw/dvrk/psm_arm.hpp"
 #include "vfreg/robot/hw/dvrk/streamer_json.hpp"
+#include "vfreg/robot/control/vf_law.hpp"
 
 namespace vfreg::robot::dvrk {
 namespace {
@@ -358,7 +359,8 @@ TEST(DvrkMtm, ImpedanceGoesAsServoCiAndWrenchesDoNot) {
   FakeStreamer console(FakeStreamer::Arm::mtm, port);
   ASSERT_TRUE(wait_for([&] { return mtm.not_ready_reason().empty(); })) << mtm.not_ready_reason();
   mtm.read(0.0);
-  EXPECT_NEAR(mtm.measured_cp().translation().y(), -0.36, 1e-12);
+  const Pose T_console = MtmKinematics::mtm_right().forward(console.mtm_q_);
+  EXPECT_NEAR((mtm.measured_cp().translation() - T_console.translation()).norm(), 0.0, 1e-12);
   ImpedanceSpec s;
   s.enabled = true;
   s.p_c = Vec3(0.01, -0.36, -0.13);
@@ -383,6 +385,55 @@ TEST(DvrkMtm, ImpedanceGoesAsServoCiAndWrenchesDoNot) {
     mtm.write(0.0);
     return console.last_command()["PositionNegative"]["P"] == json::parse("[0,0,0]");
   }));
+}
+
+// servo_jf = J_vᵀ·f: the efforts the console gets are the Jacobian's transpose times the force
+// Algorithm 1 gives at the pose of the MTM's DH table (the console's measured_cp agrees with it).
+TEST(DvrkMtm, JointEffortModeSendsJacobianTransposeTimesTheFixtureForce) {
+  const int port = testing::free_udp_port();
+  StreamerLinkOptions o = psm_link(port);
+  o.name = "MTMR";
+  DvrkMtm mtm(o, MtmEffort::joint);
+  mtm.start();
+  FakeStreamer console(FakeStreamer::Arm::mtm, port);
+  ASSERT_TRUE(wait_for([&] { return mtm.not_ready_reason().empty(); })) << mtm.not_ready_reason();
+  mtm.read(0.0);
+  const MtmKinematics k = MtmKinematics::mtm_right();
+  Pose T;
+  const Jacobian3x7 J = k.position_jacobian(console.mtm_q_, &T);
+  EXPECT_NEAR((mtm.measured_cp().translation() - T.translation()).norm(), 0.0, 1e-9);
+  // A one-sided wall 5 mm above the handle's x: pushing back with -400 N/m · e.
+  ImpedanceSpec s;
+  s.enabled = true;
+  s.p_c = T.translation() + Vec3(-0.005, 0, 0);
+  s.k_pos = Vec3(-400, 0, 0);
+  const Vec3 f = vf_force(s, T.translation(), Vec3::Zero());
+  ASSERT_NEAR(f.x(), -2.0, 1e-9);
+  ASSERT_TRUE(wait_for([&] {
+    mtm.read(0.0);
+    EXPECT_EQ(mtm.servo_ci(s), Status::ok);
+    mtm.write(0.0);
+    return console.accepted.load() > 5;
+  }));
+  EXPECT_EQ(console.rejected.load(), 0) << console.last_error();
+  const json tau = console.last_command()["ForceTorque"];
+  ASSERT_EQ(tau.size(), 7u);
+  const Vec7 expected = J.transpose() * f;
+  for (int i = 0; i < 7; ++i) EXPECT_NEAR(tau[i].get<double>(), expected[i], 1e-6) << "joint " << i + 1;
+  // A plain force goes the same way; torques cannot.
+  Wrench w;
+  w.force = Vec3(0, 0, 1.5);
+  EXPECT_EQ(mtm.servo_cf(w), Status::ok);
+  w.torque = Vec3(0.1, 0, 0);
+  EXPECT_EQ(mtm.servo_cf(w), Status::not_supported);
+  // Allocation-free on the control side.
+  testing::AllocationScope scope;
+  for (int i = 0; i < 200; ++i) {
+    mtm.read(0.0);
+    (void)mtm.servo_ci(s);
+    mtm.write(0.0);
+  }
+  EXPECT_EQ(scope.count(), 0u);
 }
 
 TEST(DvrkLink, ListenAddressErrorsNameTheFlag) {

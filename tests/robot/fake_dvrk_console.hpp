@@ -17,6 +17,7 @@
 #include <string>
 #include <thread>
 
+#include "vfreg/robot/control/mtm_kinematics.hpp"
 #include "vfreg/robot/control/psm_kinematics.hpp"
 #include "vfreg/robot/hw/net/udp.hpp"
 
@@ -97,7 +98,7 @@ class FakeStreamer {
     std::lock_guard<std::mutex> l(m_);
     const bool valid = !invalid;
     const char* name = arm_ == Arm::psm ? "PSM1" : "MTMR";
-    const robot::Pose T = arm_ == Arm::psm ? kin_.forward(q_) : mtm_pose();
+    const robot::Pose T = arm_ == Arm::psm ? kin_.forward(q_) : mtm_kin_.forward(mtm_q_);
     put({{"measured_cp", pose_json(T, t, valid, name, arm_ == Arm::psm ? "PSM1_base" : "MTMR_base")}});
     put({{"measured_cv",
           {{"AutomaticTimestamp", false}, {"MovingFrame", name}, {"ReferenceFrame", "base"},
@@ -109,6 +110,14 @@ class FakeStreamer {
             {{"AutomaticTimestamp", false}, {"Effort", vec(robot::Vec6::Zero().eval().data(), 6)},
              {"Name", names}, {"Position", vec(q_.data(), 6)}, {"Timestamp", t}, {"Valid", valid},
              {"Velocity", vec(qd_.data(), 6)}}}});
+    } else {
+      json names = {"outer_yaw", "shoulder_pitch", "elbow_pitch", "wrist_platform", "wrist_pitch",
+                    "wrist_yaw", "wrist_roll"};
+      const robot::Vec7 zero = robot::Vec7::Zero();
+      put({{"measured_js",
+            {{"AutomaticTimestamp", false}, {"Effort", vec(zero.data(), 7)}, {"Name", names},
+             {"Position", vec(mtm_q_.data(), 7)}, {"Timestamp", t}, {"Valid", valid},
+             {"Velocity", vec(zero.data(), 7)}}}});
     }
     put({{"operating_state",
           {{"AutomaticTimestamp", true}, {"IsBusy", false}, {"IsHomed", homed.load()},
@@ -119,11 +128,6 @@ class FakeStreamer {
     std::lock_guard<std::mutex> l(m_);
     for (const std::string& r : raw_) (void)socket_.send_to(r.data(), r.size(), client_);
     raw_.clear();
-  }
-  static robot::Pose mtm_pose() {
-    robot::Pose T = robot::Pose::Identity();
-    T.translation() = robot::Vec3(0.0, -0.36, -0.13);
-    return T;
   }
   // cisst: a member without a default must be present and non-empty (Json::Value::empty()).
   static bool present(const json& p, const char* k) {
@@ -174,6 +178,11 @@ class FakeStreamer {
       if (!numbers(p["Goal"], 6)) return "servo_jp: Goal size or type";
       if (p.contains("Velocity") && !p["Velocity"].is_null() && !numbers(p["Velocity"], 6))
         return "servo_jp: Velocity size or type";
+      return {};
+    }
+    if (arm == Arm::mtm && name == "servo_jf") {
+      if (!p.is_object() || !present(p, "ForceTorque")) return "servo_jf: empty JSON value for: mForceTorque";
+      if (!numbers(p["ForceTorque"], 7)) return "servo_jf: ForceTorque size or type";
       return {};
     }
     if (arm == Arm::mtm && name == "servo_ci") {
@@ -245,6 +254,13 @@ class FakeStreamer {
   Arm arm_;
   double period_;
   robot::PsmKinematics kin_;
+  robot::MtmKinematics mtm_kin_ = robot::MtmKinematics::mtm_right();
+
+ public:
+  // The MTM's joints: a hand holding the handle still, in the middle of the workspace.
+  robot::Vec7 mtm_q_ = (robot::Vec7() << -0.2, 0.3, -0.1, 0.8, 0.4, 0.1, 0.5).finished();
+
+ private:
   robot::net::UdpSocket socket_;
   robot::net::Endpoint client_;
   std::mutex m_;

@@ -5,6 +5,7 @@
 
 #include <random>
 
+#include "vfreg/robot/control/mtm_kinematics.hpp"
 #include "vfreg/robot/control/resolved_rates.hpp"
 
 namespace vfreg::robot {
@@ -18,6 +19,37 @@ Vec6 random_q(std::mt19937& rng, const PsmKinematics& k, double shrink = 0.8) {
     q[i] = std::uniform_real_distribution<double>(mid - half, mid + half)(rng);
   }
   return q;
+}
+
+// The dVRK's own stream (sawIntuitiveResearchKit share/socket-streamer/README.md): an MTM at all
+// joints zero reports measured_cp translation (-1.34e-6, -0.36450, -0.12880) m and rotation
+// rows (0, 1, 0), (0, 0, 1), (1, 0, 0) — a2 + d4 and a3 of the table.
+TEST(MtmKinematics, ZeroJointsGiveThePoseTheConsoleStreams) {
+  const MtmKinematics k = MtmKinematics::mtm_right();
+  const Pose T = k.forward(Vec7::Zero());
+  EXPECT_NEAR((T.translation() - Vec3(0.0, -0.3645, -0.1288)).norm(), 0.0, 1e-5);
+  Mat3 R;
+  R << 0, 1, 0, 0, 0, 1, 1, 0, 0;
+  EXPECT_NEAR((T.linear() - R).cwiseAbs().maxCoeff(), 0.0, 1e-5);
+}
+
+TEST(MtmKinematics, PositionJacobianMatchesFiniteDifferences) {
+  const MtmKinematics k = MtmKinematics::mtm_right();
+  Vec7 q;
+  q << -0.3, 0.4, -0.2, 1.0, 0.5, 0.3, -1.2;
+  Pose T;
+  const Jacobian3x7 J = k.position_jacobian(q, &T);
+  EXPECT_NEAR((T.translation() - k.forward(q).translation()).norm(), 0.0, 1e-12);
+  const double h = 1e-6;
+  for (int i = 0; i < 7; ++i) {
+    Vec7 a = q, b = q;
+    a[i] += h;
+    b[i] -= h;
+    const Vec3 fd = (k.forward(a).translation() - k.forward(b).translation()) / (2 * h);
+    EXPECT_NEAR((J.col(i) - fd).norm(), 0.0, 1e-8) << "joint " << i + 1;
+  }
+  // The roll joint moves nothing at the gimbal's centre.
+  EXPECT_NEAR(J.col(6).norm(), 0.0, 1e-12);
 }
 
 TEST(PsmKinematics, JacobianMatchesFiniteDifferences) {

@@ -39,6 +39,8 @@ TEST(ShippedDvrkConfig, StreamersCarryWhatTheBackendReadsAndSends) {
   EXPECT_EQ(commands(psm["write-commands"]).at("servo_jp"), "prmPositionJointSet");
   EXPECT_EQ(mtm_read.at("measured_cp"), "prmPositionCartesianGet");
   EXPECT_EQ(mtm_read.at("operating_state"), "prmOperatingState");
+  EXPECT_EQ(mtm_read.at("measured_js"), "prmStateJoint");  // for servo_jf
+  EXPECT_EQ(commands(mtm["write-commands"]).at("servo_jf"), "prmForceTorqueJointSet");
   EXPECT_EQ(commands(mtm["write-commands"]).at("servo_ci"), "prmCartesianImpedance");
   // The manager loads both, connected to the arms, at the rate the profile sends at.
   const nlohmann::json manager = read_commented_json(kShare + "/dvrk/manager-vfreg-PSM1-MTMR.json");

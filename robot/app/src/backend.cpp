@@ -78,7 +78,9 @@ Backend::Backend(const RobotConfig& c) : d_(std::make_unique<Devices>()) {
   if (c.backend == "dvrk")
     d_->psm = std::make_unique<dvrk::DvrkPsm>(link_options(c, "PSM1", "--dvrk-psm-listen", c.dvrk_psm_listen));
   if (!c.dvrk_mtm_listen.empty())
-    d_->mtm = std::make_unique<dvrk::DvrkMtm>(link_options(c, "MTMR", "--dvrk-mtm-listen", c.dvrk_mtm_listen));
+    d_->mtm = std::make_unique<dvrk::DvrkMtm>(
+        link_options(c, "MTMR", "--dvrk-mtm-listen", c.dvrk_mtm_listen),
+        c.dvrk_mtm_effort == "jf" ? dvrk::MtmEffort::joint : dvrk::MtmEffort::impedance);
   if (c.backend == "cartesian") {
     cartesian::StageClientOptions o;
     o.address = c.stage;

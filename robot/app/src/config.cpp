@@ -68,6 +68,8 @@ void validate_hardware(const RobotConfig& c) {
   } else if (counts || !c.ati_calibration.empty() || c.ati_bias) {
     throw ConfigError("--ati-*: needs --ati HOST:PORT");
   }
+  if (c.dvrk_mtm_effort != "ci" && c.dvrk_mtm_effort != "jf")
+    throw ConfigError("--dvrk-mtm-effort: '" + c.dvrk_mtm_effort + "' is not ci or jf");
   if (c.ati_mount != "tool" && c.ati_mount != "base")
     throw ConfigError("--ati-mount: '" + c.ati_mount + "' is not tool or base");
   for (double v : c.ati_tool)
@@ -97,7 +99,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
       "server", "model", "token_file", "tls_ca", "vf", "force", "scale", "tissue_stiffness",
       "stiffness", "placement", "placement_yaw", "realtime", "console", "trace_trim", "watch_backoff",
       "update_timeout", "stale_cycles", "log_level", "operator", "dvrk_psm_listen",
-      "dvrk_mtm_listen", "dvrk_command_rate", "dvrk_period", "ati", "ati_counts_per_force",
+      "dvrk_mtm_listen", "dvrk_command_rate", "dvrk_period", "dvrk_mtm_effort", "ati", "ati_counts_per_force",
       "ati_counts_per_torque", "ati_calibration", "ati_bias", "ati_tool", "ati_mount", "stage", "stale",
       "ready_timeout"};
   for (const auto& [k, v] : t) {
@@ -142,6 +144,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
   take(t, "dvrk_mtm_listen", c.dvrk_mtm_listen);
   take(t, "dvrk_command_rate", c.dvrk_command_rate_hz);
   take(t, "dvrk_period", c.dvrk_period_s);
+  take(t, "dvrk_mtm_effort", c.dvrk_mtm_effort);
   take(t, "ati", c.ati);
   take(t, "ati_counts_per_force", c.ati_counts_per_force);
   take(t, "ati_counts_per_torque", c.ati_counts_per_torque);

@@ -1,15 +1,23 @@
 #include "vfreg/robot/hw/dvrk/mtm_arm.hpp"
 
+#include "vfreg/robot/control/vf_law.hpp"
 #include "vfreg/robot/rt/rt_thread.hpp"
 
 namespace vfreg::robot::dvrk {
 
-DvrkMtm::DvrkMtm(const StreamerLinkOptions& options) : arm_(options) {}
+DvrkMtm::DvrkMtm(const StreamerLinkOptions& options, MtmEffort effort, const MtmKinematics& kinematics)
+    : arm_(options), effort_(effort), k_(kinematics) {}
 
 std::string DvrkMtm::not_ready_reason() {
   std::string why = arm_.not_ready_reason();
   if (!why.empty()) return why;
-  if (arm_.arm().measured_cp_time <= 0.0) return arm_.link().options().name + ": measured_cp not valid yet";
+  const ArmFeedback& a = arm_.arm();
+  const std::string who = arm_.link().options().name;
+  if (effort_ == MtmEffort::impedance && a.measured_cp_time <= 0.0) return who + ": measured_cp not valid yet";
+  if (effort_ == MtmEffort::joint && a.measured_js_time <= 0.0)
+    return who + ": measured_js not valid yet (servo_jf needs the joints; is it in the streamer's read-commands?)";
+  if (effort_ == MtmEffort::joint && a.measured_js.count != 7)
+    return who + ": measured_js has " + std::to_string(a.measured_js.count) + " joints, an MTM 7";
   return {};
 }
 
@@ -17,7 +25,7 @@ Capabilities DvrkMtm::capabilities() const {
   Capabilities c;
   c.rate_hz = 1500.0;
   c.has_orientation = true;
-  c.servo_cf = true;  // the zero wrench only
+  c.servo_cf = true;  // impedance: the zero wrench only; joint: forces
   c.servo_ci = true;
   return c;
 }
@@ -26,6 +34,18 @@ void DvrkMtm::read(double time) {
   (void)time;
   arm_.update();
   const ArmFeedback& a = arm_.arm();
+  if (effort_ == MtmEffort::joint) {  // the pose of the same table the efforts are mapped with
+    if (!arm_.fresh(arm_.stamped().measured_js_ns) || a.measured_js_time <= 0.0 || a.measured_js.count != 7) {
+      time_ = 0.0;
+      return;
+    }
+    const Vec7 q = a.measured_js.position.head<7>();
+    J_ = k_.position_jacobian(q, &measured_cp_);
+    measured_cv_.linear = J_ * a.measured_js.velocity.head<7>();
+    measured_cv_.angular.setZero();
+    time_ = a.measured_js_time;
+    return;
+  }
   if (!arm_.fresh(arm_.stamped().measured_cp_ns) || a.measured_cp_time <= 0.0) {
     time_ = 0.0;
     return;
@@ -37,9 +57,12 @@ void DvrkMtm::read(double time) {
 
 Status DvrkMtm::servo_cf(const Wrench& w) {
   if (!w.force.allFinite() || !w.torque.allFinite()) return Status::invalid;
-  if (!w.force.isZero(0.0) || !w.torque.isZero(0.0)) return Status::not_supported;
+  if (!w.torque.isZero(0.0) || (effort_ == MtmEffort::impedance && !w.force.isZero(0.0)))
+    return Status::not_supported;
   if (arm_.state() != OperatingState::enabled) return Status::not_ready;
   spec_ = ImpedanceSpec{};  // disabled: zero gains
+  wrench_ = w;
+  wrench_mode_ = true;
   have_command_ = true;
   return Status::ok;
 }
@@ -50,13 +73,28 @@ Status DvrkMtm::servo_ci(const ImpedanceSpec& s) {
     return Status::invalid;
   if (arm_.state() != OperatingState::enabled) return Status::not_ready;
   spec_ = s;
+  wrench_mode_ = false;
   have_command_ = true;
   return Status::ok;
+}
+
+void DvrkMtm::write_joint_effort() {
+  // Algorithm 1 here, at this loop's rate, at the pose of the last read; τ = J_vᵀ·f.
+  const Vec3 f = time_ > 0.0 ? (wrench_mode_ ? wrench_.force
+                                             : vf_force(spec_, measured_cp_.translation(), measured_cv_.linear))
+                             : Vec3::Zero();
+  ArmCommand c;
+  c.kind = ArmCommand::Kind::servo_jf;
+  c.joints = 7;
+  c.a.head<7>() = J_.transpose() * f;
+  c.written_ns = rt::monotonic_ns();
+  arm_.link().command(c);
 }
 
 void DvrkMtm::write(double time) {
   (void)time;
   if (!have_command_ || !commanding_) return;
+  if (effort_ == MtmEffort::joint) return write_joint_effort();
   ArmCommand c;
   c.kind = ArmCommand::Kind::servo_ci;
   c.impedance = spec_;

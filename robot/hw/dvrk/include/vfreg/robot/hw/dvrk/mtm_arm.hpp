@@ -1,19 +1,27 @@
 #pragma once
-// A dVRK MTM behind a console's sawSocketStreamer, as vfreg's MasterArm. It reads measured_cp,
-// measured_cv and operating_state from the stream; the virtual fixture goes back as servo_ci —
-// Algorithm 1's impedance, which the console's osaCartesianImpedanceController renders at the
-// arm's 1.5 kHz. A Cartesian wrench cannot pass through the streamer (cisst has no JSON reader
-// for it), so servo_cf takes the zero wrench only (sent as zero impedance gains) and answers
-// not_supported to any other. Every call but the lifecycle and not_ready_reason is RT-safe.
+// A dVRK MTM behind a console's sawSocketStreamer, as vfreg's MasterArm, in one of two forms:
+// - impedance (default): reads measured_cp, measured_cv, operating_state; the virtual fixture
+//   goes back as servo_ci — Algorithm 1's impedance, which the console's
+//   osaCartesianImpedanceController renders at the arm's 1.5 kHz. A Cartesian wrench cannot pass
+//   through the streamer (cisst has no JSON reader for it), so servo_cf takes the zero wrench
+//   only (sent as zero gains) and answers not_supported to any other.
+// - joint effort: reads measured_js too, and renders the fixture itself each write(): Algorithm 1
+//   at the loop's rate at the pose of the MTM's DH table, sent as servo_jf = J_vᵀ·f (any force
+//   through servo_cf as well; torques not_supported). For consoles without servo_ci.
+// Every call but the lifecycle and not_ready_reason is RT-safe.
 
+#include "vfreg/robot/control/mtm_kinematics.hpp"
 #include "vfreg/robot/hw/dvrk/streamed_arm.hpp"
 #include "vfreg/robot/hw/master_arm.hpp"
 
 namespace vfreg::robot::dvrk {
 
+enum class MtmEffort { impedance, joint };
+
 class DvrkMtm final : public MasterArm {
  public:
-  explicit DvrkMtm(const StreamerLinkOptions& options);
+  explicit DvrkMtm(const StreamerLinkOptions& options, MtmEffort effort = MtmEffort::impedance,
+                   const MtmKinematics& kinematics = MtmKinematics::mtm_right());
 
   void start() { arm_.link().start(); }
   void stop() { arm_.link().stop(); }
@@ -33,7 +41,13 @@ class DvrkMtm final : public MasterArm {
   void write(double time) override;
 
  private:
+  void write_joint_effort();
   StreamedArm arm_;
+  MtmEffort effort_;
+  MtmKinematics k_;
+  Jacobian3x7 J_ = Jacobian3x7::Zero();  // at the last read (joint mode)
+  Wrench wrench_;                        // joint mode: a servo_cf force instead of the spec
+  bool wrench_mode_ = false;
   Pose measured_cp_ = Pose::Identity();
   Twist measured_cv_;
   double time_ = 0.0;
