@@ -349,6 +349,19 @@ TEST(DvrkPsm, ControlCallsAllocateNothing) {
   EXPECT_EQ(scope.count(), 0u);
 }
 
+// Renders `s` each cycle until the console ran a few of the commands, and none was refused.
+::testing::AssertionResult render_until_accepted(DvrkMtm& mtm, FakeStreamer& console, const ImpedanceSpec& s) {
+  const bool ran = wait_for([&] {
+    mtm.read(0.0);
+    const bool ok = mtm.servo_ci(s) == Status::ok;
+    mtm.write(0.0);
+    return ok && console.accepted.load() > 5;
+  });
+  if (!ran) return ::testing::AssertionFailure() << "the console ran " << console.accepted.load();
+  if (console.rejected.load() != 0) return ::testing::AssertionFailure() << console.last_error();
+  return ::testing::AssertionSuccess();
+}
+
 TEST(DvrkMtm, ImpedanceGoesAsServoCiAndWrenchesDoNot) {
   const int port = testing::free_udp_port();
   StreamerLinkOptions o = psm_link(port);
@@ -369,13 +382,7 @@ TEST(DvrkMtm, ImpedanceGoesAsServoCiAndWrenchesDoNot) {
   Wrench push;
   push.force = Vec3(1, 0, 0);
   EXPECT_EQ(mtm.servo_cf(push), Status::not_supported);
-  ASSERT_TRUE(wait_for([&] {
-    mtm.read(0.0);
-    EXPECT_EQ(mtm.servo_ci(s), Status::ok);
-    mtm.write(0.0);
-    return console.accepted.load() > 5;
-  }));
-  EXPECT_EQ(console.rejected.load(), 0) << console.last_error();
+  ASSERT_TRUE(render_until_accepted(mtm, console, s));
   const json last = console.last_command();
   EXPECT_DOUBLE_EQ(last["PositionNegative"]["P"][2].get<double>(), -300.0);
   EXPECT_DOUBLE_EQ(last["ForcePosition"][0].get<double>(), 0.01);
@@ -409,13 +416,7 @@ TEST(DvrkMtm, JointEffortModeSendsJacobianTransposeTimesTheFixtureForce) {
   s.k_pos = Vec3(-400, 0, 0);
   const Vec3 f = vf_force(s, T.translation(), Vec3::Zero());
   ASSERT_NEAR(f.x(), -2.0, 1e-9);
-  ASSERT_TRUE(wait_for([&] {
-    mtm.read(0.0);
-    EXPECT_EQ(mtm.servo_ci(s), Status::ok);
-    mtm.write(0.0);
-    return console.accepted.load() > 5;
-  }));
-  EXPECT_EQ(console.rejected.load(), 0) << console.last_error();
+  ASSERT_TRUE(render_until_accepted(mtm, console, s));
   const json tau = console.last_command()["ForceTorque"];
   ASSERT_EQ(tau.size(), 7u);
   const Vec7 expected = J.transpose() * f;
