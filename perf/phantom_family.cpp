@@ -7,7 +7,7 @@
 // the confidence (per-sample error estimate) and its rank correlation with the true errors — and
 // the median / worst of each half (tuning: even seeds; held out: odd seeds).
 //
-//   phantom_family [members=24] [beta=MM] [lambda=L] [w=W] [coverage=SIGMAS]
+//   phantom_family [members=24] [beta=MM] [lambda=L] [w=W] [coverage=SIGMAS] [from_first=0|1]
 //   (unset: DeformableOptions{}, the defaults the server uses)
 
 #include <algorithm>
@@ -119,6 +119,7 @@ int main(int argc, char** argv) {
     else if (k == "lambda") uo.dreg.lambda = v;
     else if (k == "w") uo.dreg.w = v;
     else if (k == "coverage") uo.dreg.coverage_sigmas = v;
+    else if (k == "from_first") uo.dreg.weighted_rigid_from_first = v != 0.0;
     else {
       std::fprintf(stderr, "phantom_family: unknown argument %s\n", a.c_str());
       return 2;

@@ -66,9 +66,17 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
     // Which model points the data reach after a first alignment; then align again without the rest.
     cover = coverage(X.points, rigid.moved, reach, o.unexplored_weight);
     ro.centroid_weights = cover;
-    relay(ro.progress, "rigid, weighted");  // again from the start, unexplored points muted
+    relay(ro.progress, "rigid, weighted");  // unexplored points muted
     accumulate(done, rigid.stats);
-    rigid = register_rigid(X.points, Y.points, ro);
+    if (o.weighted_rigid_from_first) {  // on from the first pose: its stage, then this one's
+      RegistrationResult second = register_rigid(X.points, rigid.moved, ro);
+      std::vector<Stage> stages = rigid.transform.stages();
+      stages.insert(stages.end(), second.transform.stages().begin(), second.transform.stages().end());
+      second.transform = Transform(std::move(stages));
+      rigid = std::move(second);
+    } else {  // again from the start
+      rigid = register_rigid(X.points, Y.points, ro);
+    }
   }
   if (rigid.stats.termination == Termination::cancelled) {
     accumulate(rigid.stats, done);
@@ -95,10 +103,14 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
   if (no.tangential_weight < 1.0 && Y.size() >= 3) {
     // Y's normals (estimated from its points where it has none: a bare .txt / .xyz model) turned
     // with the rigid stage, into the frame of the set the nonrigid stage moves.
-    const auto& rs = std::get<RigidStage>(rigid.transform.stages().front());
-    no.moving_normals = Y.has_normals()
-                            ? rs.similarity.apply_to_normals(Y.normals)
-                            : geometry::estimate_normals(rigid.moved);
+    if (Y.has_normals()) {
+      geometry::Points n = Y.normals;
+      for (const Stage& s : rigid.transform.stages())  // one rigid stage, or two chained
+        n = std::get<RigidStage>(s).similarity.apply_to_normals(n);
+      no.moving_normals = std::move(n);
+    } else {
+      no.moving_normals = geometry::estimate_normals(rigid.moved);
+    }
   }
   relay(no.progress, "nonrigid");
   RegistrationResult r = register_nonrigid(X.points, rigid.moved, no);

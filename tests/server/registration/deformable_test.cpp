@@ -58,6 +58,19 @@ TEST(Deformable, DoesNotSlideOnThePhantom) {
   EXPECT_LT((dreg.transform.apply(f.Pa.points) - dreg.moved).cwiseAbs().maxCoeff(), 1e-9);
 }
 
+// The second, weighted rigid pass started from the first pass's pose: two rigid stages chained,
+// the transform still reproducing `moved`, and the result near the landed one on the phantom.
+TEST(Deformable, WeightedRigidPassFromTheFirstPoseChainsItsStages) {
+  const Fixture f;
+  DeformableOptions o;
+  o.weighted_rigid_from_first = true;
+  const auto chained = register_deformable(f.ph.exploration, f.Pa, o);
+  const auto landed = register_deformable(f.ph.exploration, f.Pa, {});
+  EXPECT_EQ(chained.transform.kind(), "rigid+rigid+nonrigid+rigid");
+  EXPECT_LT((chained.transform.apply(f.Pa.points) - chained.moved).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT(f.region_rms(chained.transform), f.region_rms(landed.transform) + 0.2);
+}
+
 // A bare point-set model (a .txt without normals): DReg estimates the normals its point-to-plane
 // pulls need, and comes out near the run with the mesh's normals — not at isotropic CPD's error.
 TEST(Deformable, EstimatesTheNormalsABareModelLacks) {

@@ -27,6 +27,9 @@ struct DeformableOptions {
   double coverage_sigmas = 2.0;  // 1.5 before the point-to-plane pulls; 2.0 with them (RESULTS.md)
   double coverage_mm = 0.0;
   double unexplored_weight = 1e-3;
+  // The second, coverage-weighted rigid pass starts from the first pass's pose (true) or again
+  // from the model's (false, as landed); RESULTS.md "Phantom family" compares them.
+  bool weighted_rigid_from_first = false;
   RigidPart rigid_part = RigidPart::rigid;  // the nonrigid stage re-estimates a free rigid part
   // Point-to-plane pull of the nonrigid stage where Y has normals (NonrigidOptions): the share of
   // each centroid's tangential pull kept. 1: isotropic CPD. 0 with β = 20 mm and coverage at 2σ
