@@ -231,6 +231,35 @@ TEST(DvrkPsm, StateRoundTripAndGoalsReachTheArm) {
   EXPECT_EQ(psm.servo_jp(bad), Status::invalid);
 }
 
+TEST(DvrkPsm, ServoCpGoesAsAFrameTheConsoleTakes) {
+  Pose goal = Pose::Identity();
+  goal.linear() = Eigen::AngleAxisd(0.4, Vec3(0, 1, 1).normalized()).toRotationMatrix();
+  goal.translation() = Vec3(0.01, -0.02, -0.15);
+  const json p = json::parse(encode_servo_cp(goal))["servo_cp"];
+  EXPECT_EQ(FakeStreamer::validate(FakeStreamer::Arm::psm, "servo_cp", p), "");
+  for (int r = 0; r < 3; ++r) {
+    EXPECT_NEAR(p["Goal"]["Translation"][r].get<double>(), goal.translation()[r], 1e-12);
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(p["Goal"]["Rotation"][r][k].get<double>(), goal.linear()(r, k), 1e-9);
+  }
+  Pose bad = goal;
+  bad.translation().x() = std::nan("");
+  EXPECT_TRUE(encode_servo_cp(bad).empty());
+  // Through the link: the console runs it.
+  const int port = testing::free_udp_port();
+  DvrkPsm psm(psm_link(port));
+  psm.start();
+  FakeStreamer console(FakeStreamer::Arm::psm, port);
+  ASSERT_TRUE(wait_for([&] { return psm.not_ready_reason().empty(); }));
+  ASSERT_TRUE(wait_for([&] {
+    psm.read(0.0);
+    EXPECT_EQ(psm.servo_cp(goal), Status::ok);
+    psm.write(0.0);
+    return console.accepted.load() > 3;
+  }));
+  EXPECT_EQ(console.rejected.load(), 0) << console.last_error();
+  EXPECT_NEAR(console.last_command()["Goal"]["Translation"][2].get<double>(), -0.15, 1e-12);
+}
+
 TEST(DvrkPsm, WaitsForEnabledAndHomedAndSaysWhy) {
   const int port = testing::free_udp_port();
   DvrkPsm psm(psm_link(port));

@@ -180,6 +180,14 @@ class FakeStreamer {
         return "servo_jp: Velocity size or type";
       return {};
     }
+    if (arm == Arm::psm && name == "servo_cp") {
+      if (!p.is_object() || !present(p, "Goal")) return "servo_cp: empty JSON value for: mGoal";
+      const json& g = p["Goal"];
+      if (!g.is_object() || !g.contains("Rotation") || !mat3(g["Rotation"]) || !g.contains("Translation") ||
+          !numbers(g["Translation"], 3))
+        return "servo_cp: Goal is no frame";
+      return {};
+    }
     if (arm == Arm::mtm && name == "servo_jf") {
       if (!p.is_object() || !present(p, "ForceTorque")) return "servo_jf: empty JSON value for: mForceTorque";
       if (!numbers(p["ForceTorque"], 7)) return "servo_jf: ForceTorque size or type";

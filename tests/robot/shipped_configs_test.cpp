@@ -37,6 +37,7 @@ TEST(ShippedDvrkConfig, StreamersCarryWhatTheBackendReadsAndSends) {
   EXPECT_EQ(psm_read.at("measured_cv"), "prmVelocityCartesianGet");
   EXPECT_EQ(psm_read.at("operating_state"), "prmOperatingState");
   EXPECT_EQ(commands(psm["write-commands"]).at("servo_jp"), "prmPositionJointSet");
+  EXPECT_EQ(commands(psm["write-commands"]).at("servo_cp"), "prmPositionCartesianSet");
   EXPECT_EQ(mtm_read.at("measured_cp"), "prmPositionCartesianGet");
   EXPECT_EQ(mtm_read.at("operating_state"), "prmOperatingState");
   EXPECT_EQ(mtm_read.at("measured_js"), "prmStateJoint");  // for servo_jf

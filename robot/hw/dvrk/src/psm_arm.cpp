@@ -24,7 +24,7 @@ Capabilities DvrkPsm::capabilities() const {
   Capabilities c;
   c.rate_hz = 1500.0;  // the console's arm loop
   c.has_orientation = true;
-  c.servo_jp = true;
+  c.servo_jp = c.servo_cp = true;
   return c;
 }
 
@@ -58,6 +58,16 @@ Status DvrkPsm::servo_jp(const JointVector& goal) {
   goal_ = goal;
   goal_ns_ = t;
   have_goal_ = true;
+  cartesian_ = false;
+  return Status::ok;
+}
+
+Status DvrkPsm::servo_cp(const Pose& goal) {
+  if (!goal.matrix().allFinite()) return Status::invalid;
+  if (arm_.state() != OperatingState::enabled) return Status::not_ready;
+  goal_cp_ = goal;
+  have_goal_ = true;
+  cartesian_ = true;
   return Status::ok;
 }
 
@@ -65,10 +75,15 @@ void DvrkPsm::write(double time) {
   (void)time;
   if (!have_goal_ || !commanding_) return;
   ArmCommand c;
-  c.kind = ArmCommand::Kind::servo_jp;
-  c.joints = 6;
-  c.a = goal_;
-  c.b = goal_velocity_;
+  if (cartesian_) {
+    c.kind = ArmCommand::Kind::servo_cp;
+    c.pose = goal_cp_;
+  } else {
+    c.kind = ArmCommand::Kind::servo_jp;
+    c.joints = 6;
+    c.a = goal_;
+    c.b = goal_velocity_;
+  }
   c.written_ns = rt::monotonic_ns();
   arm_.link().command(c);
 }

@@ -211,6 +211,15 @@ std::string encode_servo_jp(const JointVector& goal, const JointVector& velocity
   return finish(std::move(s), goal.head(n).allFinite() && velocity.head(n).allFinite());
 }
 
+std::string encode_servo_cp(const Pose& goal) {
+  std::string s = "{\"servo_cp\":{\"Goal\":{\"Rotation\":";
+  append_mat3(s, goal.linear());
+  s += ",\"Translation\":";
+  append_vec3(s, goal.translation());
+  s += "}}}";
+  return finish(std::move(s), goal.matrix().allFinite());
+}
+
 std::string encode_servo_jf(const JointVector& effort, int n) {
   if (n < 1 || n > kMaxJoints) return {};
   std::string s = "{\"servo_jf\":{\"ForceTorque\":";

@@ -15,6 +15,7 @@ std::int64_t now_ns() {
 std::string encode(const ArmCommand& c) {
   switch (c.kind) {
     case ArmCommand::Kind::servo_jp: return encode_servo_jp(c.a, c.b, c.joints);
+    case ArmCommand::Kind::servo_cp: return encode_servo_cp(c.pose);
     case ArmCommand::Kind::servo_jf: return encode_servo_jf(c.a, c.joints);
     case ArmCommand::Kind::servo_ci: return encode_servo_ci(c.impedance);
     case ArmCommand::Kind::none: break;

@@ -37,6 +37,9 @@ class DvrkPsm final : public SlaveArm {
   void enable() override { commanding_ = true; }
   void disable() override { commanding_ = false; }
   Status servo_jp(const JointVector& goal) override;
+  // A Cartesian goal in the console's frame for the arm (console_measured_cp's), which the
+  // console's own IK follows; the loops use servo_jp.
+  Status servo_cp(const Pose& goal) override;
   void write(double time) override;
 
  private:
@@ -46,7 +49,8 @@ class DvrkPsm final : public SlaveArm {
   Pose measured_cp_ = Pose::Identity();
   Twist measured_cv_;
   double time_ = 0.0;
-  bool commanding_ = true, have_goal_ = false;
+  bool commanding_ = true, have_goal_ = false, cartesian_ = false;
+  Pose goal_cp_ = Pose::Identity();
   JointVector goal_ = JointVector::Zero(), goal_velocity_ = JointVector::Zero();
   std::int64_t goal_ns_ = 0;
 };

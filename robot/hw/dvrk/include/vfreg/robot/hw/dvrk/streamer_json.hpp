@@ -47,6 +47,9 @@ Parsed parse_datagram(std::string_view datagram, ArmFeedback& fb);
 // string when it would pass kMaxCommandBytes or a value is not finite (nothing is sent then).
 // servo_jp (prmPositionJointSet): Goal and Velocity, `n` joints each.
 std::string encode_servo_jp(const JointVector& goal, const JointVector& velocity, int n);
+// servo_cp (prmPositionCartesianSet): Goal, a frame {Rotation (rows), Translation}, in the
+// console's frame for the arm (its base frame included).
+std::string encode_servo_cp(const Pose& goal);
 // servo_jf (prmForceTorqueJointSet): ForceTorque, `n` joints.
 std::string encode_servo_jf(const JointVector& effort, int n);
 // servo_ci (prmCartesianImpedance): Algorithm 1's spec as the osaCartesianImpedanceController's

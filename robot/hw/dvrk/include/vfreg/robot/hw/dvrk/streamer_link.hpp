@@ -34,11 +34,12 @@ struct StreamerLinkOptions {
 
 // What a link sends: the arm's latest command of one kind.
 struct ArmCommand {
-  enum class Kind : std::uint8_t { none, servo_jp, servo_jf, servo_ci } kind = Kind::none;
+  enum class Kind : std::uint8_t { none, servo_jp, servo_cp, servo_jf, servo_ci } kind = Kind::none;
   int joints = 0;
   JointVector a = JointVector::Zero();  // servo_jp: goal; servo_jf: efforts
   JointVector b = JointVector::Zero();  // servo_jp: velocity
   ImpedanceSpec impedance;              // servo_ci
+  Pose pose = Pose::Identity();         // servo_cp
   std::int64_t written_ns = 0;          // when the loops wrote it
 };
 
