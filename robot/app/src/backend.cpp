@@ -27,14 +27,9 @@ dvrk::StreamerLinkOptions link_options(const RobotConfig& c, const char* name, c
 
 ati::NetFtOptions ati_options(const RobotConfig& c) {
   ati::NetFtOptions o;
-  const std::size_t colon = c.ati.rfind(':');
-  o.host = colon == std::string::npos ? c.ati : c.ati.substr(0, colon);
-  if (colon != std::string::npos) {
-    const std::string port = c.ati.substr(colon + 1);
-    if (port.empty() || port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5)
-      throw ConfigError("--ati " + c.ati + ": the port is not a number");
-    o.port = std::stoi(port);
-  }
+  const net::HostPort where = net::split_host_port(c.ati, ati::kDefaultPort, "--ati " + c.ati);
+  o.host = where.host;
+  o.port = where.port;
   if (!c.ati_calibration.empty()) {
     try {
       o.calibration = ati::read_calibration_xml(c.ati_calibration);
@@ -57,12 +52,12 @@ ati::NetFtOptions ati_options(const RobotConfig& c) {
   return o;
 }
 
-nlohmann::json entry(const std::string& name, std::uint64_t received, std::uint64_t malformed,
-                     std::uint64_t lost, std::uint64_t reordered, std::uint64_t stale_trips,
-                     double rate_hz) {
-  return {{"name", name},         {"received", received},       {"malformed", malformed},
-          {"lost", lost},         {"reordered", reordered},     {"stale_trips", stale_trips},
-          {"rate_hz", rate_hz}};
+// The fields every device's statistics share (LinkStats, StageStats, NetFtStats).
+template <class Stats>
+nlohmann::json entry(const std::string& name, const Stats& s) {
+  return {{"name", name},     {"received", s.received},   {"malformed", s.malformed},
+          {"lost", s.lost},   {"reordered", s.reordered}, {"stale_trips", s.stale_trips},
+          {"rate_hz", s.rate_hz}};
 }
 
 }  // namespace
@@ -117,11 +112,7 @@ bool Backend::wait_ready(double timeout_s, std::string* why) {
     if (d_->psm && reason.empty()) reason = d_->psm->not_ready_reason();
     if (d_->mtm && reason.empty()) reason = d_->mtm->not_ready_reason();
     if (d_->stage && reason.empty()) reason = d_->stage->not_ready_reason();
-    if (d_->ft && reason.empty()) {
-      d_->ft->read(1.0);
-      if (d_->ft->faulted())
-        reason = "Net F/T (--ati): " + std::string(d_->ft->stats().received ? "status error or stale" : "no records yet");
-    }
+    if (d_->ft && reason.empty()) reason = d_->ft->not_ready_reason();
     if (reason.empty()) return true;
     if (why) *why = reason;
     const auto now = clock::now();
@@ -141,6 +132,10 @@ SlaveArm* Backend::slave() {
   return d_->stage.get();
 }
 
+PsmKinematics Backend::psm_kinematics() const {
+  return d_->psm ? d_->psm->kinematics() : PsmKinematics::large_needle_driver();
+}
+
 ForceSensor* Backend::sensor() {
   if (d_->ft) return d_->ft.get();
   if (d_->stage) return &d_->stage->force();
@@ -152,8 +147,7 @@ nlohmann::json Backend::devices_json() const {
   for (const dvrk::StreamerLink* l : {d_->psm ? &d_->psm->link() : nullptr, d_->mtm ? &d_->mtm->link() : nullptr}) {
     if (!l) continue;
     const dvrk::LinkStats s = l->stats();
-    nlohmann::json e = entry(l->options().name, s.received, s.malformed, s.lost, s.reordered,
-                             s.stale_trips, s.rate_hz);
+    nlohmann::json e = entry(l->options().name, s);
     e["unknown"] = s.unknown;
     e["oversized"] = s.oversized;
     e["commands_sent"] = s.sent;
@@ -163,14 +157,14 @@ nlohmann::json Backend::devices_json() const {
   }
   if (d_->stage) {
     const cartesian::StageStats s = d_->stage->stats();
-    nlohmann::json e = entry("stage", s.received, s.malformed, s.lost, s.reordered, s.stale_trips, s.rate_hz);
+    nlohmann::json e = entry("stage", s);
     e["commands_sent"] = s.sent;
     e["send_failures"] = s.send_failures;
     out.push_back(e);
   }
   if (d_->ft) {
     const ati::NetFtStats s = d_->ft->stats();
-    nlohmann::json e = entry("net_ft", s.received, s.malformed, s.lost, s.reordered, s.stale_trips, s.rate_hz);
+    nlohmann::json e = entry("net_ft", s);
     e["status_errors"] = s.status_errors;
     out.push_back(e);
   }

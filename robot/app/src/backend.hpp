@@ -36,7 +36,7 @@ class Backend {
   MasterArm* master();  // null: simulate the master
   SlaveArm* slave();    // null: simulate the slave (and the tissue, and the sensor)
   ForceSensor* sensor();
-  PsmKinematics psm_kinematics() const { return PsmKinematics::large_needle_driver(); }
+  PsmKinematics psm_kinematics() const;  // the PSM's own (the MLC inverts what it reads with)
 
   // `devices` of --stats: one entry each {name, received, malformed, lost, reordered,
   // stale_trips, rate_hz} and what else the device counts.

@@ -1,17 +1,10 @@
 #include "vfreg/robot/hw/ati/net_ft.hpp"
 
-#include <chrono>
+#include <cstdio>
+
+#include "vfreg/robot/rt/rt_thread.hpp"
 
 namespace vfreg::robot::ati {
-namespace {
-
-std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-}  // namespace
 
 NetFtSensor::NetFtSensor(const NetFtOptions& options) : o_(options) {
   const std::string what = "--ati " + o_.host + ":" + std::to_string(o_.port);
@@ -44,20 +37,15 @@ void NetFtSensor::bias() { send(RdtCommand::set_bias, 0); }
 
 void NetFtSensor::receive_loop() {
   std::uint8_t buf[1500];
-  std::int64_t last_request = now_ns(), window_start = last_request;
-  std::uint64_t window_count = 0;
+  std::int64_t last_request = rt::monotonic_ns();
   while (running_.load()) {
     const long n = socket_.receive(buf, sizeof buf);
-    const std::int64_t t = now_ns();
+    const std::int64_t t = rt::monotonic_ns();
     if (t - last_request > static_cast<std::int64_t>(o_.keepalive_s * 1e9)) {
       send(RdtCommand::start_realtime, 0);  // the stream stays alive even if a request was lost
       last_request = t;
     }
-    if (t - window_start >= 1'000'000'000) {
-      rate_hz_.store(static_cast<double>(window_count) * 1e9 / static_cast<double>(t - window_start));
-      window_start = t;
-      window_count = 0;
-    }
+    meter_.tick(t);
     if (n < 0) continue;  // timeout (or the peer's port is closed: ICMP refused)
     const auto record = decode_record(buf, static_cast<std::size_t>(n));
     if (!record) {
@@ -65,18 +53,19 @@ void NetFtSensor::receive_loop() {
       continue;
     }
     received_.fetch_add(1, std::memory_order_relaxed);
-    ++window_count;
+    meter_.accept(t);
     const bool newer = sequence_.accept(record->rdt_sequence);
     lost_.store(sequence_.lost(), std::memory_order_relaxed);
     reordered_.store(sequence_.reordered(), std::memory_order_relaxed);
     if (!newer) continue;
     if (record->status != 0) status_errors_.fetch_add(1, std::memory_order_relaxed);
+    last_status_.store(record->status, std::memory_order_relaxed);
     latest_.write({to_tip(to_wrench(*record, o_.calibration), o_.T_sensor_tip), record->status, t});
   }
 }
 
 double NetFtSensor::rate_hz() const {
-  const double r = rate_hz_.load(std::memory_order_relaxed);
+  const double r = meter_.rate_hz();
   return r > 0.0 ? r : o_.expected_rate_hz;
 }
 
@@ -84,7 +73,7 @@ void NetFtSensor::read(double time) {
   Sample s;
   latest_.read(s);
   const bool silent =
-      s.received_ns == 0 || now_ns() - s.received_ns > static_cast<std::int64_t>(o_.stale_s * 1e9);
+      s.received_ns == 0 || rt::monotonic_ns() - s.received_ns > static_cast<std::int64_t>(o_.stale_s * 1e9);
   if (silent && !stale_ && s.received_ns != 0) stale_trips_.fetch_add(1, std::memory_order_relaxed);
   stale_ = silent;
   faulted_ = silent || s.status != 0;
@@ -99,7 +88,25 @@ NetFtStats NetFtSensor::stats() const {
           .reordered = reordered_.load(),
           .status_errors = status_errors_.load(),
           .stale_trips = stale_trips_.load(),
-          .rate_hz = rate_hz_.load()};
+          .rate_hz = meter_.rate_hz()};
+}
+
+}  // namespace vfreg::robot::ati
+
+namespace vfreg::robot::ati {
+
+std::string NetFtSensor::not_ready_reason() const {
+  const std::string who = "Net F/T (--ati " + o_.host + ":" + std::to_string(o_.port) + ")";
+  const std::int64_t last = meter_.last_ns();
+  if (last == 0) return who + ": no records yet";
+  if (rt::monotonic_ns() - last > static_cast<std::int64_t>(o_.stale_s * 1e9))
+    return who + ": the stream went quiet";
+  if (const std::uint32_t s = last_status_.load(std::memory_order_relaxed)) {
+    char hex[16];
+    std::snprintf(hex, sizeof hex, "0x%08x", s);
+    return who + ": status word " + hex;
+  }
+  return {};
 }
 
 }  // namespace vfreg::robot::ati

@@ -6,7 +6,7 @@
 
 namespace vfreg::robot::cartesian {
 
-StageClient::StageClient(const StageClientOptions& options) : o_(options) {
+StageClient::StageClient(const StageClientOptions& options) : o_(options), meter_(options.stale_s) {
   const std::string what = "--stage " + o_.address;
   socket_.connect(net::resolve(o_.address, what), what);
   socket_.set_receive_timeout(0.01);
@@ -29,23 +29,11 @@ void StageClient::stop() {
 
 void StageClient::receive_loop() {
   std::uint8_t buf[2048];
-  std::int64_t window_start = rt::monotonic_ns(), last_ns = 0;
-  std::uint64_t window_count = 0;
-  bool stale = false;
-  const auto stale_ns = static_cast<std::int64_t>(o_.stale_s * 1e9);
   while (running_.load()) {
     bool truncated = false;
     const long n = socket_.receive(buf, sizeof buf, nullptr, &truncated);
     const std::int64_t t = rt::monotonic_ns();
-    if (t - window_start >= 1'000'000'000) {
-      rate_hz_.store(static_cast<double>(window_count) * 1e9 / static_cast<double>(t - window_start));
-      window_start = t;
-      window_count = 0;
-    }
-    if (last_ns && !stale && t - last_ns > stale_ns) {
-      stale = true;
-      stale_trips_.fetch_add(1, std::memory_order_relaxed);
-    }
+    meter_.tick(t);
     if (n < 0) continue;  // timeout, or the stage's port refused
     const auto fb = truncated ? std::nullopt : decode_feedback(buf, static_cast<std::size_t>(n));
     if (!fb) {
@@ -57,10 +45,9 @@ void StageClient::receive_loop() {
     reordered_.store(sequence_.reordered(), std::memory_order_relaxed);
     if (!newer) continue;
     received_.fetch_add(1, std::memory_order_relaxed);
-    ++window_count;
-    stale = false;
-    last_ns = t;
+    meter_.accept(t);
     latest_.write({*fb, t});
+    monitor_.write({*fb, t});
   }
 }
 
@@ -106,7 +93,7 @@ void StageClient::send_loop() {
 }
 
 std::string StageClient::not_ready_reason() {
-  const Stamped s = latest_.read();
+  const Stamped s = monitor_.read();
   const std::string who = "stage (--stage " + o_.address + ")";
   if (s.received_ns == 0) return who + ": no feedback from the stage yet";
   if (rt::monotonic_ns() - s.received_ns > static_cast<std::int64_t>(o_.stale_s * 1e9))
@@ -125,10 +112,10 @@ StageStats StageClient::stats() const {
   s.malformed = malformed_.load();
   s.lost = lost_.load();
   s.reordered = reordered_.load();
-  s.stale_trips = stale_trips_.load();
+  s.stale_trips = meter_.stale_trips();
   s.sent = sent_.load();
   s.send_failures = send_failures_.load();
-  s.rate_hz = rate_hz_.load();
+  s.rate_hz = meter_.rate_hz();
   return s;
 }
 

@@ -9,9 +9,10 @@ DvrkMtm::DvrkMtm(const StreamerLinkOptions& options, MtmEffort effort, const Mtm
     : arm_(options), effort_(effort), k_(kinematics) {}
 
 std::string DvrkMtm::not_ready_reason() {
-  std::string why = arm_.not_ready_reason();
+  StampedFeedback seen;
+  std::string why = arm_.not_ready_reason(&seen);
   if (!why.empty()) return why;
-  const ArmFeedback& a = arm_.arm();
+  const ArmFeedback& a = seen.arm;
   const std::string who = arm_.link().options().name;
   if (effort_ == MtmEffort::impedance && a.measured_cp_time <= 0.0) return who + ": measured_cp not valid yet";
   if (effort_ == MtmEffort::joint && a.measured_js_time <= 0.0)
@@ -39,11 +40,14 @@ void DvrkMtm::read(double time) {
       time_ = 0.0;
       return;
     }
+    time_ = a.measured_js_time;
+    const std::int64_t arrived = arm_.stamped().measured_js_ns;
+    if (arrived == kinematics_ns_) return;  // read faster than the console streams
+    kinematics_ns_ = arrived;
     const Vec7 q = a.measured_js.position.head<7>();
     J_ = k_.position_jacobian(q, &measured_cp_);
     measured_cv_.linear = J_ * a.measured_js.velocity.head<7>();
     measured_cv_.angular.setZero();
-    time_ = a.measured_js_time;
     return;
   }
   if (!arm_.fresh(arm_.stamped().measured_cp_ns) || a.measured_cp_time <= 0.0) {

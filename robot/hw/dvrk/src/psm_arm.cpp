@@ -10,9 +10,10 @@ DvrkPsm::DvrkPsm(const StreamerLinkOptions& options, const PsmKinematics& kinema
 }
 
 std::string DvrkPsm::not_ready_reason() {
-  std::string why = arm_.not_ready_reason();
+  StampedFeedback seen;
+  std::string why = arm_.not_ready_reason(&seen);
   if (!why.empty()) return why;
-  const ArmFeedback& a = arm_.arm();
+  const ArmFeedback& a = seen.arm;
   const std::string who = arm_.link().options().name;
   if (a.measured_js_time <= 0.0) return who + ": measured_js not valid yet";
   if (a.measured_js.count != 6)
@@ -38,12 +39,15 @@ void DvrkPsm::read(double time) {
     time_ = 0.0;
     return;
   }
+  time_ = a.measured_js_time;
+  const std::int64_t arrived = arm_.stamped().measured_js_ns;
+  if (arrived == kinematics_ns_) return;  // the LLC reads faster than the console streams
+  kinematics_ns_ = arrived;
   js_ = a.measured_js;
   const Vec6 q = js_.position.head<6>();
   const Vec6 v = k_.jacobian(q, &measured_cp_) * js_.velocity.head<6>();
   measured_cv_.linear = v.head<3>();
   measured_cv_.angular = v.tail<3>();
-  time_ = a.measured_js_time;
 }
 
 Status DvrkPsm::servo_jp(const JointVector& goal) {

@@ -247,8 +247,4 @@ std::string encode_servo_ci(const ImpedanceSpec& c) {
   return finish(std::move(out), finite);
 }
 
-std::string encode_void(std::string_view name) {
-  return finish("{\"" + std::string(name) + "\":\"\"}", true);
-}
-
 }  // namespace vfreg::robot::dvrk

@@ -1,16 +1,12 @@
 #include "vfreg/robot/hw/dvrk/streamer_link.hpp"
 
 #include <chrono>
+
+#include "vfreg/robot/rt/rt_thread.hpp"
 #include <cmath>
 
 namespace vfreg::robot::dvrk {
 namespace {
-
-std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
 
 std::string encode(const ArmCommand& c) {
   switch (c.kind) {
@@ -25,7 +21,7 @@ std::string encode(const ArmCommand& c) {
 
 }  // namespace
 
-StreamerLink::StreamerLink(const StreamerLinkOptions& options) : o_(options) {
+StreamerLink::StreamerLink(const StreamerLinkOptions& options) : o_(options), meter_(options.stale_s) {
   const std::string what = o_.flag + " " + o_.listen;
   socket_.bind(net::resolve(o_.listen, what), what + " (" + o_.name + ")");
   socket_.set_receive_timeout(0.01);  // the receive thread wakes at least every 10 ms
@@ -52,25 +48,13 @@ void StreamerLink::receive_loop() {
   static constexpr std::size_t kBuffer = 8192;
   std::string buf(kBuffer, '\0');
   StampedFeedback state;
-  bool stale = false;
   double last_js = 0.0;
-  std::int64_t window_start = now_ns();
-  std::uint64_t window_count = 0;
-  const auto stale_ns = static_cast<std::int64_t>(o_.stale_s * 1e9);
   while (running_.load()) {
     net::Endpoint from;
     bool truncated = false;
     const long n = socket_.receive(buf.data(), buf.size(), &from, &truncated);
-    const std::int64_t t = now_ns();
-    if (t - window_start >= 1'000'000'000) {
-      rate_hz_.store(static_cast<double>(window_count) * 1e9 / static_cast<double>(t - window_start));
-      window_start = t;
-      window_count = 0;
-    }
-    if (state.received_ns != 0 && !stale && t - state.received_ns > stale_ns) {
-      stale = true;
-      stale_trips_.fetch_add(1, std::memory_order_relaxed);
-    }
+    const std::int64_t t = rt::monotonic_ns();
+    meter_.tick(t);
     if (n < 0) continue;
     if (truncated) {
       oversized_.fetch_add(1, std::memory_order_relaxed);
@@ -107,10 +91,10 @@ void StreamerLink::receive_loop() {
     if (state.arm.measured_js_time != js_before) state.measured_js_ns = t;
     if (state.arm.measured_cp_time != cp_before) state.measured_cp_ns = t;
     received_.fetch_add(1, std::memory_order_relaxed);
-    ++window_count;
-    stale = false;
+    meter_.accept(t);
     state.received_ns = t;
     feedback_.write(state);
+    monitor_.write(state);
   }
 }
 
@@ -128,7 +112,7 @@ void StreamerLink::send_loop() {
     if (clock::now() - next > 10 * period) next = clock::now();  // after a stall, no burst
     command_.read(c);
     if (c.kind == ArmCommand::Kind::none || c.written_ns == last_sent ||
-        now_ns() - c.written_ns > hold_ns || !streamer_known_.load(std::memory_order_acquire))
+        rt::monotonic_ns() - c.written_ns > hold_ns || !streamer_known_.load(std::memory_order_acquire))
       continue;
     streamer_.read(to);
     const std::string d = encode(c);
@@ -151,11 +135,11 @@ LinkStats StreamerLink::stats() const {
   s.oversized = oversized_.load();
   s.lost = lost_.load();
   s.reordered = reordered_.load();
-  s.stale_trips = stale_trips_.load();
+  s.stale_trips = meter_.stale_trips();
   s.sent = sent_.load();
   s.send_failures = send_failures_.load();
   s.encode_failures = encode_failures_.load();
-  s.rate_hz = rate_hz_.load();
+  s.rate_hz = meter_.rate_hz();
   return s;
 }
 

@@ -33,14 +33,21 @@ Endpoint resolve(const std::string& host, int port, const std::string& what) {
   return e;
 }
 
-Endpoint resolve(const std::string& host_port, const std::string& what) {
-  const std::size_t colon = host_port.rfind(':');
-  if (colon == std::string::npos || colon + 1 == host_port.size())
-    throw std::runtime_error(what + ": expected HOST:PORT");
-  const std::string port = host_port.substr(colon + 1);
-  if (port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5)
+HostPort split_host_port(const std::string& s, int default_port, const std::string& what) {
+  const std::size_t colon = s.rfind(':');
+  if (colon == std::string::npos) {
+    if (default_port < 0) throw std::runtime_error(what + ": expected HOST:PORT");
+    return {s, default_port};
+  }
+  const std::string port = s.substr(colon + 1);
+  if (port.empty() || port.find_first_not_of("0123456789") != std::string::npos || port.size() > 5)
     throw std::runtime_error(what + ": the port '" + port + "' is not a number");
-  return resolve(host_port.substr(0, colon), std::stoi(port), what);
+  return {s.substr(0, colon), std::stoi(port)};
+}
+
+Endpoint resolve(const std::string& host_port, const std::string& what) {
+  const HostPort h = split_host_port(host_port, -1, what);
+  return resolve(h.host, h.port, what);
 }
 
 UdpSocket::UdpSocket() : fd_(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0)) {

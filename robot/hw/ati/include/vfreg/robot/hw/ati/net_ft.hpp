@@ -13,6 +13,7 @@
 
 #include "vfreg/robot/hw/ati/rdt.hpp"
 #include "vfreg/robot/hw/force_sensor.hpp"
+#include "vfreg/robot/hw/net/stream_meter.hpp"
 #include "vfreg/robot/hw/net/udp.hpp"
 #include "vfreg/robot/rt/latest_value.hpp"
 
@@ -55,6 +56,9 @@ class NetFtSensor final : public ForceSensor {
   StampedWrench measured_cf() const override { return measured_; }  // RT-safe
   bool faulted() const { return faulted_; }         // after read(): status error or stale
   NetFtStats stats() const;                         // any thread
+  // Any thread: why the sensor is not usable yet (empty when it is) — no record, silence, or a
+  // non-zero status word in the newest record.
+  std::string not_ready_reason() const;
 
  private:
   struct Sample {
@@ -75,7 +79,8 @@ class NetFtSensor final : public ForceSensor {
   SequenceTracker sequence_;  // receive thread only
   std::atomic<std::uint64_t> received_{0}, malformed_{0}, lost_{0}, reordered_{0}, status_errors_{0},
       stale_trips_{0};
-  std::atomic<double> rate_hz_{0.0};
+  net::StreamMeter meter_;  // rate and the newest record's time (silence is counted by read())
+  std::atomic<std::uint32_t> last_status_{0};
 };
 
 }  // namespace vfreg::robot::ati

@@ -13,6 +13,7 @@
 #include "vfreg/robot/hw/cartesian/stage_protocol.hpp"
 #include "vfreg/robot/hw/force_sensor.hpp"
 #include "vfreg/robot/hw/net/sequence.hpp"
+#include "vfreg/robot/hw/net/stream_meter.hpp"
 #include "vfreg/robot/hw/net/udp.hpp"
 #include "vfreg/robot/hw/slave_arm.hpp"
 #include "vfreg/robot/rt/latest_value.hpp"
@@ -44,7 +45,7 @@ class StageClient final : public SlaveArm {
 
   void start();                    // not RT
   void stop();                     // not RT
-  std::string not_ready_reason();  // not RT; empty when ENABLED, homed and streaming
+  std::string not_ready_reason();  // not RT, one thread beside the loops; empty when ready
   void send_state_command(StateCommand s);  // not RT
   StageStats stats() const;        // any thread
   ForceSensor& force() { return force_; }
@@ -87,7 +88,7 @@ class StageClient final : public SlaveArm {
   net::UdpSocket socket_;
   std::thread rx_, tx_;
   std::atomic<bool> running_{false};
-  rt::LatestValue<Stamped> latest_;
+  rt::LatestValue<Stamped> latest_, monitor_;  // the loops' feedback; not_ready_reason's copy
   rt::LatestValue<LoopCommand> command_;
   // The loops' side.
   Stamped last_;
@@ -99,9 +100,9 @@ class StageClient final : public SlaveArm {
   std::atomic<StateCommand> send_state_{StateCommand{}};
   Force force_{this};
   net::SequenceTracker sequence_;  // receive thread
-  std::atomic<std::uint64_t> received_{0}, malformed_{0}, lost_{0}, reordered_{0}, stale_trips_{0},
-      sent_{0}, send_failures_{0};
-  std::atomic<double> rate_hz_{0.0};
+  net::StreamMeter meter_;
+  std::atomic<std::uint64_t> received_{0}, malformed_{0}, lost_{0}, reordered_{0}, sent_{0},
+      send_failures_{0};
 };
 
 }  // namespace vfreg::robot::cartesian

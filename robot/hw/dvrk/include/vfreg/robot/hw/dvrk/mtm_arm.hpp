@@ -25,7 +25,7 @@ class DvrkMtm final : public MasterArm {
 
   void start() { arm_.link().start(); }
   void stop() { arm_.link().stop(); }
-  std::string not_ready_reason();  // not RT; empty when ready
+  std::string not_ready_reason();  // not RT, one thread beside the loops; empty when ready
   StreamerLink& link() { return arm_.link(); }
 
   Capabilities capabilities() const override;
@@ -46,6 +46,7 @@ class DvrkMtm final : public MasterArm {
   MtmEffort effort_;
   MtmKinematics k_;
   Jacobian3x7 J_ = Jacobian3x7::Zero();  // at the last read (joint mode)
+  std::int64_t kinematics_ns_ = 0;       // the measured_js J_ and the pose come from
   Wrench wrench_;                        // joint mode: a servo_cf force instead of the spec
   bool wrench_mode_ = false;
   Pose measured_cp_ = Pose::Identity();

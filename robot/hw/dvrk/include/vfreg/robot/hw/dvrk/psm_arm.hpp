@@ -20,7 +20,7 @@ class DvrkPsm final : public SlaveArm {
 
   void start() { arm_.link().start(); }
   void stop() { arm_.link().stop(); }
-  std::string not_ready_reason();  // not RT; empty when ready
+  std::string not_ready_reason();  // not RT, one thread beside the loops; empty when ready
   StreamerLink& link() { return arm_.link(); }
   const PsmKinematics& kinematics() const { return k_; }
 
@@ -49,6 +49,7 @@ class DvrkPsm final : public SlaveArm {
   Pose measured_cp_ = Pose::Identity();
   Twist measured_cv_;
   double time_ = 0.0;
+  std::int64_t kinematics_ns_ = 0;  // the measured_js the pose was computed from
   bool commanding_ = true, have_goal_ = false, cartesian_ = false;
   Pose goal_cp_ = Pose::Identity();
   JointVector goal_ = JointVector::Zero(), goal_velocity_ = JointVector::Zero();

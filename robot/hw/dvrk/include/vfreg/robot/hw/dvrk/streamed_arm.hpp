@@ -17,24 +17,24 @@ class StreamedArm {
   StreamerLink& link() { return link_; }
   const StreamerLink& link() const { return link_; }
 
-  // RT-safe: takes the newest feedback; fresh() when a datagram came within stale_s.
-  void update();
+  // RT-safe: takes the newest feedback.
+  void update() { fb_ = link_.feedback(); }
   const ArmFeedback& arm() const { return fb_.arm; }
   const StampedFeedback& stamped() const { return fb_; }
-  bool fresh() const { return fresh_; }
   // Whether a datagram stamped `ns` (one of stamped()'s) came within stale_s. RT-safe.
   bool fresh(std::int64_t ns) const;
   // CRTK's state as the loops see it: enabled only when ENABLED and homed; a console that was
   // never heard from is disabled. RT-safe.
   OperatingState state() const;
 
-  // Not RT: why the arm is not ready (empty when it is), e.g. "PSM1: state DISABLED".
-  std::string not_ready_reason();
+  // Not RT, one thread (not the loops'): why the arm is not ready (empty when it is), e.g.
+  // "PSM1: state DISABLED", from the link's monitoring copy, which goes to `seen` for the arm's
+  // own checks.
+  std::string not_ready_reason(StampedFeedback* seen);
 
  private:
   StreamerLink link_;
   StampedFeedback fb_;
-  bool fresh_ = false;
 };
 
 }  // namespace vfreg::robot::dvrk

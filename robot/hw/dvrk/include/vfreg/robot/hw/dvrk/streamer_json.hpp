@@ -56,7 +56,5 @@ std::string encode_servo_jf(const JointVector& effort, int n);
 // gains — ForceOrientation = R_c, ForcePosition = p_c, P/D/Bias = k/b/a per side; no orientation
 // gains. A disabled spec is all-zero gains: zero force.
 std::string encode_servo_ci(const ImpedanceSpec& spec);
-// A void command ({"hold":""}).
-std::string encode_void(std::string_view name);
 
 }  // namespace vfreg::robot::dvrk

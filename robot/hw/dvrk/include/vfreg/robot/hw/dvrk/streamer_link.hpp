@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "vfreg/robot/hw/dvrk/streamer_json.hpp"
+#include "vfreg/robot/hw/net/stream_meter.hpp"
 #include "vfreg/robot/hw/net/udp.hpp"
 #include "vfreg/robot/rt/latest_value.hpp"
 
@@ -76,11 +77,11 @@ class StreamerLink {
   // The control side (one reader, one writer). RT-safe.
   StampedFeedback feedback() { return feedback_.read(); }
   void command(const ArmCommand& c) { command_.write(c); }
+  // The same feedback for one non-RT reader (readiness checks), beside the loops' own.
+  StampedFeedback monitor() { return monitor_.read(); }
 
   // Any thread.
   LinkStats stats() const;
-  bool streamer_known() const { return streamer_known_.load(); }
-  net::Endpoint local() const { return socket_.local(); }
   const StreamerLinkOptions& options() const { return o_; }
 
  private:
@@ -91,13 +92,13 @@ class StreamerLink {
   net::UdpSocket socket_;
   std::thread rx_, tx_;
   std::atomic<bool> running_{false};
-  rt::LatestValue<StampedFeedback> feedback_;
+  rt::LatestValue<StampedFeedback> feedback_, monitor_;
   rt::LatestValue<ArmCommand> command_;
   rt::LatestValue<net::Endpoint> streamer_;  // receive thread → send thread
   std::atomic<bool> streamer_known_{false};
+  net::StreamMeter meter_;
   std::atomic<std::uint64_t> received_{0}, malformed_{0}, unknown_{0}, oversized_{0}, lost_{0},
-      reordered_{0}, stale_trips_{0}, sent_{0}, send_failures_{0}, encode_failures_{0};
-  std::atomic<double> rate_hz_{0.0};
+      reordered_{0}, sent_{0}, send_failures_{0}, encode_failures_{0};
 };
 
 }  // namespace vfreg::robot::dvrk

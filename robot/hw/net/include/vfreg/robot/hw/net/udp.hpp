@@ -14,13 +14,18 @@ struct Endpoint {
   bool valid() const { return addr.sin_family == AF_INET; }
   int port() const { return ntohs(addr.sin_port); }
   std::string str() const;  // "a.b.c.d:port"
-  bool operator==(const Endpoint& o) const {
-    return addr.sin_addr.s_addr == o.addr.sin_addr.s_addr && addr.sin_port == o.addr.sin_port;
-  }
 };
 
+struct HostPort {
+  std::string host;
+  int port = 0;
+};
+// "HOST:PORT", or "HOST" alone where default_port >= 0 (port 0-65535). Throws std::runtime_error
+// starting with `what` (e.g. "--stage 10.0.0.5:9000").
+HostPort split_host_port(const std::string& s, int default_port, const std::string& what);
+
 // "HOST:PORT" (a dotted quad or a name, port 0-65535; 0 asks for an ephemeral one where bound).
-// Throws std::runtime_error starting with `what` (e.g. "--stage 10.0.0.5:9000").
+// Throws std::runtime_error starting with `what`.
 Endpoint resolve(const std::string& host_port, const std::string& what);
 Endpoint resolve(const std::string& host, int port, const std::string& what);
 
@@ -47,7 +52,6 @@ class UdpSocket {
   bool send(const void* buf, std::size_t n);  // connected
   bool send_to(const void* buf, std::size_t n, const Endpoint& to);
   Endpoint local() const;
-  int fd() const { return fd_; }
 
  private:
   long receive_flags(void* buf, std::size_t n, Endpoint* from, bool* truncated, int flags);
