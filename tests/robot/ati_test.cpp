@@ -195,11 +195,13 @@ TEST(AtiNetFt, StatusWordOrSilenceIsAFault) {
   s.start();
   read_for(s, 200ms);
   ASSERT_FALSE(s.faulted());
+  EXPECT_EQ(s.not_ready_reason(), "");
   rig.peer.status = 0x40000000;
   read_for(s, 100ms);
   EXPECT_TRUE(s.faulted());
   EXPECT_EQ(s.measured_cf().time, 0.0);  // invalid, CRTK
   EXPECT_GT(s.stats().status_errors, 0u);
+  EXPECT_NE(s.not_ready_reason().find("status word 0x40000000"), std::string::npos) << s.not_ready_reason();
   rig.peer.status = 0;
   read_for(s, 100ms);
   EXPECT_FALSE(s.faulted());
@@ -207,6 +209,7 @@ TEST(AtiNetFt, StatusWordOrSilenceIsAFault) {
   read_for(s, 200ms);
   EXPECT_TRUE(s.faulted());
   EXPECT_EQ(s.stats().stale_trips, 1u);
+  EXPECT_NE(s.not_ready_reason().find("quiet"), std::string::npos) << s.not_ready_reason();
   rig.peer.silent = false;
   read_for(s, 100ms);
   EXPECT_FALSE(s.faulted());
@@ -220,6 +223,7 @@ TEST(AtiNetFt, NoSensorThereIsAFaultNotAHang) {
   read_for(s, 150ms);
   EXPECT_TRUE(s.faulted());
   EXPECT_EQ(s.stats().received, 0u);
+  EXPECT_NE(s.not_ready_reason().find("no records yet"), std::string::npos) << s.not_ready_reason();
   NetFtOptions nowhere;
   nowhere.host = "no.such.host.invalid";
   EXPECT_THROW(NetFtSensor{nowhere}, std::runtime_error);

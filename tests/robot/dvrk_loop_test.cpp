@@ -14,35 +14,17 @@
 #include "robot/fake_dvrk_console.hpp"
 #include "robot/fake_net_ft.hpp"
 #include "support/command.hpp"
+#include "support/files.hpp"
 #include "support/cycle_stats.hpp"
 
 namespace vfreg::robot {
 namespace {
 
 namespace fs = std::filesystem;
+using vfreg::testing::read_json;
+using vfreg::testing::temp_dir;
 using namespace std::chrono_literals;
 using testing::FakeStreamer;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("vfreg_dvrk_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-// For the runs that must end clean: this VM stalls as a whole for 50-80 ms now and then, more
-// under the sanitizers, which 50 ms of staleness would take for a dead device. The silence tests
-// keep the real limits.
-std::string tolerant(const fs::path& dir) {
-  const fs::path p = dir / "tolerant.toml";
-  std::ofstream(p) << "stale = 0.4\nstale_cycles = 200\n";
-  return " --config " + p.string();
-}
 
 struct Console {
   int psm_port = testing::free_udp_port(), mtm_port = testing::free_udp_port();
@@ -68,10 +50,10 @@ TEST(DvrkHold, CleanRunAgainstAFakeConsoleAndNetFt) {
   w.torque = Vec3(0.01, 0.0, -0.02);
   c.ft.set_wrench(w);
   const robot::Vec6 q0 = c.psm.q();
-  const fs::path d = temp_dir("hold");
+  const fs::path d = temp_dir("dvrk", "hold");
   int code = 0;
   const std::string out = testing::run_command(
-      std::string(VFREG_ROBOT) + c.flags() + tolerant(d) + " --scenario hold --duration-s 2 --no-realtime --stats " +
+      std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) + " --scenario hold --duration-s 2 --no-realtime --stats " +
           (d / "stats.json").string() + " --report " + (d / "report.json").string() + " --record " +
           (d / "record.csv").string(),
       &code);
@@ -130,7 +112,7 @@ class DvrkHoldFault : public ::testing::TestWithParam<MidRunFault> {};
 
 TEST_P(DvrkHoldFault, EndsInFaultWithExitSixAndTheReason) {
   Console c;
-  const fs::path d = temp_dir(GetParam().name);
+  const fs::path d = temp_dir("dvrk", GetParam().name);
   int code = 0;
   std::string out;
   std::thread robot([&] {
@@ -163,10 +145,10 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(DvrkHold, JointEffortMasterRendersZeroAsServoJf) {
   Console c;
-  const fs::path d = temp_dir("jf");
+  const fs::path d = temp_dir("dvrk", "jf");
   int code = 0;
   const std::string out = testing::run_command(
-      std::string(VFREG_ROBOT) + c.flags() + tolerant(d) +
+      std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
           " --dvrk-mtm-effort jf --scenario hold --duration-s 1 --no-realtime --stats " + (d / "stats.json").string(),
       &code);
   ASSERT_EQ(code, 0) << out;

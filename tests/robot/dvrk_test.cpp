@@ -11,6 +11,7 @@
 
 #include "robot/fake_dvrk_console.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/eventually.hpp"
 #include "vfreg/robot/hw/dvrk/mtm_arm.hpp"
 #include "vfreg/robot/hw/dvrk/psm_arm.hpp"
 #include "vfreg/robot/hw/dvrk/streamer_json.hpp"
@@ -183,14 +184,10 @@ StreamerLinkOptions psm_link(int port) {
   return o;
 }
 
+// Polls every 2 ms: several of these conditions are read-and-check cycles of an arm.
 template <class Pred>
 bool wait_for(Pred&& p, std::chrono::milliseconds limit = 2000ms) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (p()) return true;
-    std::this_thread::sleep_for(2ms);
-  }
-  return p();
+  return vfreg::testing::eventually(std::forward<Pred>(p), limit, 2ms);
 }
 
 TEST(DvrkPsm, StateRoundTripAndGoalsReachTheArm) {

@@ -19,6 +19,7 @@
 
 #include "vfreg/robot/control/mtm_kinematics.hpp"
 #include "vfreg/robot/control/psm_kinematics.hpp"
+#include "robot/loopback.hpp"
 #include "vfreg/robot/hw/net/udp.hpp"
 
 namespace vfreg::testing {
@@ -280,12 +281,5 @@ class FakeStreamer {
   std::atomic<bool> run_{true};
   std::thread thread_;
 };
-
-// A free UDP port on loopback, for a client the fake must send to before it has spoken.
-inline int free_udp_port() {
-  robot::net::UdpSocket s;
-  s.bind(robot::net::resolve("127.0.0.1", 0, "free port"), "free port");
-  return s.local().port();
-}
 
 }  // namespace vfreg::testing

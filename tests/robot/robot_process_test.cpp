@@ -17,6 +17,7 @@
 #include "recording.hpp"
 #include "robot_process.hpp"
 #include "support/command.hpp"
+#include "support/files.hpp"
 #include "support/cycle_stats.hpp"
 #include "support/server_process.hpp"
 #include "vfreg/client/client.hpp"
@@ -31,20 +32,10 @@ namespace vfreg::robot::app {
 namespace {
 
 namespace fs = std::filesystem;
+using vfreg::testing::read_json;
+using vfreg::testing::temp_dir;
 
 std::string run(const std::string& cmd, int* code) { return vfreg::testing::run_command(cmd, code); }
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("vfreg_robot_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
 
 using vfreg::testing::expect_no_allocation_or_lock_in_cycles;
 
@@ -62,7 +53,7 @@ TEST(VfregRobot, BadConfigurationExits2NamingTheValue) {
   std::string out = run(std::string(VFREG_ROBOT) + " --scenario dance", &code);
   EXPECT_EQ(code, 2);
   EXPECT_NE(out.find("--scenario"), std::string::npos) << out;
-  const fs::path d = temp_dir("cfg");
+  const fs::path d = temp_dir("robot", "cfg");
   std::ofstream(d / "bad.toml") << "scan_spacing = -1\n";
   out = run(std::string(VFREG_ROBOT) + " --config " + (d / "bad.toml").string(), &code);
   EXPECT_EQ(code, 2);
@@ -77,7 +68,7 @@ TEST(VfregRobot, BadConfigurationExits2NamingTheValue) {
 }
 
 TEST(VfregRobot, ExploresThePhantomUnderForceControlWithoutAllocatingInCycles) {
-  const fs::path d = temp_dir("explore");
+  const fs::path d = temp_dir("robot", "explore");
   int code = 0;
   const std::string out =
       run(std::string(VFREG_ROBOT) + " --slave stage --scenario explore --scan-region 10,10,30,20" +
@@ -103,7 +94,7 @@ TEST(VfregRobot, ExploresThePhantomUnderForceControlWithoutAllocatingInCycles) {
 // lines 10 mm apart, to keep the test short), upload, the server's update swapped in while the loops run, a trace on
 // it. Counts and flags are asserted; the accuracy figures belong to perf/ (RESULTS.md).
 TEST(VfregRobot, FullScenarioSwapsInTheServersUpdateWhileRunningAndTracesIt) {
-  const fs::path d = temp_dir("full");
+  const fs::path d = temp_dir("robot", "full");
   service::testing::ServerProcess server(d / "data");
   ASSERT_GT(server.port(), 0);
   const phantom::Phantom ph = phantom::make_phantom();  // the one vfreg-robot touches by default

@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "server_link.hpp"
+#include "support/eventually.hpp"
 #include "support/server_process.hpp"
 #include "support/small_phantom.hpp"
 #include "vfreg/client/client.hpp"
@@ -20,15 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using service::testing::ServerProcess;
 
-template <class Pred>
-bool eventually(Pred&& p, double timeout_s) {
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (!p()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  }
-  return true;
-}
+using vfreg::testing::eventually;
 
 client::Client client_of(const std::string& target) {
   client::ClientOptions o;
@@ -61,12 +54,12 @@ TEST(ServerLink, WatchSurvivesTheServerGoingAwayAndComingBack) {
   ServerLink link(c, slot, Placement{});
   ASSERT_TRUE(link.wait_healthy(5.0));
   link.start();
-  ASSERT_TRUE(eventually([&] { return link.latest_version() == 0; }, 10.0));  // the a-priori model
+  ASSERT_TRUE(eventually([&] { return link.latest_version() == 0; }, std::chrono::seconds(10)));  // the a-priori model
   EXPECT_EQ(slot_version(slot), 0);
   ASSERT_TRUE(slot.current_shared()->curve.rows() > 1);
 
   server->stop(SIGKILL);
-  EXPECT_TRUE(eventually([&] { return link.disconnects() >= 1; }, 10.0));
+  EXPECT_TRUE(eventually([&] { return link.disconnects() >= 1; }, std::chrono::seconds(10)));
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // a few failed reconnects
   EXPECT_EQ(slot_version(slot), 0);  // still running on what it had
 
@@ -76,7 +69,7 @@ TEST(ServerLink, WatchSurvivesTheServerGoingAwayAndComingBack) {
   client::Client cl = client_of(target);
   EXPECT_EQ(cl.update_fixture("m", ph.exploration).version, 1);
   EXPECT_EQ(cl.update_fixture("m", ph.exploration).version, 2);
-  EXPECT_TRUE(eventually([&] { return link.latest_version() == 2; }, 15.0));
+  EXPECT_TRUE(eventually([&] { return link.latest_version() == 2; }, std::chrono::seconds(15)));
   EXPECT_EQ(slot_version(slot), 2);
   EXPECT_EQ(link.versions_seen(), 2);  // 1 then 2: none missed, none taken twice
 

@@ -9,35 +9,17 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "robot/fake_dvrk_console.hpp"
+#include "robot/loopback.hpp"
 #include "support/command.hpp"
+#include "support/files.hpp"
 #include "support/cycle_stats.hpp"
 
 namespace vfreg::robot {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("vfreg_stage_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-// For the runs that must end clean: this VM stalls as a whole for 50-80 ms now and then, more
-// under the sanitizers, which 50 ms of staleness would take for a dead device. The silence tests
-// keep the real limits.
-std::string tolerant(const fs::path& dir) {
-  const fs::path p = dir / "tolerant.toml";
-  std::ofstream(p) << "stale = 0.4\nstale_cycles = 200\n";
-  return " --config " + p.string();
-}
+using vfreg::testing::read_json;
+using vfreg::testing::temp_dir;
 
 // vfreg-stage-sim on a free loopback port for the length of a test.
 struct StageSim {
@@ -60,10 +42,10 @@ struct StageSim {
 
 TEST(StageLoop, CleanHoldOverTheStageProtocol) {
   StageSim sim(" --duration-s 6");
-  const fs::path d = temp_dir("hold");
+  const fs::path d = temp_dir("stage", "hold");
   int code = 0;
   const std::string out = testing::run_command(
-      std::string(VFREG_ROBOT) + sim.flags() + tolerant(d) + " --scenario hold --duration-s 2 --no-realtime --stats " +
+      std::string(VFREG_ROBOT) + sim.flags() + testing::tolerant_config(d) + " --scenario hold --duration-s 2 --no-realtime --stats " +
           (d / "stats.json").string() + " --report " + (d / "report.json").string(),
       &code);
   ASSERT_EQ(code, 0) << out;
@@ -83,10 +65,10 @@ TEST(StageLoop, CleanHoldOverTheStageProtocol) {
 
 TEST(StageLoop, ExplorationOverTheSocketFindsTheSurface) {
   StageSim sim(" --duration-s 60");
-  const fs::path d = temp_dir("explore");
+  const fs::path d = temp_dir("stage", "explore");
   int code = 0;
   const std::string out = testing::run_command(
-      std::string(VFREG_ROBOT) + sim.flags() + tolerant(d) +
+      std::string(VFREG_ROBOT) + sim.flags() + testing::tolerant_config(d) +
           " --scenario explore --scan-region 10,10,30,20 --scan-spacing 5 --duration-s 30 --no-realtime"
           " --report " + (d / "report.json").string(),
       &code);
@@ -101,7 +83,7 @@ TEST(StageLoop, ExplorationOverTheSocketFindsTheSurface) {
 
 TEST(StageLoop, FeedbackGoingSilentEndsInFaultWithExitSix) {
   StageSim sim(" --duration-s 6 --silent-after 1");
-  const fs::path d = temp_dir("silent");
+  const fs::path d = temp_dir("stage", "silent");
   int code = 0;
   const std::string out = testing::run_command(
       std::string(VFREG_ROBOT) + sim.flags() + " --scenario hold --duration-s 4 --no-realtime --stats " +

@@ -8,6 +8,7 @@
 
 #include "stage_server.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/eventually.hpp"
 #include "vfreg/robot/hw/cartesian/stage_client.hpp"
 #include "vfreg/robot/hw/cartesian/stage_protocol.hpp"
 #include "vfreg/robot/hw/net/udp.hpp"
@@ -114,14 +115,10 @@ struct Rig {
   }
 };
 
+// Polls every 2 ms: several of these conditions are read-and-check cycles of an arm.
 template <class Pred>
 bool wait_for(Pred&& p, std::chrono::milliseconds limit = 3000ms) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (p()) return true;
-    std::this_thread::sleep_for(2ms);
-  }
-  return p();
+  return vfreg::testing::eventually(std::forward<Pred>(p), limit, 2ms);
 }
 
 TEST(StageClient, StateRoundTripAndVelocityCommandsMoveTheStage) {

@@ -13,19 +13,14 @@
 #include <string>
 
 #include "support/command.hpp"
+#include "support/files.hpp"
 
 namespace vfreg::testing {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path temp_dir(const std::string& name) {
-  const fs::path d =
-      fs::temp_directory_path() / ("vfreg_demo_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using vfreg::testing::read_json;
+using vfreg::testing::temp_dir;
 
 std::string demo_command(const fs::path& dir, const std::string& env = "") {
   std::ostringstream c;
@@ -34,11 +29,6 @@ std::string demo_command(const fs::path& dir, const std::string& env = "") {
     << " " << env << " " << VFREG_PYTHON << " -m vfreg_demo --short --quiet --build-dir "
     << dir / "build" << " --report-dir " << dir / "report" << " --work-dir " << dir / "work";
   return c.str();
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
 }
 
 // Processes whose command line names `needle` (the run's own folder).
@@ -72,7 +62,7 @@ double eval_eps_o(const fs::path& curve, const fs::path& truth) {
 }
 
 TEST(Demo, ShortRunWritesAReportThatAgreesWithItsOwnOutputs) {
-  const fs::path dir = temp_dir("short");
+  const fs::path dir = temp_dir("demo", "short");
   int code = 0;
   const std::string out = run_command(demo_command(dir), &code);
   ASSERT_EQ(code, 0) << out;
@@ -153,7 +143,7 @@ TEST(Demo, ShortRunWritesAReportThatAgreesWithItsOwnOutputs) {
 }
 
 TEST(Demo, AFailingStepIsNamedAndLeavesNoProcessBehind) {
-  const fs::path dir = temp_dir("failing");
+  const fs::path dir = temp_dir("demo", "failing");
   int code = 0;
   // The robot "crashes" at once: the explorations step fails after the server has started.
   const std::string out = run_command(demo_command(dir, "VFREG_DEMO_VFREG_ROBOT=/bin/false"), &code);

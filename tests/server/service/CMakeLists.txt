@@ -16,7 +16,7 @@ vfreg_add_test(server_test SOURCES server_test.cpp
                LIBS vfreg::service vfreg::client vfreg::wire vfreg::phantom vfreg_reflection_client
                     vfreg_test_support)
 vfreg_add_test(security_test SOURCES security_test.cpp
-               LIBS vfreg::service vfreg::client vfreg::phantom)
+               LIBS vfreg::service vfreg::client vfreg::phantom vfreg_test_support)
 vfreg_add_test(crash_test SOURCES crash_test.cpp
                LIBS vfreg::client vfreg::service vfreg::phantom vfreg_test_support)
 target_compile_definitions(crash_test PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>")

@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "support/eventually.hpp"
 #include "vfreg/client/client.hpp"
 #include "vfreg/phantom/blob.hpp"
 #include "vfreg/service/server.hpp"
@@ -93,15 +94,6 @@ inline std::string message_of(const std::function<void()>& f) {
   return "";
 }
 
-// Polls `p` until it holds or `limit` passes; its last answer.
-template <class Pred>
-bool eventually(Pred&& p, std::chrono::milliseconds limit = std::chrono::seconds(5)) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  while (std::chrono::steady_clock::now() < end) {
-    if (p()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return p();
-}
+using vfreg::testing::eventually;  // polls until it holds or a limit passes
 
 }  // namespace vfreg::service::testing

@@ -1,0 +1,28 @@
+#pragma once
+// Files for tests that run whole programs: a fresh folder per test and process, and reading the
+// JSON a program wrote.
+
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace vfreg::testing {
+
+// <tmp>/vfreg_<group>_<name>_<pid>, emptied.
+inline std::filesystem::path temp_dir(const std::string& group, const std::string& name) {
+  const std::filesystem::path d = std::filesystem::temp_directory_path() /
+                                  ("vfreg_" + group + "_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+inline nlohmann::json read_json(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  return nlohmann::json::parse(in);
+}
+
+}  // namespace vfreg::testing
