@@ -7,8 +7,10 @@
 // the confidence (per-sample error estimate) and its rank correlation with the true errors — and
 // the median / worst of each half (tuning: even seeds; held out: odd seeds).
 //
-//   phantom_family [members=24] [beta=MM] [lambda=L] [w=W] [coverage=SIGMAS] [from_first=0|1]
-//   (unset: DeformableOptions{}, the defaults the server uses)
+//   phantom_family [members=24] [only=SEED] [beta=MM] [lambda=L] [w=W] [coverage=SIGMAS]
+//                  [from_first=0|1] [tangential=T] [wide=MM] [prefer_wide=MM] [disagreement=K]
+//                  [wide_disagreement=K]
+//   (unset: UpdateOptions{}, the defaults the server uses)
 
 #include <algorithm>
 #include <chrono>
@@ -32,6 +34,9 @@ namespace {
 struct Row {
   bool held_out = false, deformed = true;
   double eps_o = 0, explored_rms = 0, surface_rms = 0, rigid_eps_o = 0, seconds = 0;
+  bool wide_kept = false;  // the wide field's version was kept
+  int iterations = 0;    // both stages
+  double sigma_mm = 0;   // the final σ
   Eigen::VectorXd estimated, truth;  // per curve sample: the confidence and the true error
   std::vector<char> explored;        // per curve sample, as the confidence calls it
 };
@@ -52,9 +57,11 @@ Row run_member(const phantom::Member& m, const fixture::UpdateOptions& uo) {
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const fixture::CurveError ce = fixture::curve_error(v.curve, m.curve_truth);
   r.eps_o = ce.rms;
-  const fixture::Confidence conf =
-      fixture::estimate_confidence(v.mesh, v.curve, m.scan);
-  r.estimated = conf.curve_mm, r.truth = ce.per_sample, r.explored = conf.curve_explored;
+  r.iterations = v.stats.iterations, r.sigma_mm = std::sqrt(v.stats.sigma2);
+  // The version's own estimate; which samples it calls explored from the local part alone.
+  const fixture::Confidence local = fixture::estimate_confidence(v.mesh, v.curve, m.scan);
+  r.estimated = v.curve_confidence_mm, r.truth = ce.per_sample, r.explored = local.curve_explored;
+  r.wide_kept = v.options.dreg.beta_mm != uo.dreg.beta_mm;
   // The explored region: model points over explored tissue, against where the tissue took them.
   const geometry::MeshClosestPoint surface(m.deformed_mesh());
   const geometry::Points truth = m.deform(model.points.points);
@@ -83,6 +90,7 @@ void summary(const char* name, const std::vector<Row>& rows, bool held) {
     e.push_back(r.eps_o), x.push_back(r.explored_rms), s.push_back(r.surface_rms);
     if (!r.deformed) worst_vs_rigid = std::max(worst_vs_rigid, r.eps_o - r.rigid_eps_o);
   }
+  if (e.empty()) return;  // `only=` left this half empty
   // The confidence's honesty over every curve sample of the half.
   std::vector<double> est, tru;
   double in_sum = 0, out_sum = 0;
@@ -108,6 +116,7 @@ void summary(const char* name, const std::vector<Row>& rows, bool held) {
 
 int main(int argc, char** argv) {
   int members = 24;
+  int only = 0;  // one seed alone (0: every member)
   fixture::UpdateOptions uo;
   for (int i = 1; i < argc; ++i) {  // key=value: members, beta, lambda, w, coverage
     const std::string a = argv[i];
@@ -120,25 +129,35 @@ int main(int argc, char** argv) {
     else if (k == "w") uo.dreg.w = v;
     else if (k == "coverage") uo.dreg.coverage_sigmas = v;
     else if (k == "from_first") uo.dreg.weighted_rigid_from_first = v != 0.0;
+    else if (k == "tangential") uo.dreg.tangential_weight = v;
+    else if (k == "only") only = static_cast<int>(v);
+    else if (k == "wide") uo.wide_beta_mm = v;
+    else if (k == "prefer_wide") uo.prefer_wide_above_mm = v;
+    else if (k == "disagreement") uo.confidence.disagreement = v;
+    else if (k == "wide_disagreement") uo.wide_kept_disagreement = v;
     else {
       std::fprintf(stderr, "phantom_family: unknown argument %s\n", a.c_str());
       return 2;
     }
   }
-  std::printf("phantom_family: %d members, β = %.1f mm, λ = %.1f, w = %.2f, coverage %.1f σ\n\n",
-              members, uo.dreg.beta_mm, uo.dreg.lambda, uo.dreg.w, uo.dreg.coverage_sigmas);
+  std::printf("phantom_family: %d members, β = %.1f mm (wide %.1f mm, kept above %.2f mm apart), "
+              "λ = %.1f, w = %.2f, coverage %.1f σ, tangential %.2f, disagreement ×%.1f\n\n",
+              members, uo.dreg.beta_mm, uo.wide_beta_mm, uo.prefer_wide_above_mm, uo.dreg.lambda,
+              uo.dreg.w, uo.dreg.coverage_sigmas, uo.dreg.tangential_weight,
+              uo.confidence.disagreement);
   std::printf("| seed | half | member | coverage | curve explored | eps_o mm | explored RMS mm | "
-              "surface RMS mm | rigid eps_o mm | update s | confidence RMS mm | its Spearman |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "surface RMS mm | rigid eps_o mm | field kept | update s | iterations | final σ mm | confidence RMS mm | "
+              "its Spearman |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<Row> rows;
   for (const phantom::MemberSpec& s : phantom::family_specs(members)) {
+    if (only > 0 && s.seed != static_cast<std::uint64_t>(only)) continue;
     const phantom::Member m = phantom::make_member(s);
     const Row r = run_member(m, uo);
     rows.push_back(r);
-    std::printf("| %llu | %s | %s | %.0f %% | %.0f %% | %.3f | %.3f | %.3f | %.3f | %.2f | %.3f | %.2f |\n",
+    std::printf("| %llu | %s | %s | %.0f %% | %.0f %% | %.3f | %.3f | %.3f | %.3f | %s | %.2f | %d | %.3f | %.3f | %.2f |\n",
                 static_cast<unsigned long long>(s.seed), s.held_out ? "held out" : "tuning",
                 s.describe().c_str(), 100 * m.coverage, 100 * m.curve_explored_share, r.eps_o,
-                r.explored_rms, r.surface_rms, r.rigid_eps_o, r.seconds,
+                r.explored_rms, r.surface_rms, r.rigid_eps_o, r.wide_kept ? "wide" : "narrow", r.seconds, r.iterations, r.sigma_mm,
                 std::sqrt(r.estimated.squaredNorm() / static_cast<double>(r.estimated.size())),
                 fixture::spearman(r.estimated, r.truth));
     std::fflush(stdout);

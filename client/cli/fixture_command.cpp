@@ -1,9 +1,13 @@
 // vfreg fixture: update a model's VF from an exploration scan (section 4.2), fetch versions, and
 // watch for new ones.
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <sstream>
+#include <vector>
 
 #include "backend.hpp"
 #include "commands.hpp"
@@ -14,7 +18,7 @@ namespace vfreg::cli {
 namespace {
 
 struct FixtureArgs {
-  std::string name, scan, out_curve, out_mesh, report;
+  std::string name, scan, out_curve, out_mesh, out_confidence, report;
   int version = 0;
   int after = 0, count = 0;  // watch
 };
@@ -35,27 +39,68 @@ void write_outputs(const FixtureArgs& a, const fixture::FixtureVersion& v) {
       write_atomically(a.out_curve, [&](const auto& p) { geometry::write_curve(p, v.curve); });
     if (!a.out_mesh.empty())
       write_atomically(a.out_mesh, [&](const auto& p) { geometry::write_mesh(p, v.mesh); });
+    if (!a.out_confidence.empty()) {
+      if (v.curve_confidence_mm.size() != v.curve.rows()) {
+        throw Failure{kBadInput, "--out-confidence: fixture version " + std::to_string(v.version) +
+                                     " has no error estimate (stored before vfreg made them)"};
+      }
+      write_atomically(a.out_confidence, [&](const std::filesystem::path& p) {
+        std::ofstream out(p);  // one estimated error (mm) per curve sample, --out-curve's order
+        char line[32];
+        for (Eigen::Index i = 0; i < v.curve_confidence_mm.size(); ++i) {
+          std::snprintf(line, sizeof line, "%.4f\n", v.curve_confidence_mm[i]);
+          out << line;
+        }
+        out.flush();
+        if (!out) throw std::runtime_error(p.string() + ": cannot write");
+      });
+    }
+  } catch (const Failure&) {
+    throw;
   } catch (const std::exception& e) {
     throw Failure{kBadInput, e.what()};
   }
 }
 
+double median_of(const Eigen::VectorXd& v) {
+  std::vector<double> s(v.data(), v.data() + v.size());
+  std::nth_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(s.size() / 2), s.end());
+  return s[s.size() / 2];
+}
+
 nlohmann::json version_json(const std::string& name, const fixture::FixtureVersion& v) {
-  return {{"model", name},
-          {"version", v.version},
-          {"curve_points", v.curve.rows()},
-          {"points", v.points.size()},
-          {"stats",
-           {{"iterations", v.stats.iterations},
-            {"sigma2", v.stats.sigma2},
-            {"solver", v.stats.solver},
-            {"seconds", v.stats.seconds_total}}}};
+  nlohmann::json j = {{"model", name},
+                      {"version", v.version},
+                      {"curve_points", v.curve.rows()},
+                      {"points", v.points.size()},
+                      {"stats",
+                       {{"iterations", v.stats.iterations},
+                        {"sigma2", v.stats.sigma2},
+                        {"solver", v.stats.solver},
+                        {"seconds", v.stats.seconds_total}}}};
+  if (v.curve_confidence_mm.size() > 0) {  // each curve sample's estimated error, in its order
+    const Eigen::VectorXd& c = v.curve_confidence_mm;
+    j["confidence"] = {{"curve_mm", std::vector<double>(c.data(), c.data() + c.size())},
+                       {"curve_median_mm", median_of(c)},
+                       {"curve_max_mm", c.maxCoeff()}};
+  }
+  return j;
+}
+
+// The estimate's median and worst, where the version has one.
+std::string confidence_text(const fixture::FixtureVersion& v) {
+  if (v.curve_confidence_mm.size() == 0) return "";
+  std::ostringstream s;
+  s.precision(2);
+  s << std::fixed << ", estimated error median " << median_of(v.curve_confidence_mm) << " mm, max "
+    << v.curve_confidence_mm.maxCoeff() << " mm";
+  return s.str();
 }
 
 std::string version_line(const std::string& name, const fixture::FixtureVersion& v) {
   std::ostringstream s;
   s << "model '" << name << "' fixture version " << v.version << ": VF curve " << v.curve.rows()
-    << " samples\n";
+    << " samples" << confidence_text(v) << "\n";
   return s.str();
 }
 
@@ -78,9 +123,10 @@ int update(const FixtureArgs& a, const GlobalOptions& g) {
   std::ostringstream s;
   s << "model '" << a.name << "' fixture version " << v.version << ": " << v.stats.iterations
     << " iterations, sigma " << std::sqrt(v.stats.sigma2) << " mm, " << v.stats.seconds_total
-    << " s\n";
+    << " s" << confidence_text(v) << "\n";
   if (!a.out_curve.empty()) s << "  updated VF curve -> " << a.out_curve << "\n";
   if (!a.out_mesh.empty()) s << "  updated mesh -> " << a.out_mesh << "\n";
+  if (!a.out_confidence.empty()) s << "  estimated errors -> " << a.out_confidence << "\n";
   emit(g, report, s.str());
   return kOk;
 }
@@ -95,8 +141,8 @@ int get(const FixtureArgs& a, const GlobalOptions& g) {
   return kOk;
 }
 
-// One line (or one compact JSON object) per version as it arrives; --out-curve/--out-mesh are
-// replaced atomically by each. Runs until interrupted, or --count versions.
+// One line (or one compact JSON object) per version as it arrives; --out-curve/--out-mesh/
+// --out-confidence are replaced atomically by each. Runs until interrupted, or --count versions.
 int watch(const FixtureArgs& a, const GlobalOptions& g) {
   require_model_name(a.name);
   int seen = 0;
@@ -138,6 +184,9 @@ Run add_fixture(CLI::App& app, const GlobalOptions& global) {
   for (CLI::App* c : {u, gcmd, w}) {
     c->add_option("--out-curve", args->out_curve, "Write the VF curve here");
     c->add_option("--out-mesh", args->out_mesh, "Write the warped mesh here");
+    c->add_option("--out-confidence", args->out_confidence,
+                  "Write each curve sample's estimated error here (mm, one per line, in "
+                  "--out-curve's order)");
   }
   u->add_option("--report", args->report, "Write a JSON report here");
   fixture->require_subcommand(1);  // after the children: they would inherit it

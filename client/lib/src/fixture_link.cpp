@@ -1,7 +1,6 @@
 #include "vfreg/client/fixture_link.hpp"
 
 #include <algorithm>
-#include <cmath>
 
 #include "grpc/health/v1/health.grpc.pb.h"
 #include "vfreg/v1/fixtures.grpc.pb.h"
@@ -18,20 +17,8 @@ FixtureData decode(const v1::FixtureVersion& m) {
   f.version = m.version();
   f.mesh = wire::from_proto(m.mesh(), "version.mesh");
   f.curve = wire::from_proto(m.curve(), "version.curve");
-  if (m.curve_confidence_mm_size() > 0) {
-    if (m.curve_confidence_mm_size() != f.curve.rows())
-      throw wire::WireError("version.curve_confidence_mm: " +
-                            std::to_string(m.curve_confidence_mm_size()) + " values for " +
-                            std::to_string(f.curve.rows()) + " curve samples");
-    f.curve_confidence_mm.resize(f.curve.rows());
-    for (int i = 0; i < m.curve_confidence_mm_size(); ++i) {
-      const double c = m.curve_confidence_mm(i);
-      if (!std::isfinite(c) || c < 0.0)
-        throw wire::WireError("version.curve_confidence_mm: sample " + std::to_string(i) +
-                              " is not a finite error ≥ 0");
-      f.curve_confidence_mm[i] = c;
-    }
-  }
+  f.curve_confidence_mm =
+      wire::errors_from_proto(m.curve_confidence_mm(), f.curve.rows(), "version.curve_confidence_mm");
   return f;
 }
 

@@ -199,6 +199,10 @@ void to_proto(const std::string& name, const fixture::FixtureVersion& v, v1::Fix
   to_proto(v.points, m->mutable_points());
   to_proto(v.correspondences, m->mutable_correspondences());
   to_proto(v.stats, m->mutable_stats());
+  m->mutable_curve_confidence_mm()->Add(v.curve_confidence_mm.data(),
+                                        v.curve_confidence_mm.data() + v.curve_confidence_mm.size());
+  m->mutable_vertex_confidence_mm()->Add(
+      v.vertex_confidence_mm.data(), v.vertex_confidence_mm.data() + v.vertex_confidence_mm.size());
 }
 
 fixture::FixtureVersion from_proto(const v1::FixtureVersion& m, const std::string& field,
@@ -210,6 +214,10 @@ fixture::FixtureVersion from_proto(const v1::FixtureVersion& m, const std::strin
   v.points = from_proto(m.points(), field + ".points", limits);
   v.correspondences = from_proto(m.correspondences(), field + ".correspondences");
   v.stats = from_proto(m.stats());
+  v.curve_confidence_mm =
+      errors_from_proto(m.curve_confidence_mm(), v.curve.rows(), field + ".curve_confidence_mm");
+  v.vertex_confidence_mm = errors_from_proto(m.vertex_confidence_mm(), v.mesh.vertex_count(),
+                                             field + ".vertex_confidence_mm");
   return v;
 }
 

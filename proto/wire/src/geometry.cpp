@@ -1,5 +1,7 @@
 #include "vfreg/wire/geometry.hpp"
 
+#include <cmath>
+
 #include "rows.hpp"
 
 namespace vfreg::wire {
@@ -61,6 +63,22 @@ void to_proto(const geometry::TriangleMesh& mesh, v1::Mesh* m) {
 
 void to_proto(const Points& curve, v1::Curve* m) {
   put_rows(curve, m->mutable_xyz());
+}
+
+Eigen::VectorXd errors_from_proto(const google::protobuf::RepeatedField<double>& m,
+                                  Eigen::Index count, const std::string& field) {
+  Eigen::VectorXd out;
+  if (m.empty()) return out;
+  if (m.size() != count)
+    throw WireError(field + ": " + std::to_string(m.size()) + " values for " +
+                    std::to_string(count) + " elements");
+  out.resize(count);
+  for (int i = 0; i < m.size(); ++i) {
+    if (!std::isfinite(m[i]) || m[i] < 0.0)
+      throw WireError(field + ": value " + std::to_string(i) + " is not a finite error >= 0");
+    out[i] = m[i];
+  }
+  return out;
 }
 
 }  // namespace vfreg::wire

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+
 #include "vfreg/phantom/blob.hpp"
 #include "vfreg/registration/by_mode.hpp"
 #include "vfreg/wire/convert.hpp"
@@ -101,6 +104,37 @@ TEST(Wire, MalformedGeometryIsRefusedNamingTheField) {
   m.add_faces(7);
   EXPECT_NE(error_of([&] { from_proto(m, "mesh"); }).find("indexes vertex 7 of 3"),
             std::string::npos);
+}
+
+TEST(Wire, FixtureVersionsCarryTheirErrorEstimates) {
+  fixture::FixtureVersion v;
+  v.version = 3;
+  v.mesh = phantom::blob_mesh(1);
+  v.points.points = v.mesh.vertices;
+  v.curve = v.mesh.vertices.topRows(7);
+  v.curve_confidence_mm = Eigen::VectorXd::LinSpaced(7, 0.1, 2.5);
+  v.vertex_confidence_mm = Eigen::VectorXd::Constant(v.mesh.vertex_count(), 0.3);
+  v1::FixtureVersion m;
+  to_proto("liver", v, &m);
+  const fixture::FixtureVersion back = from_proto(m, "version");
+  EXPECT_EQ(back.curve_confidence_mm, v.curve_confidence_mm);
+  EXPECT_EQ(back.vertex_confidence_mm, v.vertex_confidence_mm);
+  // None given (a version stored before the estimate): none read.
+  m.clear_curve_confidence_mm();
+  m.clear_vertex_confidence_mm();
+  EXPECT_EQ(from_proto(m, "version").curve_confidence_mm.size(), 0);
+  // Hostile: too few, not finite, negative.
+  v1::FixtureVersion bad = m;
+  bad.add_curve_confidence_mm(0.2);
+  EXPECT_NE(error_of([&] { from_proto(bad, "version"); }).find("version.curve_confidence_mm: 1 values for 7"),
+            std::string::npos);
+  for (double x : {std::nan(""), -0.1, std::numeric_limits<double>::infinity()}) {
+    bad = m;
+    for (Eigen::Index i = 0; i < v.mesh.vertex_count(); ++i) bad.add_vertex_confidence_mm(i == 2 ? x : 0.5);
+    EXPECT_NE(error_of([&] { from_proto(bad, "version"); }).find("version.vertex_confidence_mm: value 2"),
+              std::string::npos)
+        << x;
+  }
 }
 
 TEST(Wire, MalformedTransformsAreRefused) {

@@ -34,4 +34,9 @@ void to_proto(const geometry::Points& points, v1::PointSet* m);
 void to_proto(const geometry::TriangleMesh& mesh, v1::Mesh* m);
 void to_proto(const geometry::Points& curve, v1::Curve* m);
 
+// Per-element estimated errors (mm), e.g. a fixture version's curve_confidence_mm: empty, or
+// exactly `count` finite values ≥ 0.
+Eigen::VectorXd errors_from_proto(const google::protobuf::RepeatedField<double>& m,
+                                  Eigen::Index count, const std::string& field);
+
 }  // namespace vfreg::wire
