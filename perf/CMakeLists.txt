@@ -43,3 +43,6 @@ target_link_libraries(phantom_family PRIVATE vfreg::fixture vfreg::phantom vfreg
 add_executable(robot_hw_bench robot_hw_bench.cpp)
 target_link_libraries(robot_hw_bench PRIVATE vfreg::robot_dvrk vfreg::robot_cartesian benchmark::benchmark
                                              vfreg::warnings)
+
+add_executable(update_time update_time.cpp)
+target_link_libraries(update_time PRIVATE vfreg::fixture vfreg::phantom vfreg::warnings)

@@ -1,6 +1,6 @@
 #pragma once
 // Files for tests that run whole programs: a fresh folder per test and process, and reading the
-// JSON a program wrote.
+// JSON and the numbers a program wrote.
 
 #include <unistd.h>
 
@@ -8,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace vfreg::testing {
 
@@ -23,6 +24,14 @@ inline std::filesystem::path temp_dir(const std::string& group, const std::strin
 inline nlohmann::json read_json(const std::filesystem::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);
+}
+
+// Whitespace-separated numbers (one per line, as `fixture --out-confidence` writes them).
+inline std::vector<double> read_values(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<double> v;
+  for (double x; in >> x;) v.push_back(x);
+  return v;
 }
 
 }  // namespace vfreg::testing

@@ -33,9 +33,9 @@ Eigen::VectorXd coverage(const Points& X, const Points& moved, double radius, do
 
 }  // namespace
 
-RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
-                                       const DeformableOptions& o) {
-  const long long t0 = detail::now_ns();
+namespace {
+
+void check(const DeformableOptions& o) {
   if (!(o.beta_mm > 0.0))
     throw RegistrationError(RegistrationError::Kind::invalid_input,
                             "register_deformable: beta_mm must be > 0");
@@ -43,31 +43,39 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
     throw RegistrationError(RegistrationError::Kind::invalid_input,
                             "register_deformable: coverage_mm and unexplored_weight must be >= 0");
   }
-  RegistrationStats done;  // the stages before the current one
-  // Progress of every stage, numbered on from the stages before.
-  auto relay = [&](ProgressCallback& target, const char* stage) {
-    if (!o.progress) return;
-    target = [&, stage](const IterationInfo& i) {
-      IterationInfo shifted = i;
-      shifted.iteration += done.iterations;
-      shifted.stage = stage;
-      return o.progress(shifted);
-    };
-  };
+}
 
+// Progress of a stage, numbered on from the stages before (`done`).
+void relay(const DeformableOptions& o, const RegistrationStats& done, ProgressCallback& target,
+           const char* stage) {
+  if (!o.progress) return;
+  target = [&o, &done, stage](const IterationInfo& i) {
+    IterationInfo shifted = i;
+    shifted.iteration += done.iterations;
+    shifted.stage = stage;
+    return o.progress(shifted);
+  };
+}
+
+}  // namespace
+
+RigidStart deformable_rigid_stage(const PointSet& X, const PointSet& Y, const DeformableOptions& o) {
+  const long long t0 = detail::now_ns();
+  check(o);
+  RigidStart start;
+  RegistrationResult& rigid = start.rigid;
   RigidOptions ro = o.rigid;
   ro.backend = o.backend;
-  relay(ro.progress, "rigid");
-  RegistrationResult rigid = register_rigid(X.points, Y.points, ro);
-  Eigen::VectorXd cover;
+  relay(o, start.done, ro.progress, "rigid");
+  rigid = register_rigid(X.points, Y.points, ro);
   const double reach =
       o.coverage_mm > 0.0 ? o.coverage_mm : o.coverage_sigmas * std::sqrt(rigid.stats.sigma2);
   if (reach > 0.0 && rigid.stats.termination != Termination::cancelled) {
     // Which model points the data reach after a first alignment; then align again without the rest.
-    cover = coverage(X.points, rigid.moved, reach, o.unexplored_weight);
-    ro.centroid_weights = cover;
-    relay(ro.progress, "rigid, weighted");  // unexplored points muted
-    accumulate(done, rigid.stats);
+    start.cover = coverage(X.points, rigid.moved, reach, o.unexplored_weight);
+    ro.centroid_weights = start.cover;
+    relay(o, start.done, ro.progress, "rigid, weighted");  // unexplored points muted
+    accumulate(start.done, rigid.stats);
     if (o.weighted_rigid_from_first) {  // on from the first pose: its stage, then this one's
       RegistrationResult second = register_rigid(X.points, rigid.moved, ro);
       std::vector<Stage> stages = rigid.transform.stages();
@@ -78,12 +86,36 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
       rigid = register_rigid(X.points, Y.points, ro);
     }
   }
-  if (rigid.stats.termination == Termination::cancelled) {
-    accumulate(rigid.stats, done);
-    return rigid;
-  }
-  accumulate(done, rigid.stats);
+  accumulate(start.done, rigid.stats);
+  start.seconds = detail::seconds_since(t0);
+  return start;
+}
 
+RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
+                                       const DeformableOptions& o) {
+  return register_deformable(X, Y, o, deformable_rigid_stage(X, Y, o));
+}
+
+RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
+                                       const DeformableOptions& o, const RigidStart& start) {
+  const long long t0 = detail::now_ns();
+  check(o);
+  const RegistrationResult& rigid = start.rigid;
+  if (rigid.stats.termination == Termination::cancelled) {
+    RegistrationResult r = rigid;  // its stats, with every rigid pass's work
+    r.stats.iterations = start.done.iterations;
+    r.stats.truncated_iterations = start.done.truncated_iterations;
+    r.stats.seconds_setup = start.done.seconds_setup;
+    r.stats.seconds_estep = start.done.seconds_estep;
+    r.stats.seconds_mstep = start.done.seconds_mstep;
+    r.stats.pairs = start.done.pairs;
+    return r;
+  }
+  if (rigid.moved.rows() != Y.size() || (start.cover.size() != 0 && start.cover.size() != Y.size()))
+    throw RegistrationError(RegistrationError::Kind::invalid_input,
+                            "register_deformable: a rigid stage of another moving set");
+  const Eigen::VectorXd& cover = start.cover;
+  const RegistrationStats& done = start.done;
   // The nonrigid stage from the rigid alignment and its σ², in the caller's units.
   const detail::Frame frame = detail::make_frame(X.points, rigid.moved, true);
   NonrigidOptions no;
@@ -112,14 +144,14 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
       no.moving_normals = geometry::estimate_normals(rigid.moved);
     }
   }
-  relay(no.progress, "nonrigid");
+  relay(o, done, no.progress, "nonrigid");
   RegistrationResult r = register_nonrigid(X.points, rigid.moved, no);
   std::vector<Stage> stages = rigid.transform.stages();
   stages.insert(stages.end(), r.transform.stages().begin(), r.transform.stages().end());
   r.transform = Transform(std::move(stages));
   accumulate(r.stats, done);
   r.stats.solver = "rigid+" + r.stats.solver;
-  r.stats.seconds_total = detail::seconds_since(t0);
+  r.stats.seconds_total = start.seconds + detail::seconds_since(t0);
   return r;
 }
 

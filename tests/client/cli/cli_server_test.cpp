@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "support/files.hpp"
 #include "support/server_process.hpp"
 #include "vfreg/geometry/io/io.hpp"
 
@@ -109,10 +110,19 @@ TEST_F(CliServer, EverySubcommandPrintsWhatLocalModePrints) {
   const auto rcurve = vfreg::geometry::read_curve(p("r1.csv"));
   ASSERT_EQ(rcurve.rows(), lcurve.rows());
   EXPECT_LT((rcurve - lcurve).cwiseAbs().maxCoeff(), 1e-3);  // mm
-  const Outcome lg = vfreg("fixture get liver --version 1" + local(), dir_);
-  const Outcome rg = vfreg("fixture get liver --version 1" + remote(), dir_);
+  // get: the same line (the estimate's summary aside: it follows results 1e-3 mm apart), and
+  // the same per-sample error estimates.
+  const Outcome lg = vfreg("fixture get liver --version 1 --out-confidence " + p("l1.err") + local(), dir_);
+  const Outcome rg = vfreg("fixture get liver --version 1 --out-confidence " + p("r1.err") + remote(), dir_);
   EXPECT_EQ(rg.code, 0);
-  EXPECT_EQ(rg.out, lg.out);
+  const auto summary_aside = [](const std::string& t) { return t.substr(0, t.find(", estimated error")); };
+  EXPECT_NE(rg.out.find(", estimated error median"), std::string::npos) << rg.out;
+  EXPECT_EQ(summary_aside(rg.out), summary_aside(lg.out));
+  const auto lerr = vfreg::testing::read_values(p("l1.err")), rerr = vfreg::testing::read_values(p("r1.err"));
+  ASSERT_EQ(lerr.size(), static_cast<std::size_t>(lcurve.rows()));
+  ASSERT_EQ(rerr.size(), lerr.size());
+  for (std::size_t i = 0; i < lerr.size(); ++i) EXPECT_NEAR(rerr[i], lerr[i], 0.01) << i;
+  EXPECT_EQ(rj["confidence"]["curve_mm"].size(), lerr.size());
   // register, with --apply through the server's Apply.
   const std::string reg = "register --json --mode rigid --fixed " + p("exploration.ply") +
                           " --moving " + p("model_points.ply") + " --apply " + p("curve_model.csv");
@@ -163,6 +173,7 @@ TEST_F(CliServer, WatchPrintsAVersionAnotherClientMakes) {
   EXPECT_EQ(j["command"], "fixture watch");
   EXPECT_EQ(j["model"], "w");
   EXPECT_EQ(j["version"], 1);
+  EXPECT_EQ(j["confidence"]["curve_mm"].size(), j["curve_points"].get<std::size_t>());
 }
 
 TEST(CliServerToken, TheTokenFileIsSentAndAWrongOneIsAUsageError) {

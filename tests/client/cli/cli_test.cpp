@@ -14,6 +14,7 @@
 #include "vfreg/geometry/io/io.hpp"
 #include "vfreg/geometry/mesh_closest_point.hpp"
 #include "vfreg/geometry/polyline.hpp"
+#include "support/files.hpp"
 
 namespace {
 
@@ -25,10 +26,7 @@ int vfreg(const std::string& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
+using vfreg::testing::read_json;
 
 class Cli : public ::testing::Test {
  protected:
@@ -140,17 +138,30 @@ TEST_F(Cli, ModelAndFixtureThroughTheStore) {
                   p("curve_model.csv") + store),
             3);  // exists
   ASSERT_EQ(vfreg("fixture update liver --scan " + p("exploration.ply") + " --out-curve " +
-                  p("curve_v1.csv") + " --out-mesh " + p("mesh_v1.ply") + " --report " +
-                  p("update.json") + store),
+                  p("curve_v1.csv") + " --out-mesh " + p("mesh_v1.ply") + " --out-confidence " +
+                  p("error_v1.txt") + " --report " + p("update.json") + store),
             0);
-  EXPECT_EQ(read_json(dir_ / "update.json")["version"], 1);
+  const auto update_report = read_json(dir_ / "update.json");
+  EXPECT_EQ(update_report["version"], 1);
+  // One estimated error per curve sample, in the curve's order; the report carries the same.
+  const std::vector<double> errors = vfreg::testing::read_values(p("error_v1.txt"));
+  ASSERT_EQ(errors.size(), static_cast<std::size_t>(vfreg::geometry::read_curve(p("curve_v1.csv")).rows()));
+  const auto reported = update_report["confidence"]["curve_mm"].get<std::vector<double>>();
+  ASSERT_EQ(reported.size(), errors.size());
+  for (std::size_t i = 0; i < errors.size(); ++i) {
+    EXPECT_GE(errors[i], 0.1);  // the estimate's floor
+    EXPECT_NEAR(errors[i], reported[i], 1e-4);
+  }
   ASSERT_EQ(vfreg("eval curve --curve " + p("curve_v1.csv") + " --truth " + p("curve_truth.csv") +
                   " --report " + p("eval_v1.json")),
             0);
   EXPECT_LT(read_json(dir_ / "eval_v1.json")["eps_o_mm"].get<double>(), 1.0);
   // A second update is version 2; get fetches either, and the mesh keeps its faces.
   ASSERT_EQ(vfreg("fixture update liver --scan " + p("exploration.ply") + store), 0);
-  ASSERT_EQ(vfreg("fixture get liver --version 1 --out-curve " + p("curve_v1b.csv") + store), 0);
+  ASSERT_EQ(vfreg("fixture get liver --version 1 --out-curve " + p("curve_v1b.csv") +
+                  " --out-confidence " + p("error_v1b.txt") + store),
+            0);
+  EXPECT_EQ(vfreg::testing::read_values(p("error_v1b.txt")), errors);
   EXPECT_EQ(vfreg::geometry::read_curve(p("curve_v1b.csv")),
             vfreg::geometry::read_curve(p("curve_v1.csv")));
   EXPECT_EQ(vfreg::geometry::read_mesh(p("mesh_v1.ply")).faces,

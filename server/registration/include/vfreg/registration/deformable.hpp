@@ -48,4 +48,19 @@ struct DeformableOptions {
 RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
                                        const DeformableOptions& options = {});
 
+// DReg's rigid stage alone: the alignment, and which model points the data reach (the weights
+// of the unexplored ones). It depends on `rigid` and the coverage options only, so two nonrigid
+// stages of other β, λ, … on the same X and Y may share one (fixture/update.cpp does).
+struct RigidStart {
+  RegistrationResult rigid;  // the last rigid pass (its transform: every pass, chained)
+  Eigen::VectorXd cover;     // per model point: 1 or unexplored_weight; empty: all weigh the same
+  RegistrationStats done;    // work of every rigid pass
+  double seconds = 0.0;
+};
+RigidStart deformable_rigid_stage(const PointSet& X, const PointSet& Y,
+                                  const DeformableOptions& options = {});
+// The nonrigid stage from `start` (made by deformable_rigid_stage on the same X and Y).
+RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
+                                       const DeformableOptions& options, const RigidStart& start);
+
 }  // namespace vfreg::registration

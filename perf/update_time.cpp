@@ -1,0 +1,53 @@
+// Time of one fixture update (section 4.2) at the sizes: P_a of N points against a scan of
+// N points of the moved, bent phantom, as the server runs it (both fields, the estimate) and with
+// the second, wide-field run switched off — interleaved, so their ratio is from one run.
+//
+//   update_time [repetitions=3]
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "vfreg/fixture/metrics.hpp"
+#include "vfreg/fixture/model.hpp"
+#include "vfreg/fixture/update.hpp"
+#include "vfreg/phantom/phantom.hpp"
+
+using namespace vfreg;
+
+int main(int argc, char** argv) {
+  const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
+  std::printf("| points (P_a × scan) | update, both fields s | narrow field alone s | ratio | "
+              "eps_o both / alone mm |\n| --- | --- | --- | --- | --- |\n");
+  for (const Eigen::Index n : {Eigen::Index{5000}, Eigen::Index{20000}}) {
+    phantom::PhantomOptions po;
+    po.laser_points = 1000;  // T1 is not timed here
+    const phantom::Phantom ph = phantom::make_phantom(po);
+    fixture::ModelOptions mo;
+    mo.sample_count = n;
+    const fixture::AprioriModel model = fixture::build_model(ph.model, ph.curve_model, nullptr, mo);
+    const geometry::PointSet scan = phantom::deformed_laser_scan(ph, n, 0.3, 7);
+    fixture::UpdateOptions both, alone;
+    alone.wide_beta_mm = 0.0;
+    std::vector<double> tb, ta;
+    double eb = 0, ea = 0;
+    for (int r = 0; r < reps; ++r) {
+      for (int which = 0; which < 2; ++which) {
+        const auto t0 = std::chrono::steady_clock::now();
+        const fixture::FixtureVersion v = fixture::update_fixture(model, scan, 1, which ? alone : both);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        (which ? ta : tb).push_back(s);
+        (which ? ea : eb) = fixture::curve_error(v.curve, ph.curve_deformed).rms;
+      }
+    }
+    std::sort(tb.begin(), tb.end());
+    std::sort(ta.begin(), ta.end());
+    const double mb = tb[tb.size() / 2], ma = ta[ta.size() / 2];
+    std::printf("| %ld × %ld | %.3f | %.3f | %.2f | %.3f / %.3f |\n", static_cast<long>(model.points.size()),
+                static_cast<long>(scan.size()), mb, ma, mb / ma, eb, ea);
+    std::fflush(stdout);
+  }
+  return 0;
+}
