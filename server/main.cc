@@ -43,6 +43,8 @@ int main(int argc, char** argv) {
   app.add_option("--token-file", c.token_file, "Bearer token every call but health must carry");
   app.add_flag("--insecure", c.insecure, "Allow a non-loopback address without TLS");
   app.add_option("--port-file", c.port_file, "Write the bound port here once listening");
+  app.add_option("--wide-field-mm", c.wide_field_mm,
+                 "Fixture updates: β of the second, wide-field run (mm); 0: one run only");
   try {
     // The file first, so that flags given on the command line override it (CLI11 writes only the
     // options it sees).

@@ -1,6 +1,7 @@
 #include "vfreg/service/config.hpp"
 
 #include <toml++/toml.h>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -21,6 +22,9 @@ void take(const toml::table& t, const char* key, T& out) {
     if (!n->is_integer())
       throw ConfigError(std::string("config: '") + key + "' must be an integer");
     out = static_cast<T>(n->as_integer()->get());
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (!n->is_number()) throw ConfigError(std::string("config: '") + key + "' must be a number");
+    out = n->value<T>().value();
   } else {
     if (!n->is_string()) throw ConfigError(std::string("config: '") + key + "' must be a string");
     out = n->as_string()->get();
@@ -54,7 +58,7 @@ void load_toml(const std::string& path, ServerConfig& c) {
   static const char* known[] = {"listen",       "data_dir",       "threads",    "max_jobs",
                                 "queue_length", "max_message_mb", "log_level",  "tls_cert",
                                 "tls_key",      "client_ca",      "token_file", "insecure",
-                                "port_file"};
+                                "port_file",    "wide_field_mm"};
   for (const auto& [key, value] : t) {
     bool ok = false;
     for (const char* k : known) ok = ok || key.str() == k;
@@ -74,6 +78,7 @@ void load_toml(const std::string& path, ServerConfig& c) {
   take(t, "token_file", c.token_file);
   take(t, "insecure", c.insecure);
   take(t, "port_file", c.port_file);
+  take(t, "wide_field_mm", c.wide_field_mm);
 }
 
 bool is_loopback(const std::string& host_port) {
@@ -89,6 +94,8 @@ void finalize(ServerConfig& c) {
     c.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
   if (c.max_jobs < 1) throw ConfigError("--max-jobs: must be >= 1");
   if (c.queue_length < 0) throw ConfigError("--queue-length: must be >= 0");
+  if (!(c.wide_field_mm >= 0.0) || !std::isfinite(c.wide_field_mm))
+    throw ConfigError("--wide-field-mm: must be >= 0 (0: one run)");
   if (c.max_message_mb < 1 || c.max_message_mb > 2047)
     throw ConfigError("--max-message-mb: must be in [1, 2047]");
   static const char* levels[] = {"trace", "debug", "info", "warn", "error", "critical", "off"};

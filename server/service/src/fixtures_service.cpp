@@ -200,6 +200,7 @@ grpc::Status FixturesService::UpdateFixture(grpc::ServerContext* context,
   }
   auto work = [this, st, name](Job& job) {
     fixture::UpdateOptions o;
+    o.wide_beta_mm = wide_field_mm_;
     o.dreg.progress = [&job](const registration::IterationInfo& i) {
       job.report(i);
       return !job.cancelled();

@@ -18,8 +18,12 @@ namespace vfreg::service {
 class FixturesService final : public v1::Fixtures::Service {
  public:
   FixturesService(fixture::ModelStore& store, Scheduler& scheduler, const Security& security,
-                  const wire::Limits& limits)
-      : store_(store), scheduler_(scheduler), security_(security), limits_(limits) {}
+                  const wire::Limits& limits, double wide_field_mm)
+      : store_(store),
+        scheduler_(scheduler),
+        security_(security),
+        limits_(limits),
+        wide_field_mm_(wide_field_mm) {}
 
   grpc::Status CreateModel(grpc::ServerContext* context, const v1::CreateModelRequest* request,
                            grpc::ServerWriter<v1::ModelEvent>* writer) override;
@@ -47,6 +51,7 @@ class FixturesService final : public v1::Fixtures::Service {
   Scheduler& scheduler_;
   const Security& security_;
   wire::Limits limits_;
+  double wide_field_mm_;  // UpdateOptions::wide_beta_mm
   std::mutex write_mutex_;  // one store writer at a time
   std::mutex watch_mutex_;
   std::condition_variable watch_cv_;

@@ -41,7 +41,7 @@ struct Server::Impl {
       : store(c.data_dir),
         scheduler({c.threads, c.max_jobs, c.queue_length}),
         registration(scheduler, security, limits),
-        fixtures(store, scheduler, security, limits) {}
+        fixtures(store, scheduler, security, limits, c.wide_field_mm) {}
 
   Security security;
   wire::Limits limits;

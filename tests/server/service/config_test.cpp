@@ -1,6 +1,8 @@
 // vfreg-server's configuration: TOML overlay, defaults, and the refusals.
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <unistd.h>
 
 #include <filesystem>
@@ -28,12 +30,13 @@ TEST(Config, TomlOverlaysTheDefaults) {
   ServerConfig c;
   load_toml(f.write("a.toml",
                     "listen = \"127.0.0.1:6000\"\nmax_jobs = 2\nqueue_length = 3\n"
-                    "log_level = \"debug\"\ninsecure = false\n"),
+                    "log_level = \"debug\"\ninsecure = false\nwide_field_mm = 0\n"),
             c);
   EXPECT_EQ(c.listen, "127.0.0.1:6000");
   EXPECT_EQ(c.max_jobs, 2);
   EXPECT_EQ(c.queue_length, 3);
   EXPECT_EQ(c.log_level, "debug");
+  EXPECT_EQ(c.wide_field_mm, 0.0);   // an integer where a number goes
   EXPECT_EQ(c.max_message_mb, 256);  // untouched
 }
 
@@ -51,6 +54,8 @@ TEST(Config, TomlErrorsNameTheKeyOrLine) {
   EXPECT_NE(what("lisen = \"x\"\n").find("unknown key 'lisen'"), std::string::npos);
   EXPECT_NE(what("max_jobs = \"two\"\n").find("'max_jobs' must be an integer"), std::string::npos);
   EXPECT_NE(what("listen = \n").find("line 1"), std::string::npos);
+  EXPECT_NE(what("wide_field_mm = \"wide\"\n").find("'wide_field_mm' must be a number"),
+            std::string::npos);
   EXPECT_THROW(load_toml((f.dir / "missing.toml").string(), c), ConfigError);
 }
 
@@ -67,6 +72,8 @@ TEST(Config, FinalizeFillsDefaultsAndChecksRanges) {
   };
   bad([](ServerConfig& c) { c.max_jobs = 0; });
   bad([](ServerConfig& c) { c.queue_length = -1; });
+  bad([](ServerConfig& c) { c.wide_field_mm = -1.0; });
+  bad([](ServerConfig& c) { c.wide_field_mm = std::nan(""); });
   bad([](ServerConfig& c) { c.max_message_mb = 0; });
   bad([](ServerConfig& c) { c.log_level = "loud"; });
   bad([](ServerConfig& c) { c.listen = "nowhere"; });

@@ -1,8 +1,9 @@
 // WatchFixture through the real server in process: a watcher sees a version another client
 // makes, and resumes across a server restart on the same address, missing nothing. Its own
 // executable (label `concurrency`) so the thread-sanitizer preset runs it; the models are made
-// without a laser scan (the curve given in the model frame), one registration fewer, so that
-// the instrumented build finishes in time.
+// without a laser scan (the curve given in the model frame), one registration fewer, and the
+// servers update with one field only (wide_field_mm = 0), so that the instrumented build
+// finishes in time.
 
 #include <gtest/gtest.h>
 
@@ -26,7 +27,10 @@ const phantom::Phantom& ph() {
   return p;
 }
 
-// Every 4th exploration point: updates a quarter the work (the watch is what is tested here).
+// One field per update: half the work (the watch is what is tested here).
+void one_field(ServerConfig& c) { c.wide_field_mm = 0.0; }
+
+// Every 4th exploration point: updates a quarter the work.
 const geometry::PointSet& scan() {
   static const geometry::PointSet s = [] {
     geometry::PointSet t;
@@ -41,7 +45,7 @@ const geometry::PointSet& scan() {
 }
 
 TEST(Watch, AWatcherReceivesAVersionAnotherClientMakes) {
-  TestServer s;
+  TestServer s(one_field);
   s.client().create_model("m", ph().model, ph().curve_model, nullptr, vfreg::testing::small_model_options());
   std::atomic<bool> stop{false};
   std::vector<fixture::FixtureVersion> got;
@@ -69,6 +73,8 @@ TEST(Watch, AWatcherReceivesAVersionAnotherClientMakes) {
     std::lock_guard lock(mutex);
     EXPECT_EQ(got[0].version, 1);
     EXPECT_EQ(got[0].curve, made.curve);
+    EXPECT_EQ(got[0].curve_confidence_mm, made.curve_confidence_mm);  // carried to the watcher
+    EXPECT_EQ(got[0].curve_confidence_mm.size(), made.curve.rows());
   }
   stop = true;
   watcher.join();
@@ -78,7 +84,7 @@ TEST(Watch, AWatcherReceivesAVersionAnotherClientMakes) {
 
 TEST(Watch, AWatcherReconnectsAcrossARestartAndResumes) {
   auto dir = testing::fresh_dir("restart");
-  auto s = std::make_unique<TestServer>(nullptr, dir);
+  auto s = std::make_unique<TestServer>(one_field, dir);
   const int port = s->server->port();
   s->client().create_model("m", ph().model, ph().curve_model, nullptr,
                            vfreg::testing::small_model_options());
@@ -107,7 +113,11 @@ TEST(Watch, AWatcherReconnectsAcrossARestartAndResumes) {
   s.reset();  // the server goes away; the watcher keeps trying
   std::this_thread::sleep_for(300ms);
   s = std::make_unique<TestServer>(
-      [&](ServerConfig& c) { c.listen = "127.0.0.1:" + std::to_string(port); }, dir);
+      [&](ServerConfig& c) {
+        one_field(c);
+        c.listen = "127.0.0.1:" + std::to_string(port);
+      },
+      dir);
   s->client().update_fixture("m", scan());
   ASSERT_TRUE(eventually(
       [&] {

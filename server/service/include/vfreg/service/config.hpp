@@ -20,6 +20,9 @@ struct ServerConfig {
   std::string token_file;                  // a bearer token every call but health must carry
   bool insecure = false;                   // allow a non-loopback address without TLS
   std::string port_file;                   // write the bound port here once listening
+  // Fixture updates: β (mm) of the second, wide-field run (fixture/update.hpp); 0: one run only,
+  // faster, with no disagreement term in the error estimate and no choice between fields.
+  double wide_field_mm = 40.0;
 };
 
 class ConfigError : public std::invalid_argument {
