@@ -9,7 +9,7 @@
 //
 //   phantom_family [members=24] [only=SEED] [beta=MM] [lambda=L] [w=W] [coverage=SIGMAS]
 //                  [from_first=0|1] [tangential=T] [wide=MM] [prefer_wide=MM] [disagreement=K]
-//                  [wide_disagreement=K]
+//                  [wide_disagreement=K] [wide_pairs=N]
 //   (unset: UpdateOptions{}, the defaults the server uses)
 
 #include <algorithm>
@@ -133,6 +133,7 @@ int main(int argc, char** argv) {
     else if (k == "only") only = static_cast<int>(v);
     else if (k == "wide") uo.wide_beta_mm = v;
     else if (k == "prefer_wide") uo.prefer_wide_above_mm = v;
+    else if (k == "wide_pairs") uo.wide_max_pairs = v;
     else if (k == "disagreement") uo.confidence.disagreement = v;
     else if (k == "wide_disagreement") uo.wide_kept_disagreement = v;
     else {

@@ -1,7 +1,6 @@
 // vfreg fixture: update a model's VF from an exploration scan (section 4.2), fetch versions, and
 // watch for new ones.
 
-#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +11,7 @@
 #include "backend.hpp"
 #include "commands.hpp"
 #include "progress_bar.hpp"
+#include "vfreg/fixture/metrics.hpp"
 #include "vfreg/geometry/io/io.hpp"
 
 namespace vfreg::cli {
@@ -55,17 +55,13 @@ void write_outputs(const FixtureArgs& a, const fixture::FixtureVersion& v) {
         if (!out) throw std::runtime_error(p.string() + ": cannot write");
       });
     }
-  } catch (const Failure&) {
-    throw;
   } catch (const std::exception& e) {
     throw Failure{kBadInput, e.what()};
   }
 }
 
 double median_of(const Eigen::VectorXd& v) {
-  std::vector<double> s(v.data(), v.data() + v.size());
-  std::nth_element(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(s.size() / 2), s.end());
-  return s[s.size() / 2];
+  return fixture::median(std::vector<double>(v.data(), v.data() + v.size()));
 }
 
 nlohmann::json version_json(const std::string& name, const fixture::FixtureVersion& v) {

@@ -1,5 +1,6 @@
 #include "vfreg/geometry/types.hpp"
 
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -10,6 +11,21 @@ void require_finite(const Points& points, std::string_view what) {
     if (!points.row(i).allFinite()) {
       throw std::invalid_argument(std::string(what) + ": row " + std::to_string(i) +
                                   " has a NaN or infinite coordinate");
+    }
+  }
+}
+
+void require_errors(const Eigen::Ref<const Eigen::VectorXd>& errors, Eigen::Index count,
+                    std::string_view what) {
+  if (errors.size() == 0) return;
+  if (errors.size() != count) {
+    throw std::invalid_argument(std::string(what) + ": " + std::to_string(errors.size()) +
+                                " values for " + std::to_string(count) + " elements");
+  }
+  for (Eigen::Index i = 0; i < errors.size(); ++i) {
+    if (!std::isfinite(errors[i]) || errors[i] < 0.0) {
+      throw std::invalid_argument(std::string(what) + ": value " + std::to_string(i) +
+                                  " is not a finite error >= 0");
     }
   }
 }

@@ -1,7 +1,5 @@
 #include "vfreg/wire/geometry.hpp"
 
-#include <cmath>
-
 #include "rows.hpp"
 
 namespace vfreg::wire {
@@ -67,18 +65,13 @@ void to_proto(const Points& curve, v1::Curve* m) {
 
 Eigen::VectorXd errors_from_proto(const google::protobuf::RepeatedField<double>& m,
                                   Eigen::Index count, const std::string& field) {
-  Eigen::VectorXd out;
-  if (m.empty()) return out;
-  if (m.size() != count)
-    throw WireError(field + ": " + std::to_string(m.size()) + " values for " +
-                    std::to_string(count) + " elements");
-  out.resize(count);
-  for (int i = 0; i < m.size(); ++i) {
-    if (!std::isfinite(m[i]) || m[i] < 0.0)
-      throw WireError(field + ": value " + std::to_string(i) + " is not a finite error >= 0");
-    out[i] = m[i];
+  const Eigen::Map<const Eigen::VectorXd> values(m.data(), m.size());
+  try {
+    geometry::require_errors(values, count, field);
+  } catch (const std::invalid_argument& e) {
+    throw WireError(e.what());
   }
-  return out;
+  return values;
 }
 
 }  // namespace vfreg::wire

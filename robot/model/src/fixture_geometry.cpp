@@ -19,12 +19,7 @@ std::shared_ptr<const FixtureGeometry> FixtureGeometry::build(int version,
                                                               const Placement& placement) {
   if (curve_mm.rows() < 2 || !curve_mm.allFinite())
     throw std::invalid_argument("fixture: the VF curve needs >= 2 finite points");
-  if (error_mm.size() != 0 && error_mm.size() != curve_mm.rows())
-    throw std::invalid_argument("fixture: " + std::to_string(error_mm.size()) +
-                                " confidence values for " + std::to_string(curve_mm.rows()) +
-                                " curve samples");
-  if (error_mm.size() != 0 && (!error_mm.allFinite() || error_mm.minCoeff() < 0.0))
-    throw std::invalid_argument("fixture: confidence values must be finite and >= 0");
+  geometry::require_errors(error_mm, curve_mm.rows(), "fixture: the curve's confidence");
   mesh_mm.vertices = placement.to_task(mesh_mm.vertices);
   mesh_mm.vertex_normals.resize(0, 3);
   mesh_mm.face_normals.resize(0, 3);

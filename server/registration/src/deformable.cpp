@@ -11,16 +11,6 @@
 namespace vfreg::registration {
 namespace {
 
-// Adds an earlier stage's work to a later stage's stats.
-void accumulate(RegistrationStats& into, const RegistrationStats& from) {
-  into.iterations += from.iterations;
-  into.truncated_iterations += from.truncated_iterations;
-  into.seconds_setup += from.seconds_setup;
-  into.seconds_estep += from.seconds_estep;
-  into.seconds_mstep += from.seconds_mstep;
-  into.pairs += from.pairs;
-}
-
 // Model points with data within `radius` of where the alignment put them weigh 1, others `low`.
 Eigen::VectorXd coverage(const Points& X, const Points& moved, double radius, double low) {
   const geometry::KdTree data(X);
@@ -30,10 +20,6 @@ Eigen::VectorXd coverage(const Points& X, const Points& moved, double radius, do
   }
   return w;
 }
-
-}  // namespace
-
-namespace {
 
 void check(const DeformableOptions& o) {
   if (!(o.beta_mm > 0.0))
@@ -75,7 +61,7 @@ RigidStart deformable_rigid_stage(const PointSet& X, const PointSet& Y, const De
     start.cover = coverage(X.points, rigid.moved, reach, o.unexplored_weight);
     ro.centroid_weights = start.cover;
     relay(o, start.done, ro.progress, "rigid, weighted");  // unexplored points muted
-    accumulate(start.done, rigid.stats);
+    start.done.add_work(rigid.stats);
     if (o.weighted_rigid_from_first) {  // on from the first pose: its stage, then this one's
       RegistrationResult second = register_rigid(X.points, rigid.moved, ro);
       std::vector<Stage> stages = rigid.transform.stages();
@@ -86,7 +72,7 @@ RigidStart deformable_rigid_stage(const PointSet& X, const PointSet& Y, const De
       rigid = register_rigid(X.points, Y.points, ro);
     }
   }
-  accumulate(start.done, rigid.stats);
+  start.done.add_work(rigid.stats);
   start.seconds = detail::seconds_since(t0);
   return start;
 }
@@ -102,13 +88,9 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
   check(o);
   const RegistrationResult& rigid = start.rigid;
   if (rigid.stats.termination == Termination::cancelled) {
-    RegistrationResult r = rigid;  // its stats, with every rigid pass's work
-    r.stats.iterations = start.done.iterations;
-    r.stats.truncated_iterations = start.done.truncated_iterations;
-    r.stats.seconds_setup = start.done.seconds_setup;
-    r.stats.seconds_estep = start.done.seconds_estep;
-    r.stats.seconds_mstep = start.done.seconds_mstep;
-    r.stats.pairs = start.done.pairs;
+    RegistrationResult r = rigid;  // its stats, with every rigid pass's work instead of its own
+    r.stats.add_work(rigid.stats, -1);
+    r.stats.add_work(start.done);
     return r;
   }
   if (rigid.moved.rows() != Y.size() || (start.cover.size() != 0 && start.cover.size() != Y.size()))
@@ -149,7 +131,7 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
   std::vector<Stage> stages = rigid.transform.stages();
   stages.insert(stages.end(), r.transform.stages().begin(), r.transform.stages().end());
   r.transform = Transform(std::move(stages));
-  accumulate(r.stats, done);
+  r.stats.add_work(done);
   r.stats.solver = "rigid+" + r.stats.solver;
   r.stats.seconds_total = start.seconds + detail::seconds_since(t0);
   return r;

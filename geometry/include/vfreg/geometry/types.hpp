@@ -25,6 +25,12 @@ struct PointSet {
 
 // Throws std::invalid_argument naming `what` and the first bad row if any coordinate is NaN/Inf.
 void require_finite(const Points& points, std::string_view what);
+
+// Per-element estimated errors (mm, as fixture versions carry them): empty, or `count` finite
+// values >= 0. Throws std::invalid_argument "WHAT: N values for COUNT elements" or
+// "WHAT: value I is not a finite error >= 0".
+void require_errors(const Eigen::Ref<const Eigen::VectorXd>& errors, Eigen::Index count,
+                    std::string_view what);
 // Throws std::invalid_argument unless normals are empty or match points row for row, finite.
 void require_valid(const PointSet& set, std::string_view what);
 

@@ -28,6 +28,17 @@ struct RegistrationStats {
   std::string solver;   // "rigid", "affine", "dense", "lowrank", "sparse"
   int rank = 0;         // K of the low-rank solver
   Termination termination = Termination::max_iterations;
+
+  // Adds another run's work (iterations, truncated iterations, seconds of each phase, pairs),
+  // `times` times: 1 for a stage before this one, −1 to take out work counted twice.
+  void add_work(const RegistrationStats& other, int times = 1) {
+    iterations += times * other.iterations;
+    truncated_iterations += times * other.truncated_iterations;
+    seconds_setup += times * other.seconds_setup;
+    seconds_estep += times * other.seconds_estep;
+    seconds_mstep += times * other.seconds_mstep;
+    pairs += times * other.pairs;
+  }
 };
 
 struct RegistrationResult {
