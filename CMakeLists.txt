@@ -42,6 +42,7 @@ find_package(CLI11 REQUIRED CONFIG)
 find_package(tomlplusplus REQUIRED CONFIG)
 find_package(nlohmann_json REQUIRED CONFIG)
 find_package(spdlog REQUIRED CONFIG)
+find_package(PostgreSQL REQUIRED)  # libpq: the shared model store
 
 add_subdirectory(geometry)
 add_subdirectory(proto)

@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   app.add_option("--listen", c.listen, "HOST:PORT to listen on (port 0: any free port)");
   app.add_option("--data-dir", c.data_dir, "Model store (default ~/.local/share/vfreg)");
+  app.add_option("--store", c.store,
+                 "Shared model store: postgresql://USER@HOST:PORT/DB (replicas); default: the data dir");
   app.add_option("--threads", c.threads, "Threads for registrations (default: cores - 1)");
   app.add_option("--max-jobs", c.max_jobs, "Registrations running at once");
   app.add_option("--queue-length", c.queue_length, "Jobs waiting beyond those");

@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "backend.hpp"
+#include "vfreg/fixture/directory_store.hpp"
 #include "vfreg/fixture/update.hpp"
 #include "vfreg/registration/errors.hpp"
 
@@ -148,7 +149,7 @@ class LocalBackend final : public Backend {
   fixture::ModelStore& store() {
     if (!store_) {
       try {
-        store_ = std::make_unique<fixture::ModelStore>(path_);
+        store_ = std::make_unique<fixture::DirectoryStore>(path_);
       } catch (const fixture::StoreError& e) {
         throw Failure{kBadInput, std::string("--store: ") + e.what()};
       }

@@ -19,7 +19,7 @@ int main(int argc, char** argv) {
   bool local = false;
   CLI::Option* local_flag = app.add_flag(
       "--local", local, "Run in process with the model store in --store (the default)");
-  app.add_option("--server", global.server, "HOST:PORT of a vfreg-server")->excludes(local_flag);
+  app.add_option("--server", global.server, "HOST:PORT of a vfreg-server; replicas: IP:P1,IP:P2 or dns:///NAME:PORT (round robin)")->excludes(local_flag);
   app.add_option("--token-file", global.token_file, "Bearer token for a secured server");
   app.add_option("--tls-ca", global.tls_ca, "CA certificate (PEM) of a TLS server");
   const std::vector<Run> commands = {add_register(app, global), add_model(app, global),

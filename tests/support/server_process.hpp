@@ -5,6 +5,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -16,17 +17,19 @@ namespace vfreg::service::testing {
 
 class ServerProcess {
  public:
-  // Starts VFREG_SERVER on `listen` (default an ephemeral loopback port) with `data_dir`; waits
-  // for its port file.
+  // Starts VFREG_SERVER on `listen` (default an ephemeral loopback port) with `data_dir` (or, when
+  // `extra` names a --store, that store; the port file still goes beside data_dir); waits for its
+  // port file.
   explicit ServerProcess(const std::filesystem::path& data_dir,
                          std::vector<std::string> extra = {},
                          const std::string& listen = "127.0.0.1:0") {
     const std::string port_file =
         (data_dir.parent_path() / (data_dir.filename().string() + ".port")).string();
     std::filesystem::remove(port_file);
-    std::vector<std::string> args = {VFREG_SERVER, "--listen",        listen,
-                                     "--data-dir", data_dir.string(), "--port-file",
-                                     port_file,    "--log-level",     "error"};
+    std::vector<std::string> args = {VFREG_SERVER, "--listen",  listen,     "--port-file",
+                                     port_file,    "--log-level", "error"};
+    if (std::find(extra.begin(), extra.end(), "--store") == extra.end())
+      args.insert(args.end(), {"--data-dir", data_dir.string()});
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = ::fork();
     if (pid_ == 0) {

@@ -1,5 +1,6 @@
 #include "vfreg/client/channel.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -16,7 +17,44 @@ std::string slurp(const std::string& path, const char* what) {
   return s.str();
 }
 
+bool ipv4_literal(const std::string& host) {
+  int dots = 0;
+  for (char c : host) {
+    if (c == '.') ++dots;
+    else if (c < '0' || c > '9') return false;
+  }
+  return dots == 3;
+}
+
 }  // namespace
+
+std::string grpc_target(const std::string& server) {
+  for (const char* scheme : {"dns:", "ipv4:", "ipv6:", "unix:", "unix-abstract:"})
+    if (server.rfind(scheme, 0) == 0) return server;
+  if (server.find(',') == std::string::npos) return server;
+  // Several replicas: gRPC's ipv4:/ipv6: lists, which round_robin spreads calls over.
+  std::string hosts;
+  bool v4 = true, v6 = true;
+  std::size_t start = 0;
+  while (start <= server.size()) {
+    const std::size_t comma = std::min(server.find(',', start), server.size());
+    const std::string one = server.substr(start, comma - start);
+    const std::size_t colon = one.rfind(':');
+    const std::string host = colon == std::string::npos ? one : one.substr(0, colon);
+    if (colon == std::string::npos || colon + 1 == one.size())
+      v4 = v6 = false;
+    v4 = v4 && ipv4_literal(host);
+    v6 = v6 && host.size() > 2 && host.front() == '[' && host.back() == ']';
+    start = comma + 1;
+  }
+  if (!v4 && !v6)
+    throw ClientError(grpc::StatusCode::INVALID_ARGUMENT,
+                      "--server " + server +
+                          ": several addresses must each be an IP literal with a port "
+                          "(127.0.0.1:50051,127.0.0.1:50052); for a name that resolves to several, "
+                          "give dns:///NAME:PORT");
+  return (v4 ? "ipv4:" : "ipv6:") + server;
+}
 
 void fail(const grpc::Status& s, const char* call) {
   throw ClientError(s.error_code(), std::string(call) + ": " + s.error_message());
@@ -41,7 +79,17 @@ Channel::Channel(ClientOptions options) : o_(std::move(options)) {
   args.SetInt(GRPC_ARG_KEEPALIVE_PERMIT_WITHOUT_CALLS, 1);
   args.SetInt(GRPC_ARG_HTTP2_MAX_PINGS_WITHOUT_DATA, 0);
   if (!o_.tls_server_name.empty()) args.SetSslTargetNameOverride(o_.tls_server_name);
-  channel_ = grpc::CreateCustomChannel(o_.target, creds, args);
+  // Every address the target names or resolves to (replicas) gets calls in turn; one that goes
+  // away is skipped, so a retried call or a resumed watch lands on another.
+  args.SetLoadBalancingPolicyName("round_robin");
+  // Subchannels of this channel's own: another channel's failed connection to the same address
+  // (in its reconnect backoff) must not fail this one's calls. And a replica that comes back is
+  // tried again within 0.2 s doubling to 5 s, not gRPC's default of 1 s growing to 2 minutes.
+  args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 200);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 200);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 5000);
+  channel_ = grpc::CreateCustomChannel(grpc_target(o_.target), creds, args);
 }
 
 void Channel::prepare(grpc::ClientContext& c, double timeout_s) const {

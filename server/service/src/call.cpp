@@ -68,6 +68,8 @@ grpc::Status status_of(std::exception_ptr error) {
         return {StatusCode::DATA_LOSS, e.what()};
       case fixture::StoreError::Kind::io:
         return {StatusCode::INTERNAL, e.what()};
+      case fixture::StoreError::Kind::unavailable:
+        return {StatusCode::UNAVAILABLE, e.what()};
     }
   } catch (const registration::RegistrationError& e) {
     return {e.kind() == registration::RegistrationError::Kind::invalid_input

@@ -58,7 +58,7 @@ void load_toml(const std::string& path, ServerConfig& c) {
   static const char* known[] = {"listen",       "data_dir",       "threads",    "max_jobs",
                                 "queue_length", "max_message_mb", "log_level",  "tls_cert",
                                 "tls_key",      "client_ca",      "token_file", "insecure",
-                                "port_file",    "wide_field_mm"};
+                                "port_file",    "wide_field_mm", "store"};
   for (const auto& [key, value] : t) {
     bool ok = false;
     for (const char* k : known) ok = ok || key.str() == k;
@@ -79,6 +79,7 @@ void load_toml(const std::string& path, ServerConfig& c) {
   take(t, "insecure", c.insecure);
   take(t, "port_file", c.port_file);
   take(t, "wide_field_mm", c.wide_field_mm);
+  take(t, "store", c.store);
 }
 
 bool is_loopback(const std::string& host_port) {
@@ -114,6 +115,13 @@ void finalize(ServerConfig& c) {
     throw ConfigError("--listen " + c.listen +
                       ": not a loopback address; configure --tls-cert/--tls-key, or pass "
                       "--insecure to serve it in plain text");
+  if (!c.store.empty()) {
+    if (c.store.rfind("postgresql://", 0) != 0 && c.store.rfind("postgres://", 0) != 0)
+      throw ConfigError("--store: '" + c.store.substr(0, 40) +
+                        "' is not a postgresql://… URI (leave it out for the data dir)");
+    if (!c.data_dir.empty()) throw ConfigError("--store and --data-dir: give one, not both");
+    return;
+  }
   if (c.data_dir.empty()) {
     const char* home = std::getenv("HOME");
     if (!home || !*home) throw ConfigError("--data-dir: not given and HOME is not set");

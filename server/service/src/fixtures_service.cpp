@@ -102,10 +102,7 @@ grpc::Status FixturesService::CreateModel(grpc::ServerContext* context,
     const fixture::AprioriModel m =
         fixture::build_model(st->mesh, st->curve, st->laser.size() ? &st->laser : nullptr, o);
     if (job.cancelled()) return;
-    {
-      std::lock_guard lock(write_mutex_);
-      store_.create(name, m);
-    }
+    store_.create(name, m);
     st->laser_stats = m.laser_stats;
     st->info = store_.info(name);
     changed();
@@ -148,12 +145,9 @@ grpc::Status FixturesService::ListModels(grpc::ServerContext* context,
   if (auto s = call.authorize(); !s.ok()) return call.finish(s);
   try {
     std::vector<fixture::ModelInfo> models;
-    {
-      std::lock_guard lock(write_mutex_);  // listing may set corrupt models aside
-      std::vector<std::string> aside;
-      models = store_.list(&aside);
-      for (const auto& a : aside) spdlog::error("model store: {}", a);
-    }
+    std::vector<std::string> aside;
+    models = store_.list(&aside);
+    for (const auto& a : aside) spdlog::error("model store: {}", a);
     for (const auto& i : models) wire::to_proto(i, response->add_models());
   } catch (...) {
     return call.finish(status_of(std::current_exception()));
@@ -169,7 +163,6 @@ grpc::Status FixturesService::DeleteModel(grpc::ServerContext* context,
   if (auto s = call.authorize(); !s.ok()) return call.finish(s);
   try {
     require_name(request->name());
-    std::lock_guard lock(write_mutex_);
     store_.remove(request->name());
   } catch (...) {
     return call.finish(status_of(std::current_exception()));
@@ -207,10 +200,7 @@ grpc::Status FixturesService::UpdateFixture(grpc::ServerContext* context,
     };
     st->version = fixture::update_fixture(st->model, st->scan, 0, o);
     if (job.cancelled()) return;
-    {
-      std::lock_guard lock(write_mutex_);
-      st->version.version = store_.add_version(name, st->version);
-    }
+    st->version.version = store_.add_version(name, st->version);
     changed();
   };
   double queued = 0.0;

@@ -1,7 +1,7 @@
 #pragma once
-// vfreg.v1.Fixtures: models and fixture versions in the ModelStore. Builds and updates run on the
-// scheduler; store writes are serialized here (one writer at a time, so version numbers never
-// race); watchers wake on every new version and end when the server stops or the client leaves.
+// vfreg.v1.Fixtures: models and fixture versions in a ModelStore (whichever it is). Builds and
+// updates run on the scheduler; watchers wake on every new version, whether made here or, on a
+// shared store, through another replica, and end when the server stops or the client leaves.
 
 #include <atomic>
 #include <condition_variable>
@@ -23,7 +23,10 @@ class FixturesService final : public v1::Fixtures::Service {
         scheduler_(scheduler),
         security_(security),
         limits_(limits),
-        wide_field_mm_(wide_field_mm) {}
+        wide_field_mm_(wide_field_mm) {
+    store_.on_change([this] { changed(); });
+  }
+  ~FixturesService() override { store_.on_change(nullptr); }
 
   grpc::Status CreateModel(grpc::ServerContext* context, const v1::CreateModelRequest* request,
                            grpc::ServerWriter<v1::ModelEvent>* writer) override;
@@ -52,7 +55,6 @@ class FixturesService final : public v1::Fixtures::Service {
   const Security& security_;
   wire::Limits limits_;
   double wide_field_mm_;  // UpdateOptions::wide_beta_mm
-  std::mutex write_mutex_;  // one store writer at a time
   std::mutex watch_mutex_;
   std::condition_variable watch_cv_;
   long long generation_ = 0;

@@ -9,6 +9,8 @@
 #include <sstream>
 
 #include "fixtures_service.hpp"
+#include "vfreg/fixture/directory_store.hpp"
+#include "vfreg/service/postgres_store.hpp"
 #include "registration_service.hpp"
 
 namespace vfreg::service {
@@ -32,20 +34,29 @@ std::shared_ptr<grpc::ServerCredentials> credentials(const ServerConfig& c) {
   return grpc::SslServerCredentials(o);
 }
 
+std::unique_ptr<fixture::ModelStore> open_store(const ServerConfig& c) {
+  try {
+    if (!c.store.empty()) return std::make_unique<PostgresStore>(c.store);
+    return std::make_unique<fixture::DirectoryStore>(c.data_dir);
+  } catch (const fixture::StoreError& e) {
+    throw ConfigError(std::string(c.store.empty() ? "--data-dir: " : "--store: ") + e.what());
+  }
+}
+
 const char* const kServices[] = {"", "vfreg.v1.Registration", "vfreg.v1.Fixtures"};
 
 }  // namespace
 
 struct Server::Impl {
   explicit Impl(const ServerConfig& c)
-      : store(c.data_dir),
+      : store(open_store(c)),
         scheduler({c.threads, c.max_jobs, c.queue_length}),
         registration(scheduler, security, limits),
-        fixtures(store, scheduler, security, limits, c.wide_field_mm) {}
+        fixtures(*store, scheduler, security, limits, c.wide_field_mm) {}
 
   Security security;
   wire::Limits limits;
-  fixture::ModelStore store;
+  std::unique_ptr<fixture::ModelStore> store;
   Scheduler scheduler;
   RegistrationService registration;
   FixturesService fixtures;
@@ -57,15 +68,11 @@ struct Server::Impl {
 
 Server::Server(const ServerConfig& c) {
   spdlog::set_level(spdlog::level::from_str(c.log_level));
-  try {
-    impl_ = std::make_unique<Impl>(c);
-  } catch (const fixture::StoreError& e) {
-    throw ConfigError(std::string("--data-dir: ") + e.what());
-  }
+  impl_ = std::make_unique<Impl>(c);
   if (!c.token_file.empty()) impl_->security.token = read_token(c.token_file);
   // Check the store once at start: what cannot be read is logged and set aside now.
   std::vector<std::string> aside;
-  const std::size_t models = impl_->store.list(&aside).size();
+  const std::size_t models = impl_->store->list(&aside).size();
   for (const auto& a : aside) spdlog::error("model store: {}", a);
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -87,9 +94,9 @@ Server::Server(const ServerConfig& c) {
     throw ConfigError("--listen " + c.listen + ": cannot listen there (in use, or not an address)");
   for (const char* s : kServices) impl_->server->GetHealthCheckService()->SetServingStatus(s, true);
   spdlog::info(
-      "vfreg-server listening on {} (port {}), data {} ({} models), {} thread(s), {} job(s), queue "
+      "vfreg-server listening on {} (port {}), {} ({} models), {} thread(s), {} job(s), queue "
       "{}{}{}",
-      c.listen, impl_->port, c.data_dir, models, c.threads, c.max_jobs, c.queue_length,
+      c.listen, impl_->port, impl_->store->describe(), models, c.threads, c.max_jobs, c.queue_length,
       c.tls_cert.empty() ? ", plain text" : (c.client_ca.empty() ? ", TLS" : ", mutual TLS"),
       impl_->security.token.empty() ? "" : ", bearer token");
   if (c.tls_cert.empty() && !is_loopback(c.listen))

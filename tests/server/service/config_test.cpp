@@ -40,6 +40,27 @@ TEST(Config, TomlOverlaysTheDefaults) {
   EXPECT_EQ(c.max_message_mb, 256);  // untouched
 }
 
+TEST(Config, AStoreUriReplacesTheDataDir) {
+  Files f;
+  ServerConfig c;
+  load_toml(f.write("s.toml", "store = \"postgresql://vfreg@db.local/vfreg\"\n"), c);
+  EXPECT_EQ(c.store, "postgresql://vfreg@db.local/vfreg");
+  finalize(c);
+  EXPECT_EQ(c.data_dir, "");  // no data dir is made for a shared store
+  ServerConfig bad;
+  bad.store = "mysql://x";
+  try {
+    finalize(bad);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--store"), std::string::npos) << e.what();
+  }
+  ServerConfig both;
+  both.store = "postgres://x/y";
+  both.data_dir = "/tmp/d";
+  EXPECT_THROW(finalize(both), ConfigError);
+}
+
 TEST(Config, TomlErrorsNameTheKeyOrLine) {
   Files f;
   ServerConfig c;

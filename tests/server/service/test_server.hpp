@@ -37,6 +37,7 @@ struct TestServer {
     config.threads = 2;
     config.log_level = "warn";
     if (tweak) tweak(config);
+    if (!config.store.empty()) config.data_dir.clear();  // a shared store instead
     finalize(config);
     server = std::make_unique<Server>(config);
   }

@@ -15,7 +15,8 @@
 namespace vfreg::client {
 
 struct ClientOptions {
-  std::string target = "127.0.0.1:50051";  // HOST:PORT
+  // HOST:PORT, or several replicas: A:P1,B:P2 (IP literals), dns:///NAME:PORT, ipv4:A:P1,B:P2.
+  std::string target = "127.0.0.1:50051";
   std::string token;                       // bearer token, sent with every call
   std::string tls_ca;                      // CA file (PEM): use TLS and check the server against it
   std::string tls_cert;                    // client certificate (PEM) for mutual TLS
@@ -37,6 +38,11 @@ class ClientError : public std::runtime_error {
  private:
   grpc::StatusCode code_;
 };
+
+// gRPC's target for --server: a comma list of IP:PORT becomes an ipv4:/ipv6: list; a gRPC URI
+// (dns:///…, ipv4:…, unix:…) or one HOST:PORT passes as it is. ClientError(INVALID_ARGUMENT) for a
+// list with a host name in it (gRPC cannot resolve one; dns:/// is the way).
+std::string grpc_target(const std::string& server);
 
 [[noreturn]] void fail(const grpc::Status& s, const char* call);
 

@@ -10,6 +10,9 @@ namespace vfreg::service {
 struct ServerConfig {
   std::string listen = "127.0.0.1:50051";  // HOST:PORT; port 0 picks a free one
   std::string data_dir;                    // model store; empty: $HOME/.local/share/vfreg
+  // A shared model store instead: postgresql://… (libpq URI); replicas given the same one share
+  // models and fixture versions. Empty: the data dir.
+  std::string store;
   int threads = 0;                         // TBB arena for registrations; 0: cores − 1 (≥ 1)
   int max_jobs = 1;                        // registrations running at once
   int queue_length = 8;                    // jobs waiting beyond those; more: RESOURCE_EXHAUSTED

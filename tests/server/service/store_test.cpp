@@ -1,0 +1,359 @@
+// The model-store contract, run on both implementations: the data dir and PostgreSQL (a real
+// server from Debian's package, the ctest fixture `postgres`; each test in a database of its own).
+// Then what only the shared store has: replicas that see each other's writes and announce them,
+// migrations, hostile rows, and a database that goes away under it.
+
+#include <gtest/gtest.h>
+
+#include <set>
+#include <thread>
+
+#include "support/eventually.hpp"
+#include "support/postgres.hpp"
+#include "support/small_phantom.hpp"
+#include "test_server.hpp"
+#include "vfreg/fixture/directory_store.hpp"
+#include "vfreg/service/postgres_store.hpp"
+
+namespace vfreg::service {
+namespace {
+
+namespace fs = std::filesystem;
+using fixture::FixtureVersion;
+using fixture::StoreError;
+using vfreg::testing::eventually;
+
+const fixture::AprioriModel& small_model() {
+  static const fixture::AprioriModel m = [] {
+    const phantom::Phantom ph = phantom::make_phantom(vfreg::testing::small_phantom_options());
+    fixture::ModelOptions o = vfreg::testing::small_model_options();
+    o.laser = fixture::LaserRegistration::rigid;
+    return fixture::build_model(ph.model, ph.curve_digitized, &ph.laser_scan, o);
+  }();
+  return m;
+}
+
+// A version of the small model, told apart by `tag` (its curve moved by tag mm).
+FixtureVersion version_tagged(double tag) {
+  const auto& m = small_model();
+  FixtureVersion v;
+  v.mesh = m.mesh;
+  v.points = m.points;
+  v.curve = m.curve;
+  v.curve.col(0).array() += tag;
+  v.correspondences.index = Eigen::VectorXi::LinSpaced(7, 0, 6);
+  v.correspondences.posterior = Eigen::VectorXd::LinSpaced(7, 0.1, 0.7);
+  v.curve_confidence_mm = Eigen::VectorXd::LinSpaced(v.curve.rows(), 0.1, 3.0 + tag);
+  v.vertex_confidence_mm = Eigen::VectorXd::LinSpaced(v.mesh.vertex_count(), 0.2, 1.0);
+  v.stats.iterations = 17;
+  v.stats.sigma2 = 0.125;
+  v.stats.solver = "low-rank";
+  v.options.dreg.beta_mm = 40.0;
+  v.options.dreg.lambda = 3.0;
+  return v;
+}
+
+double tag_of(const FixtureVersion& v) {
+  return v.curve(0, 0) - small_model().curve(0, 0);
+}
+
+// Opens a store, and a second one on the same place (a restart, or another replica).
+class Contract : public ::testing::TestWithParam<std::string> {
+ protected:
+  void SetUp() override {
+    if (GetParam() == "postgresql") {
+      const fs::path pg = vfreg::testing::shared_postgres_dir();
+      if (pg.empty()) GTEST_SKIP() << "not under the ctest fixture `postgres`";
+      uri_ = vfreg::testing::fresh_database(pg, "contract");
+    } else {
+      dir_ = testing::fresh_dir("contract");
+    }
+  }
+  void TearDown() override {
+    if (!dir_.empty()) fs::remove_all(dir_);
+  }
+  std::unique_ptr<fixture::ModelStore> open() const {
+    if (!uri_.empty()) return std::make_unique<PostgresStore>(uri_);
+    return std::make_unique<fixture::DirectoryStore>(dir_);
+  }
+  std::string uri_;
+  fs::path dir_;
+};
+
+TEST_P(Contract, ModelsRoundTripExactlyAndASecondStoreSeesThem) {
+  const auto store = open();
+  const auto& m = small_model();
+  store->create("liver-1", m);
+  const auto other = open();
+  for (const auto* s : {store.get(), other.get()}) {
+    const fixture::AprioriModel back = s->model("liver-1");
+    EXPECT_EQ(back.points.points, m.points.points);
+    EXPECT_EQ(back.points.normals, m.points.normals);
+    EXPECT_EQ(back.mesh.vertices, m.mesh.vertices);
+    EXPECT_EQ(back.mesh.faces, m.mesh.faces);
+    EXPECT_EQ(back.curve, m.curve);
+    EXPECT_EQ(back.curve_digitized, m.curve_digitized);
+    EXPECT_EQ(back.curve_fit.control_points(), m.curve_fit.control_points());
+    EXPECT_DOUBLE_EQ(back.curve_fit_rms, m.curve_fit_rms);
+    const fixture::ModelInfo i = s->info("liver-1");
+    EXPECT_EQ(i.points, static_cast<std::size_t>(m.points.size()));
+    EXPECT_EQ(i.curve_points, static_cast<std::size_t>(m.curve.rows()));
+    EXPECT_EQ(i.versions, 0);
+  }
+  store->create("a-first", m);
+  const auto models = other->list();
+  ASSERT_EQ(models.size(), 2u);
+  EXPECT_EQ(models[0].name, "a-first");  // by name
+  EXPECT_EQ(models[1].name, "liver-1");
+}
+
+TEST_P(Contract, VersionsAreNumberedAndKeepEverything) {
+  const auto store = open();
+  store->create("m", small_model());
+  EXPECT_EQ(store->latest_version("m"), 0);
+  const FixtureVersion v1 = version_tagged(1.0), v2 = version_tagged(2.0);
+  EXPECT_EQ(store->add_version("m", v1), 1);
+  EXPECT_EQ(store->add_version("m", v2), 2);
+  EXPECT_EQ(store->latest_version("m"), 2);
+  EXPECT_EQ(store->info("m").versions, 2);
+  const auto other = open();
+  EXPECT_EQ(other->version("m").version, 2);  // 0: the latest
+  const FixtureVersion back = other->version("m", 1);
+  EXPECT_EQ(back.version, 1);
+  EXPECT_EQ(back.curve, v1.curve);
+  EXPECT_EQ(back.mesh.vertices, v1.mesh.vertices);
+  EXPECT_EQ(back.mesh.faces, v1.mesh.faces);
+  EXPECT_EQ(back.points.points, v1.points.points);
+  EXPECT_EQ(back.correspondences.index, v1.correspondences.index);
+  EXPECT_EQ(back.correspondences.posterior, v1.correspondences.posterior);
+  EXPECT_EQ(back.curve_confidence_mm, v1.curve_confidence_mm);
+  EXPECT_EQ(back.vertex_confidence_mm, v1.vertex_confidence_mm);
+  EXPECT_EQ(back.stats.iterations, 17);
+  EXPECT_EQ(back.stats.sigma2, 0.125);
+  EXPECT_EQ(back.stats.solver, "low-rank");
+  EXPECT_EQ(back.options.dreg.beta_mm, 40.0);
+  EXPECT_EQ(back.options.dreg.lambda, 3.0);
+  EXPECT_EQ(other->version("m", 2).curve, v2.curve);
+}
+
+StoreError::Kind kind_of(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const StoreError& e) {
+    return e.kind();
+  }
+  ADD_FAILURE() << "no StoreError";
+  return StoreError::Kind::io;
+}
+
+TEST_P(Contract, MistakesAreNamedAndChangeNothing) {
+  const auto store = open();
+  const auto& m = small_model();
+  using K = StoreError::Kind;
+  for (const char* bad : {"", "../etc", ".hidden", "a/b", "x y", "m'; DROP TABLE models; --"}) {
+    EXPECT_EQ(kind_of([&] { store->create(bad, m); }), K::invalid_name) << bad;
+    EXPECT_EQ(kind_of([&] { store->version(bad); }), K::invalid_name) << bad;
+  }
+  EXPECT_EQ(kind_of([&] { store->model("nope"); }), K::not_found);
+  EXPECT_EQ(kind_of([&] { store->info("nope"); }), K::not_found);
+  EXPECT_EQ(kind_of([&] { store->remove("nope"); }), K::not_found);
+  EXPECT_EQ(kind_of([&] { store->latest_version("nope"); }), K::not_found);
+  EXPECT_EQ(kind_of([&] { store->add_version("nope", version_tagged(0)); }), K::not_found);
+  EXPECT_EQ(kind_of([&] { store->version("nope"); }), K::not_found);
+  store->create("m", m);
+  EXPECT_EQ(kind_of([&] { store->create("m", m); }), K::exists);
+  EXPECT_EQ(kind_of([&] { store->version("m"); }), K::not_found);  // none yet
+  store->add_version("m", version_tagged(1));
+  EXPECT_EQ(kind_of([&] { store->version("m", 2); }), K::not_found);
+  EXPECT_EQ(store->list().size(), 1u);
+  // Deleting a model takes its versions; a new one of the name starts again at 1.
+  store->remove("m");
+  EXPECT_TRUE(store->list().empty());
+  EXPECT_EQ(kind_of([&] { store->version("m", 1); }), K::not_found);
+  store->create("m", m);
+  EXPECT_EQ(store->add_version("m", version_tagged(5)), 1);
+  EXPECT_EQ(tag_of(store->version("m", 1)), 5.0);
+}
+
+TEST_P(Contract, ConcurrentWritersGetDistinctConsecutiveVersions) {
+  // Two stores on one place: two replicas for PostgreSQL; for the data dir (one process owns it)
+  // both writers share one store.
+  const auto a = open();
+  const auto b = uri_.empty() ? nullptr : open();
+  a->create("m", small_model());
+  constexpr int kWriters = 8;
+  std::vector<int> got(kWriters, 0);
+  std::vector<std::thread> writers;
+  for (int w = 0; w < kWriters; ++w) {
+    fixture::ModelStore& s = (w % 2 && b) ? *b : *a;
+    writers.emplace_back([&, w] { got[w] = s.add_version("m", version_tagged(w)); });
+  }
+  for (auto& t : writers) t.join();
+  EXPECT_EQ(std::set<int>(got.begin(), got.end()), (std::set<int>{1, 2, 3, 4, 5, 6, 7, 8}));
+  EXPECT_EQ(a->latest_version("m"), kWriters);
+  for (int w = 0; w < kWriters; ++w)  // each number holds what its writer wrote
+    EXPECT_EQ(tag_of(a->version("m", got[w])), static_cast<double>(w)) << w;
+}
+
+INSTANTIATE_TEST_SUITE_P(Stores, Contract, ::testing::Values("directory", "postgresql"),
+                         [](const auto& info) { return info.param; });
+
+// What only the shared store has.
+class Shared : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    pg_ = vfreg::testing::shared_postgres_dir();
+    if (pg_.empty()) GTEST_SKIP() << "not under the ctest fixture `postgres`";
+    uri_ = vfreg::testing::fresh_database(pg_, "shared");
+  }
+  fs::path pg_;
+  std::string uri_;
+};
+
+TEST_F(Shared, AVersionMadeThroughOneReplicaIsAnnouncedToTheOther) {
+  PostgresStore a(uri_), b(uri_);
+  std::atomic<int> news{0};
+  a.on_change([&] { ++news; });
+  // Its listener's first news (the catch-up after connecting) is given before it says listening.
+  ASSERT_TRUE(eventually([&] { return a.listening() && b.listening(); }));
+  b.create("m", small_model());
+  const int before = news.load();
+  b.add_version("m", version_tagged(1));
+  EXPECT_TRUE(eventually([&] { return news.load() > before; }, std::chrono::seconds(10)));
+  EXPECT_EQ(a.latest_version("m"), 1);
+  a.on_change(nullptr);  // after this returns, the callback never runs again
+  const int after = news.load();
+  b.add_version("m", version_tagged(2));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(news.load(), after);
+}
+
+TEST_F(Shared, TheSchemaIsMigratedOnceEvenByReplicasStartingTogether) {
+  std::vector<std::thread> starts;
+  std::atomic<int> fresh{0}, ok{0};
+  for (int i = 0; i < 4; ++i)
+    starts.emplace_back([&] {
+      PostgresStore s(uri_);
+      ++ok;
+      if (s.schema_found() == 0) ++fresh;
+    });
+  for (auto& t : starts) t.join();
+  EXPECT_EQ(ok.load(), 4);
+  EXPECT_EQ(fresh.load(), 1);  // one of them made it; the others found it made
+  EXPECT_EQ(PostgresStore(uri_).schema_found(), 1);
+  // A database a newer server has migrated is refused, not misread.
+  vfreg::testing::psql(uri_, "INSERT INTO schema_version (version) VALUES (99)");
+  try {
+    PostgresStore s(uri_);
+    FAIL() << "opened a schema newer than it knows";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.kind(), StoreError::Kind::io);
+    EXPECT_NE(std::string(e.what()).find("newer"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Shared, HostileRowsAreCorruptNotACrash) {
+  PostgresStore s(uri_);
+  s.create("good", small_model());
+  s.create("bad-geometry", small_model());
+  s.create("bad-record", small_model());
+  s.add_version("good", version_tagged(1));
+  vfreg::testing::psql(uri_, "UPDATE models SET geometry = '\\xdeadbeef' WHERE name = 'bad-geometry'");
+  vfreg::testing::psql(uri_, "UPDATE models SET record = '{\"points\": \"many\"}' WHERE name = 'bad-record'");
+  vfreg::testing::psql(uri_, "UPDATE fixture_versions SET record = '{\"version\": 1}' WHERE model = 'good'");
+  EXPECT_EQ(kind_of([&] { s.model("bad-geometry"); }), StoreError::Kind::corrupt);
+  EXPECT_EQ(kind_of([&] { s.info("bad-record"); }), StoreError::Kind::corrupt);
+  EXPECT_EQ(kind_of([&] { s.version("good", 1); }), StoreError::Kind::corrupt);
+  std::vector<std::string> aside;
+  const auto models = s.list(&aside);
+  ASSERT_EQ(models.size(), 2u);  // bad-record skipped, said; nothing deleted from a shared store
+  ASSERT_EQ(aside.size(), 1u);
+  EXPECT_NE(aside[0].find("bad-record"), std::string::npos) << aside[0];
+  EXPECT_NO_THROW(s.model("good"));
+}
+
+TEST(Unreachable, ADatabaseThatIsNotThereIsUnavailableAtOnce) {
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    PostgresStore s("postgresql://postgres@/vfreg?host=/nonexistent-vfreg-socket-dir");
+    FAIL();
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.kind(), StoreError::Kind::unavailable);
+    EXPECT_NE(std::string(e.what()).find("cannot connect"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(10));
+}
+
+TEST(Restart, TheDatabaseGoingAwayMidWritesLeavesNothingTornAndTheStoreComesBack) {
+  // A server of this test's own: killing it must not disturb the others'.
+  vfreg::testing::PrivatePostgres pg(testing::fresh_dir("pg_restart"));
+  const std::string uri = pg.fresh_database("restart");
+  PostgresStore s(uri);
+  std::atomic<int> news{0};
+  s.on_change([&] { ++news; });
+  s.create("m", small_model());
+
+  // Writers keep adding versions while the database is killed (immediate: as a crash).
+  std::atomic<bool> stop_writing{false};
+  std::mutex done_mutex;
+  std::set<int> done;  // versions whose add_version returned
+  std::atomic<int> unavailable{0};
+  std::vector<std::thread> writers;
+  for (int w = 0; w < 3; ++w)
+    writers.emplace_back([&, w] {
+      while (!stop_writing.load()) {
+        try {
+          const int v = s.add_version("m", version_tagged(w));
+          std::lock_guard lock(done_mutex);
+          done.insert(v);
+        } catch (const StoreError& e) {
+          EXPECT_EQ(e.kind(), StoreError::Kind::unavailable) << e.what();
+          ++unavailable;
+          std::this_thread::sleep_for(std::chrono::milliseconds(20));
+        }
+      }
+    });
+  eventually([&] { std::lock_guard lock(done_mutex); return done.size() >= 5; });
+  pg.kill();
+  EXPECT_TRUE(eventually([&] { return unavailable.load() > 3; }, std::chrono::seconds(20)));
+  // Away: every call answers at once with unavailable, none hangs.
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_EQ(kind_of([&] { s.latest_version("m"); }), StoreError::Kind::unavailable);
+  EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::seconds(5));
+
+  EXPECT_TRUE(eventually([&] { return !s.listening(); }, std::chrono::seconds(20)));
+  const int news_before = news.load();
+  pg.restart();
+  EXPECT_TRUE(eventually(
+      [&] {
+        try {
+          s.latest_version("m");
+          return true;
+        } catch (const StoreError&) {
+          return false;
+        }
+      },
+      std::chrono::seconds(20)))
+      << "the store did not come back";
+  // The listener reconnected and said so (the catch-up for anything missed).
+  EXPECT_TRUE(eventually([&] { return s.listening(); }, std::chrono::seconds(20)));
+  EXPECT_GT(news.load(), news_before);
+  eventually([&] { std::lock_guard lock(done_mutex); return done.size() >= 10; });
+  stop_writing = true;
+  for (auto& t : writers) t.join();
+
+  // Every version a writer was told of is there and whole; the numbers run 1..latest without a
+  // gap and nothing else is visible (a commit lost with the crash is absent, not torn).
+  const int latest = s.latest_version("m");
+  for (const int v : done) EXPECT_LE(v, latest);
+  for (int v = 1; v <= latest; ++v) {
+    const FixtureVersion back = s.version("m", v);
+    EXPECT_EQ(back.version, v);
+    EXPECT_EQ(back.curve.rows(), small_model().curve.rows());
+    EXPECT_EQ(back.curve_confidence_mm.size(), back.curve.rows());
+  }
+  EXPECT_EQ(kind_of([&] { s.version("m", latest + 1); }), StoreError::Kind::not_found);
+}
+
+}  // namespace
+}  // namespace vfreg::service
