@@ -46,3 +46,10 @@ target_link_libraries(robot_hw_bench PRIVATE vfreg::robot_dvrk vfreg::robot_cart
 
 add_executable(update_time update_time.cpp)
 target_link_libraries(update_time PRIVATE vfreg::fixture vfreg::phantom vfreg::warnings)
+
+add_executable(store_replicas store_replicas.cpp)
+target_link_libraries(store_replicas PRIVATE vfreg::service vfreg::client vfreg::phantom vfreg::warnings)
+target_include_directories(store_replicas PRIVATE ${PROJECT_SOURCE_DIR}/tests)  # support/*.hpp
+target_compile_definitions(store_replicas PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>"
+                                                  VFREG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(store_replicas vfreg-server)
