@@ -5,7 +5,7 @@ include(GoogleTest)
 # 300 s each by default; PREFIX before each ctest name, e.g. `ati.` so that `ctest -R ati` selects
 # them; SERIAL: each case runs alone — whole real-time processes, which a loaded 2-core machine
 # under a sanitizer would starve into overruns; POSTGRES: the cases need the test PostgreSQL
-# server below, label `postgres`).
+# server below). One label at most: gtest_discover_tests cannot pass a list.
 function(vfreg_add_test name)
   cmake_parse_arguments(T "SERIAL;POSTGRES" "TIMEOUT;PREFIX" "SOURCES;LIBS;LABELS" ${ARGN})
   if(NOT T_TIMEOUT)
@@ -16,7 +16,6 @@ function(vfreg_add_test name)
     set(extra RUN_SERIAL TRUE)
   endif()
   if(T_POSTGRES)
-    list(APPEND T_LABELS postgres)
     list(APPEND extra FIXTURES_REQUIRED postgres ENVIRONMENT VFREG_TEST_PG_DIR=${VFREG_TEST_PG_DIR})
   endif()
   add_executable(${name} ${T_SOURCES})

@@ -210,6 +210,9 @@ TEST_F(Cli, ExitCodesNameTheFault) {
   EXPECT_EQ(vfreg("--server 127.0.0.1:1 health"), 5);
   EXPECT_EQ(vfreg("health"), 2);  // needs --server
   EXPECT_EQ(vfreg("--server 127.0.0.1:1 --local model list"), 2);
+  // Several replicas, none up: unreachable; a list with a host name: a usage error.
+  EXPECT_EQ(vfreg("--server 127.0.0.1:1,127.0.0.1:2 model list"), 5);
+  EXPECT_EQ(vfreg("--server localhost:1,127.0.0.1:2 model list"), 2);
   EXPECT_EQ(vfreg("--help"), 0);
   EXPECT_EQ(vfreg("frobnicate"), 2);
 }

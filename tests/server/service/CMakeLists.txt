@@ -21,11 +21,14 @@ vfreg_add_test(crash_test SOURCES crash_test.cpp
                LIBS vfreg::client vfreg::service vfreg::phantom vfreg_test_support)
 target_compile_definitions(crash_test PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>")
 add_dependencies(crash_test vfreg-server)
-# The model-store contract on both stores, and the shared store's own (a real PostgreSQL server).
+# The model-store contract on both stores, and the shared store's own (a real PostgreSQL server;
+# label `postgres`: the thread-sanitizer preset runs it). Replicas as real server processes
+# (label `replicas`).
 vfreg_add_test(store_test SOURCES store_test.cpp
-               LIBS vfreg::service vfreg::client vfreg::phantom vfreg_test_support POSTGRES)
+               LIBS vfreg::service vfreg::client vfreg::phantom vfreg_test_support POSTGRES
+               LABELS postgres)
 vfreg_add_test(replica_test SOURCES replica_test.cpp
                LIBS vfreg::client vfreg::fixture_link vfreg::service vfreg::phantom vfreg_test_support
-                    POSTGRES)
+                    POSTGRES LABELS replicas)
 target_compile_definitions(replica_test PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>")
 add_dependencies(replica_test vfreg-server)

@@ -118,6 +118,18 @@ TEST(ServerMain, RefusesBadConfigurationWithExitCode2) {
   EXPECT_EQ(code, 2);
   EXPECT_NE(out.find("'nowhere' is not HOST:PORT"), std::string::npos) << out;
   EXPECT_EQ(run("--threads x").first, 2);
+  std::tie(code, out) = run("--store mysql://db/vfreg");
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(out.find("--store"), std::string::npos) << out;
+  // A database that is not there: the server says so and does not start.
+  const std::string nowhere = std::string(VFREG_SERVER) +
+                              " --store 'postgresql://x@/vfreg?host=/nonexistent-vfreg-dir' > " +
+                              (dir / "out").string() + " 2>&1";
+  const int status = std::system(nowhere.c_str());
+  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 1);
+  std::ifstream in(dir / "out");
+  const std::string said((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(said.find("--store: the database: cannot connect"), std::string::npos) << said;
   EXPECT_EQ(run("--help").first, 0);
   fs::remove_all(dir);
 }
