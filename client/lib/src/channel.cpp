@@ -85,9 +85,9 @@ Channel::Channel(ClientOptions options) : o_(std::move(options)) {
   // Subchannels of this channel's own: another channel's failed connection to the same address
   // (in its reconnect backoff) must not fail this one's calls. And a replica that comes back is
   // tried again within 0.2 s doubling to 5 s, not gRPC's default of 1 s growing to 2 minutes.
+  // (Not GRPC_ARG_MIN_RECONNECT_BACKOFF_MS: that is also each attempt's connect timeout, 20 s.)
   args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
   args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 200);
-  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 200);
   args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 5000);
   channel_ = grpc::CreateCustomChannel(grpc_target(o_.target), creds, args);
 }

@@ -26,7 +26,7 @@ add_dependencies(crash_test vfreg-server)
 # (label `replicas`).
 vfreg_add_test(store_test SOURCES store_test.cpp
                LIBS vfreg::service vfreg::client vfreg::phantom vfreg_test_support POSTGRES
-               LABELS postgres)
+               LABELS postgres SERIAL)  # alone: under TSan they starve the robot loops into overruns
 vfreg_add_test(replica_test SOURCES replica_test.cpp
                LIBS vfreg::client vfreg::fixture_link vfreg::service vfreg::phantom vfreg_test_support
                     POSTGRES LABELS replicas)

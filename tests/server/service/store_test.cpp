@@ -26,9 +26,10 @@ using vfreg::testing::eventually;
 const fixture::AprioriModel& small_model() {
   static const fixture::AprioriModel m = [] {
     const phantom::Phantom ph = phantom::make_phantom(vfreg::testing::small_phantom_options());
-    fixture::ModelOptions o = vfreg::testing::small_model_options();
-    o.laser = fixture::LaserRegistration::rigid;
-    return fixture::build_model(ph.model, ph.curve_digitized, &ph.laser_scan, o);
+    // No laser scan, so no registration: the store is under test, and TBB's parallel E-step
+    // would only give the thread sanitizer races it cannot see through.
+    return fixture::build_model(ph.model, ph.curve_model, nullptr,
+                                vfreg::testing::small_model_options());
   }();
   return m;
 }

@@ -19,9 +19,13 @@ long Result::affected() const {
 }
 
 Connection::Connection(const std::string& uri) : c_(nullptr, &PQfinish) {
-  // A dead host must not hold a call for long: libpq's connect_timeout unless the URI sets one.
-  const char* keys[] = {"dbname", "connect_timeout", "application_name", nullptr};
-  const char* values[] = {uri.c_str(), "3", "vfreg-server", nullptr};
+  // A dead host must not hold a call for long: a connect timeout, TCP keep-alives that notice a
+  // silent peer within ~10 s, and a send timeout. Defaults only: the URI, expanded after them,
+  // overrides any of these.
+  const char* keys[] = {"connect_timeout", "keepalives",      "keepalives_idle",
+                        "keepalives_interval", "keepalives_count", "tcp_user_timeout",
+                        "application_name", "dbname",          nullptr};
+  const char* values[] = {"3", "1", "5", "2", "3", "10000", "vfreg-server", uri.c_str(), nullptr};
   c_.reset(PQconnectdbParams(keys, values, /*expand_dbname=*/1));
   if (!c_ || PQstatus(c_.get()) != CONNECTION_OK)
     throw Error("cannot connect to " + redacted(uri) + ": " +
