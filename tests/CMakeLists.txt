@@ -32,6 +32,9 @@ add_test(NAME postgres.start COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-postgres
 add_test(NAME postgres.stop COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-postgres stop ${VFREG_TEST_PG_DIR})
 set_tests_properties(postgres.start PROPERTIES FIXTURES_SETUP postgres LABELS postgres)
 set_tests_properties(postgres.stop PROPERTIES FIXTURES_CLEANUP postgres LABELS postgres)
+# …and the private servers of tests that crashed before they could stop theirs.
+add_test(NAME postgres.sweep COMMAND ${PROJECT_SOURCE_DIR}/scripts/test-postgres sweep /tmp)
+set_tests_properties(postgres.sweep PROPERTIES FIXTURES_CLEANUP postgres LABELS postgres)
 
 # Test-only helpers: allocation counting (replaces global new) and shared fixtures.
 add_library(vfreg_test_support STATIC support/allocation_counter.cpp)
