@@ -33,7 +33,6 @@ std::string grpc_target(const std::string& server) {
     if (server.rfind(scheme, 0) == 0) return server;
   if (server.find(',') == std::string::npos) return server;
   // Several replicas: gRPC's ipv4:/ipv6: lists, which round_robin spreads calls over.
-  std::string hosts;
   bool v4 = true, v6 = true;
   std::size_t start = 0;
   while (start <= server.size()) {

@@ -7,6 +7,8 @@
 #include <fstream>
 #include <thread>
 
+#include "vfreg/service/postgres_store.hpp"
+
 namespace vfreg::service {
 namespace {
 
@@ -116,7 +118,7 @@ void finalize(ServerConfig& c) {
                       ": not a loopback address; configure --tls-cert/--tls-key, or pass "
                       "--insecure to serve it in plain text");
   if (!c.store.empty()) {
-    if (c.store.rfind("postgresql://", 0) != 0 && c.store.rfind("postgres://", 0) != 0)
+    if (!is_postgres_uri(c.store))
       throw ConfigError("--store: '" + c.store.substr(0, 40) +
                         "' is not a postgresql://… URI (leave it out for the data dir)");
     if (!c.data_dir.empty()) throw ConfigError("--store and --data-dir: give one, not both");

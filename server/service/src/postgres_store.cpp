@@ -88,15 +88,7 @@ struct PostgresStore::Impl {
 };
 
 PostgresStore::PostgresStore(const std::string& uri) : impl_(std::make_unique<Impl>(uri)) {
-  try {
-    impl_->pool.run([&](pg::Connection& c) { impl_->schema_found = pg::migrate(c); }, false);
-  } catch (const pg::Error& e) {
-    throw database_error(e);
-  } catch (const StoreError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw StoreError(StoreError::Kind::io, e.what());
-  }
+  impl_->run([&](pg::Connection& c) { impl_->schema_found = pg::migrate(c); }, true);
   impl_->listener = std::make_unique<pg::Listener>(
       uri, kChannel, [this] { impl_->news(); }, [this] { impl_->pool.reset_backoff(); });
 }
@@ -248,7 +240,8 @@ fixture::FixtureVersion PostgresStore::version(const std::string& name, int numb
                            "model '" + name + "' has no fixture version" +
                                (number > 0 ? " " + std::to_string(number) : ""));
         }
-        const std::string where = "model '" + name + "' version " + std::to_string(number);
+        const std::string where = "model '" + name + "' " +
+                                  (number > 0 ? "version " + std::to_string(number) : "latest version");
         read_geometry<v1::FixtureVersion>(r.at(0, 1), where, [&](const v1::FixtureVersion& g) {
           v.mesh = wire::from_proto(g.mesh(), "mesh");
           v.points = wire::from_proto(g.points(), "points");

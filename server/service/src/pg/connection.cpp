@@ -37,21 +37,12 @@ Connection::Connection(const std::string& uri) : c_(nullptr, &PQfinish) {
 Result Connection::exec(const char* sql, std::initializer_list<Param> params, bool binary_result) {
   std::vector<const char*> values;
   std::vector<int> lengths, formats;
+  std::vector<std::string> texts;  // text parameters must end in NUL for libpq: copies that do
+  texts.reserve(params.size());    // no reallocation: `values` points into it
   for (const Param& p : params) {
-    values.push_back(p.data.data());
+    values.push_back(p.binary ? p.data.data() : texts.emplace_back(p.data).c_str());
     lengths.push_back(static_cast<int>(p.data.size()));
     formats.push_back(p.binary ? 1 : 0);
-  }
-  // Text parameters must end in NUL for libpq: keep copies that do.
-  std::vector<std::string> texts;
-  texts.reserve(params.size());
-  std::size_t i = 0;
-  for (const Param& p : params) {
-    if (!p.binary) {
-      texts.emplace_back(p.data);
-      values[i] = texts.back().c_str();
-    }
-    ++i;
   }
   return checked(PQexecParams(c_.get(), sql, static_cast<int>(values.size()), nullptr,
                               values.data(), lengths.data(), formats.data(), binary_result ? 1 : 0));

@@ -5,6 +5,8 @@
 
 #include <libpq-fe.h>
 
+#include <algorithm>
+#include <chrono>
 #include <initializer_list>
 #include <memory>
 #include <stdexcept>
@@ -63,6 +65,12 @@ class Connection {
   Result checked(PGresult* raw);  // the result, or the Error it holds
   std::unique_ptr<PGconn, decltype(&PQfinish)> c_;
 };
+
+// The pause before the next attempt to reach a database that was not there: 0.1 s, doubling to 5 s
+// (the pool's and the listener's alike).
+inline std::chrono::milliseconds next_backoff(std::chrono::milliseconds last) {
+  return std::clamp(last * 2, std::chrono::milliseconds{100}, std::chrono::milliseconds{5000});
+}
 
 // The URI with its password (if any) blanked, for logs and messages.
 std::string redacted(const std::string& uri);

@@ -4,8 +4,6 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
-#include <algorithm>
-
 #include "connection.hpp"
 
 namespace vfreg::service::pg {
@@ -36,13 +34,13 @@ bool Listener::pause(int ms) {
 }
 
 void Listener::run() {
-  int delay_ms = 0;
+  std::chrono::milliseconds delay{0};
   while (!stopping_.load()) {
     try {
       Connection c(uri_);
       c.exec(("LISTEN " + channel_).c_str());
-      if (delay_ms > 0) spdlog::info("model store: the database is back");
-      delay_ms = 0;
+      if (delay.count() > 0) spdlog::info("model store: the database is back");
+      delay = std::chrono::milliseconds{0};
       on_connected_();
       on_news_();  // what was committed while we were away
       connected_.store(true);
@@ -65,8 +63,8 @@ void Listener::run() {
         on_news_();  // watchers look again, and find the database away
         connected_.store(false);
       }
-      delay_ms = std::clamp(delay_ms * 2, 100, 5000);
-      if (!pause(delay_ms)) return;
+      delay = next_backoff(delay);
+      if (!pause(static_cast<int>(delay.count()))) return;
     }
   }
 }

@@ -1,7 +1,5 @@
 #include "pool.hpp"
 
-#include <algorithm>
-
 #include "vfreg/fixture/model_store.hpp"
 
 namespace vfreg::service::pg {
@@ -9,7 +7,6 @@ namespace {
 
 using fixture::StoreError;
 using Clock = std::chrono::steady_clock;
-constexpr std::chrono::milliseconds kFirstDelay{100}, kMaxDelay{5000};
 constexpr std::size_t kMaxIdle = 8;
 
 }  // namespace
@@ -54,7 +51,7 @@ void Pool::give_back(std::unique_ptr<Connection> c) {
 void Pool::lost(const Error& e) {
   {
     std::lock_guard lock(mutex_);
-    delay_ = std::clamp(delay_ * 2, kFirstDelay, kMaxDelay);
+    delay_ = next_backoff(delay_);
     next_try_ = Clock::now() + delay_;
     last_error_ = e.what();
     idle_.clear();  // they went the same way

@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "vfreg/fixture/model_store.hpp"
+
 namespace vfreg::service::pg {
 namespace {
 
@@ -38,31 +40,22 @@ int known_schema_version() {
 }
 
 int migrate(Connection& c) {
-  c.exec("BEGIN");
-  try {
-    c.exec("SELECT pg_advisory_xact_lock($1)", {{std::to_string(kMigrationLock)}});
-    c.exec("CREATE TABLE IF NOT EXISTS schema_version (version integer NOT NULL, "
-           "applied timestamptz NOT NULL DEFAULT now())");
-    const Result r = c.exec("SELECT coalesce(max(version), 0)::text FROM schema_version");
-    const int found = std::stoi(std::string(r.at(0, 0)));
-    if (found > known_schema_version())
-      throw std::runtime_error("the database's schema is version " + std::to_string(found) +
-                               ", newer than this vfreg-server knows (" +
-                               std::to_string(known_schema_version()) +
-                               "): upgrade the server, or give it another database");
-    for (int v = found + 1; v <= known_schema_version(); ++v) {
-      c.script(kMigrations[v - 1]);
-      c.exec("INSERT INTO schema_version (version) VALUES ($1)", {{std::to_string(v)}});
-    }
-    c.exec("COMMIT");
-    return found;
-  } catch (...) {
-    try {
-      c.exec("ROLLBACK");
-    } catch (const Error&) {
-    }
-    throw;
+  c.exec("SELECT pg_advisory_xact_lock($1)", {{std::to_string(kMigrationLock)}});
+  c.exec("CREATE TABLE IF NOT EXISTS schema_version (version integer NOT NULL, "
+         "applied timestamptz NOT NULL DEFAULT now())");
+  const Result r = c.exec("SELECT coalesce(max(version), 0)::text FROM schema_version");
+  const int found = std::stoi(std::string(r.at(0, 0)));
+  if (found > known_schema_version())
+    throw fixture::StoreError(fixture::StoreError::Kind::io,
+                              "the database's schema is version " + std::to_string(found) +
+                                  ", newer than this vfreg-server knows (" +
+                                  std::to_string(known_schema_version()) +
+                                  "): upgrade the server, or give it another database");
+  for (int v = found + 1; v <= known_schema_version(); ++v) {
+    c.script(kMigrations[v - 1]);
+    c.exec("INSERT INTO schema_version (version) VALUES ($1)", {{std::to_string(v)}});
   }
+  return found;
 }
 
 }  // namespace vfreg::service::pg

@@ -9,9 +9,9 @@ namespace vfreg::service::pg {
 // The schema version this server writes and reads.
 int known_schema_version();
 
-// Applies the missing migrations in one transaction, under an advisory lock so that replicas
-// starting together do not race. Returns the version found before (0: a new database). Throws
-// Error, or std::runtime_error if the database is newer than known_schema_version().
+// Applies the missing migrations; run it in a transaction (Pool::run), whose advisory lock keeps
+// replicas starting together from racing. Returns the version found before (0: a new database).
+// Throws Error, or StoreError(io) if the database is newer than known_schema_version().
 int migrate(Connection& c);
 
 }  // namespace vfreg::service::pg
