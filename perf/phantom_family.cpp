@@ -7,9 +7,11 @@
 // the confidence (per-sample error estimate) and its rank correlation with the true errors — and
 // the median / worst of each half (tuning: even seeds; held out: odd seeds).
 //
-//   phantom_family [members=24] [only=SEED] [beta=MM] [lambda=L] [w=W] [coverage=SIGMAS]
-//                  [from_first=0|1] [tangential=T] [wide=MM] [prefer_wide=MM] [disagreement=K]
-//                  [wide_disagreement=K] [wide_pairs=N]
+//   phantom_family [members=24] [only=SEED] [half=0|1] [beta=MM] [lambda=L] [w=W]
+//                  [coverage=SIGMAS] [from_first=0|1] [tangential=T] [bend=MM] [bend_lambda=L]
+//                  [wide=MM] [prefer_wide=MM] [disagreement=K] [wide_disagreement=K]
+//                  [wide_pairs=N]
+//   (half: the tuning (0) or held-out (1) half alone; bend: DReg's bending stage, 0 off)
 //   (unset: UpdateOptions{}, the defaults the server uses)
 
 #include <algorithm>
@@ -117,6 +119,7 @@ void summary(const char* name, const std::vector<Row>& rows, bool held) {
 int main(int argc, char** argv) {
   int members = 24;
   int only = 0;  // one seed alone (0: every member)
+  int half = -1;  // 0: the tuning half alone, 1: the held-out half alone
   fixture::UpdateOptions uo;
   for (int i = 1; i < argc; ++i) {  // key=value: members, beta, lambda, w, coverage
     const std::string a = argv[i];
@@ -130,7 +133,10 @@ int main(int argc, char** argv) {
     else if (k == "coverage") uo.dreg.coverage_sigmas = v;
     else if (k == "from_first") uo.dreg.weighted_rigid_from_first = v != 0.0;
     else if (k == "tangential") uo.dreg.tangential_weight = v;
+    else if (k == "bend") uo.dreg.bend_beta_mm = v;
+    else if (k == "bend_lambda") uo.dreg.bend_lambda = v;
     else if (k == "only") only = static_cast<int>(v);
+    else if (k == "half") half = static_cast<int>(v);
     else if (k == "wide") uo.wide_beta_mm = v;
     else if (k == "prefer_wide") uo.prefer_wide_above_mm = v;
     else if (k == "wide_pairs") uo.wide_max_pairs = v;
@@ -142,16 +148,18 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("phantom_family: %d members, β = %.1f mm (wide %.1f mm, kept above %.2f mm apart), "
-              "λ = %.1f, w = %.2f, coverage %.1f σ, tangential %.2f, disagreement ×%.1f\n\n",
+              "λ = %.1f, w = %.2f, coverage %.1f σ, tangential %.2f, bending stage %.0f mm "
+              "(λ %.2f), disagreement ×%.1f\n\n",
               members, uo.dreg.beta_mm, uo.wide_beta_mm, uo.prefer_wide_above_mm, uo.dreg.lambda,
-              uo.dreg.w, uo.dreg.coverage_sigmas, uo.dreg.tangential_weight,
-              uo.confidence.disagreement);
+              uo.dreg.w, uo.dreg.coverage_sigmas, uo.dreg.tangential_weight, uo.dreg.bend_beta_mm,
+              uo.dreg.bend_lambda, uo.confidence.disagreement);
   std::printf("| seed | half | member | coverage | curve explored | eps_o mm | explored RMS mm | "
               "surface RMS mm | rigid eps_o mm | field kept | update s | iterations | final σ mm | confidence RMS mm | "
               "its Spearman |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<Row> rows;
   for (const phantom::MemberSpec& s : phantom::family_specs(members)) {
     if (only > 0 && s.seed != static_cast<std::uint64_t>(only)) continue;
+    if (half >= 0 && s.held_out != (half == 1)) continue;
     const phantom::Member m = phantom::make_member(s);
     const Row r = run_member(m, uo);
     rows.push_back(r);

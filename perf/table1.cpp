@@ -1,9 +1,11 @@
 // A Table 1 of the paper in simulation: the VF curve error ε_o (eq. 5) after the full section-4
 // pipeline (a-priori model from the laser scan, then the update), for a robot exploration and for
 // a dense laser scan of the deformed phantom, over deformation sizes and noise levels.
-// Usage: table1 [seeds]
+// Usage: table1 [seeds] [bend=MM] [bend_lambda=L] [row=N]
+//   (bend, bend_lambda: DReg's bending stage for T1 and T2, unset: the defaults; row: that row alone)
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 
 #include "vfreg/fixture/metrics.hpp"
 #include "vfreg/fixture/model.hpp"
@@ -14,6 +16,24 @@ using namespace vfreg;
 
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 3;
+  fixture::ModelOptions mo;
+  fixture::UpdateOptions uo;
+  int only_row = 0;
+  for (int i = 2; i < argc; ++i) {
+    const std::string a = argv[i];
+    const auto eq = a.find('=');
+    const std::string k = a.substr(0, eq);
+    const double v = eq == std::string::npos ? 0.0 : std::atof(a.c_str() + eq + 1);
+    if (k == "bend") mo.dreg.bend_beta_mm = uo.dreg.bend_beta_mm = v;
+    else if (k == "bend_lambda") mo.dreg.bend_lambda = uo.dreg.bend_lambda = v;
+    else if (k == "row") only_row = static_cast<int>(v);
+    else {
+      std::fprintf(stderr, "table1: unknown argument %s\n", a.c_str());
+      return 2;
+    }
+  }
+  std::printf("DReg bending stage: %s\n\n",
+              uo.dreg.bend_beta_mm > 0 ? (std::to_string(uo.dreg.bend_beta_mm) + " mm").c_str() : "off");
   struct Row {
     double bend, translation, rotation, noise;
   };
@@ -23,7 +43,9 @@ int main(int argc, char** argv) {
       "| bend mm | rigid motion | noise mm | exploration eps_o mm | laser scan eps_o mm | planned "
       "curve mm |\n");
   std::printf("| --- | --- | --- | --- | --- | --- |\n");
+  int row = 0;
   for (const Row& r : rows) {
+    if (only_row > 0 && ++row != only_row) continue;
     double explore = 0, laser = 0, before = 0;
     for (int s = 1; s <= seeds; ++s) {
       phantom::PhantomOptions o;
@@ -32,13 +54,13 @@ int main(int argc, char** argv) {
       o.exploration_noise_mm = r.noise;
       const phantom::Phantom ph = phantom::make_phantom(o);
       const fixture::AprioriModel model =
-          fixture::build_model(ph.model, ph.curve_digitized, &ph.laser_scan);
+          fixture::build_model(ph.model, ph.curve_digitized, &ph.laser_scan, mo);
       const auto scan = phantom::deformed_laser_scan(ph, 20000, 0.1, o.seed + 100);
-      explore += fixture::curve_error(fixture::update_fixture(model, ph.exploration, 1).curve,
+      explore += fixture::curve_error(fixture::update_fixture(model, ph.exploration, 1, uo).curve,
                                       ph.curve_deformed)
                      .rms;
       laser +=
-          fixture::curve_error(fixture::update_fixture(model, scan, 1).curve, ph.curve_deformed)
+          fixture::curve_error(fixture::update_fixture(model, scan, 1, uo).curve, ph.curve_deformed)
               .rms;
       before += fixture::curve_error(model.curve, ph.curve_deformed).rms;
     }

@@ -2,12 +2,13 @@
 // N points of the moved, bent phantom, as the server runs it (both fields, the estimate) and with
 // the second, wide-field run switched off — interleaved, so their ratio is from one run.
 //
-//   update_time [repetitions=3]
+//   update_time [repetitions=3] [bend=MM]   (bend: DReg's bend_beta_mm; unset: the default)
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include "vfreg/fixture/metrics.hpp"
@@ -19,6 +20,10 @@ using namespace vfreg;
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
+  const double bend = argc > 2 && std::string(argv[2]).rfind("bend=", 0) == 0
+                          ? std::atof(argv[2] + 5)
+                          : registration::DeformableOptions{}.bend_beta_mm;
+  std::printf("DReg bending stage: %.0f mm (0: off)\n\n", bend);
   std::printf("| points (P_a × scan) | update, both fields s | narrow field alone s | ratio | "
               "eps_o both / alone mm |\n| --- | --- | --- | --- | --- |\n");
   for (const Eigen::Index n : {Eigen::Index{5000}, Eigen::Index{20000}}) {
@@ -31,6 +36,7 @@ int main(int argc, char** argv) {
     const geometry::PointSet scan = phantom::deformed_laser_scan(ph, n, 0.3, 7);
     fixture::UpdateOptions both, alone;
     alone.wide_beta_mm = 0.0;
+    both.dreg.bend_beta_mm = alone.dreg.bend_beta_mm = bend;
     std::vector<double> tb, ta;
     double eb = 0, ea = 0;
     for (int r = 0; r < reps; ++r) {

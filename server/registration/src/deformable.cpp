@@ -22,13 +22,63 @@ Eigen::VectorXd coverage(const Points& X, const Points& moved, double radius, do
 }
 
 void check(const DeformableOptions& o) {
-  if (!(o.beta_mm > 0.0))
-    throw RegistrationError(RegistrationError::Kind::invalid_input,
-                            "register_deformable: beta_mm must be > 0");
-  if (!(o.coverage_mm >= 0.0) || !(o.unexplored_weight >= 0.0)) {
-    throw RegistrationError(RegistrationError::Kind::invalid_input,
-                            "register_deformable: coverage_mm and unexplored_weight must be >= 0");
+  auto bad = [](const char* what) {
+    throw RegistrationError(RegistrationError::Kind::invalid_input, what);
+  };
+  if (!(o.beta_mm > 0.0)) bad("register_deformable: beta_mm must be > 0");
+  if (!(o.coverage_mm >= 0.0) || !(o.unexplored_weight >= 0.0))
+    bad("register_deformable: coverage_mm and unexplored_weight must be >= 0");
+  if (!(o.bend_beta_mm >= 0.0) || !std::isfinite(o.bend_beta_mm))
+    bad("register_deformable: bend_beta_mm must be >= 0 (0: no bending stage)");
+  if (o.bend_beta_mm > 0.0 && !(o.bend_lambda > 0.0 && std::isfinite(o.bend_lambda)))
+    bad("register_deformable: bend_lambda must be > 0");
+  if (!(o.bend_min_flatness >= 0.0 && o.bend_min_flatness <= 1.0))
+    bad("register_deformable: bend_min_flatness must be in [0, 1]");
+}
+
+// Y's unit normals where the alignment has put Y: its own turned by the alignment's rigid stages
+// (the bending stage's field tilts them by a few degrees at most and is left out), or estimated
+// from the moved points for a bare model.
+Points moved_normals(const PointSet& Y, const RegistrationResult& aligned) {
+  if (!Y.has_normals()) return geometry::estimate_normals(aligned.moved);
+  Points n = Y.normals;
+  for (const Stage& s : aligned.transform.stages())
+    if (const auto* r = std::get_if<RigidStage>(&s)) n = r->similarity.apply_to_normals(n);
+  return n;
+}
+
+// The mean of the unit normals, weighted by `cover` (empty: all 1); its length says how flat the
+// set is: 1 for a plane, 1/2 for a hemisphere, about 0 for a closed surface.
+Eigen::RowVector3d mean_normal(const Points& normals, const Eigen::VectorXd& cover) {
+  Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
+  double weight = 0.0;
+  for (Eigen::Index m = 0; m < normals.rows(); ++m) {
+    const double len = normals.row(m).norm(), c = cover.size() ? cover[m] : 1.0;
+    if (!(len > 0.0)) continue;
+    sum += c * normals.row(m) / len;
+    weight += c;
   }
+  return weight > 0.0 ? Eigen::RowVector3d(sum / weight) : Eigen::RowVector3d::Zero();
+}
+
+// The nonrigid stages' shared options in the frame of X and the set they move.
+NonrigidOptions stage_options(const DeformableOptions& o, const detail::Frame& frame,
+                              double sigma2, const Eigen::VectorXd& cover) {
+  NonrigidOptions no;
+  no.backend = o.backend;
+  no.w = o.w;
+  no.max_iterations = o.max_iterations;
+  no.tolerance = o.tolerance;
+  no.solver = o.solver;
+  no.rank = o.rank;
+  no.beta = o.beta_mm / frame.normalization.scale;
+  no.lambda = o.lambda;
+  no.sigma2 = sigma2;
+  no.centroid_weights = cover;
+  no.rigid_part = o.rigid_part;
+  no.regularization_sigma2 = o.regularization_sigma_mm * o.regularization_sigma_mm;
+  no.tangential_weight = o.tangential_weight;
+  return no;
 }
 
 // Progress of a stage, numbered on from the stages before (`done`).
@@ -45,11 +95,11 @@ void relay(const DeformableOptions& o, const RegistrationStats& done, ProgressCa
 
 }  // namespace
 
-RigidStart deformable_rigid_stage(const PointSet& X, const PointSet& Y, const DeformableOptions& o) {
+DeformableStart deformable_start(const PointSet& X, const PointSet& Y, const DeformableOptions& o) {
   const long long t0 = detail::now_ns();
   check(o);
-  RigidStart start;
-  RegistrationResult& rigid = start.rigid;
+  DeformableStart start;
+  RegistrationResult& rigid = start.aligned;
   RigidOptions ro = o.rigid;
   ro.backend = o.backend;
   relay(o, start.done, ro.progress, "rigid");
@@ -72,6 +122,26 @@ RigidStart deformable_rigid_stage(const PointSet& X, const PointSet& Y, const De
       rigid = register_rigid(X.points, Y.points, ro);
     }
   }
+  if (o.bend_beta_mm > 0.0 && rigid.stats.termination != Termination::cancelled && Y.size() >= 3) {
+    const Eigen::RowVector3d up = mean_normal(moved_normals(Y, rigid), start.cover);
+    if (up.norm() >= o.bend_min_flatness && up.norm() > 0.0) {
+      // The bending stage: pulls along the patch's normal only, a wide field, its own rigid part.
+      const detail::Frame frame = detail::make_frame(X.points, rigid.moved, true);
+      NonrigidOptions bo = stage_options(o, frame, rigid.stats.sigma2, start.cover);
+      bo.beta = o.bend_beta_mm / frame.normalization.scale;
+      bo.lambda = o.bend_lambda;
+      bo.moving_normals = up.normalized().replicate(Y.size(), 1);
+      bo.tangential_weight = 0.0;
+      start.done.add_work(rigid.stats);
+      relay(o, start.done, bo.progress, "bend");
+      RegistrationResult bent = register_nonrigid(X.points, rigid.moved, bo);
+      std::vector<Stage> stages = rigid.transform.stages();
+      stages.insert(stages.end(), bent.transform.stages().begin(), bent.transform.stages().end());
+      bent.transform = Transform(std::move(stages));
+      rigid = std::move(bent);
+      start.bent = true;
+    }
+  }
   start.done.add_work(rigid.stats);
   start.seconds = detail::seconds_since(t0);
   return start;
@@ -79,56 +149,33 @@ RigidStart deformable_rigid_stage(const PointSet& X, const PointSet& Y, const De
 
 RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
                                        const DeformableOptions& o) {
-  return register_deformable(X, Y, o, deformable_rigid_stage(X, Y, o));
+  return register_deformable(X, Y, o, deformable_start(X, Y, o));
 }
 
 RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
-                                       const DeformableOptions& o, const RigidStart& start) {
+                                       const DeformableOptions& o, const DeformableStart& start) {
   const long long t0 = detail::now_ns();
   check(o);
-  const RegistrationResult& rigid = start.rigid;
-  if (rigid.stats.termination == Termination::cancelled) {
-    RegistrationResult r = rigid;  // its stats, with every rigid pass's work instead of its own
-    r.stats.add_work(rigid.stats, -1);
+  const RegistrationResult& aligned = start.aligned;
+  if (aligned.stats.termination == Termination::cancelled) {
+    RegistrationResult r = aligned;  // its stats, with every pass's work instead of its own
+    r.stats.add_work(aligned.stats, -1);
     r.stats.add_work(start.done);
     return r;
   }
-  if (rigid.moved.rows() != Y.size() || (start.cover.size() != 0 && start.cover.size() != Y.size()))
+  if (aligned.moved.rows() != Y.size() ||
+      (start.cover.size() != 0 && start.cover.size() != Y.size()))
     throw RegistrationError(RegistrationError::Kind::invalid_input,
-                            "register_deformable: a rigid stage of another moving set");
-  const Eigen::VectorXd& cover = start.cover;
+                            "register_deformable: a start of another moving set");
   const RegistrationStats& done = start.done;
-  // The nonrigid stage from the rigid alignment and its σ², in the caller's units.
-  const detail::Frame frame = detail::make_frame(X.points, rigid.moved, true);
-  NonrigidOptions no;
-  no.backend = o.backend;
-  no.w = o.w;
-  no.max_iterations = o.max_iterations;
-  no.tolerance = o.tolerance;
-  no.solver = o.solver;
-  no.rank = o.rank;
-  no.beta = o.beta_mm / frame.normalization.scale;
-  no.lambda = o.lambda;
-  no.sigma2 = rigid.stats.sigma2;
-  no.centroid_weights = cover;
-  no.rigid_part = o.rigid_part;
-  no.regularization_sigma2 = o.regularization_sigma_mm * o.regularization_sigma_mm;
-  no.tangential_weight = o.tangential_weight;
-  if (no.tangential_weight < 1.0 && Y.size() >= 3) {
-    // Y's normals (estimated from its points where it has none: a bare .txt / .xyz model) turned
-    // with the rigid stage, into the frame of the set the nonrigid stage moves.
-    if (Y.has_normals()) {
-      geometry::Points n = Y.normals;
-      for (const Stage& s : rigid.transform.stages())  // one rigid stage, or two chained
-        n = std::get<RigidStage>(s).similarity.apply_to_normals(n);
-      no.moving_normals = std::move(n);
-    } else {
-      no.moving_normals = geometry::estimate_normals(rigid.moved);
-    }
-  }
+  // The nonrigid stage from the alignment and its σ², in the caller's units.
+  const detail::Frame frame = detail::make_frame(X.points, aligned.moved, true);
+  NonrigidOptions no = stage_options(o, frame, aligned.stats.sigma2, start.cover);
+  if (start.bent) no.rigid_part = RigidPart::none;  // the bending stage found the pose
+  if (no.tangential_weight < 1.0 && Y.size() >= 3) no.moving_normals = moved_normals(Y, aligned);
   relay(o, done, no.progress, "nonrigid");
-  RegistrationResult r = register_nonrigid(X.points, rigid.moved, no);
-  std::vector<Stage> stages = rigid.transform.stages();
+  RegistrationResult r = register_nonrigid(X.points, aligned.moved, no);
+  std::vector<Stage> stages = aligned.transform.stages();
   stages.insert(stages.end(), r.transform.stages().begin(), r.transform.stages().end());
   r.transform = Transform(std::move(stages));
   r.stats.add_work(done);

@@ -5,9 +5,16 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+#include <cmath>
+#include <string>
+#include <vector>
+
 #include "vfreg/geometry/kdtree.hpp"
 #include "vfreg/geometry/polyline.hpp"
+#include "vfreg/geometry/primitives.hpp"
 #include "vfreg/geometry/sampling.hpp"
+#include "vfreg/phantom/family.hpp"
 #include "vfreg/phantom/phantom.hpp"
 #include "vfreg/registration/cpd.hpp"
 #include "vfreg/registration/errors.hpp"
@@ -167,12 +174,91 @@ TEST(Deformable, PointToPlanePullsDoNotDragTheSurfaceOntoScanLines) {
   EXPECT_THROW(register_nonrigid(X.points, Y.points, bad), RegistrationError);
 }
 
+// Family members of the tuning half (geometry/phantom/family.hpp) whose tissue bends: seed 22
+// (a 2.7 mm bend and a twist, raster lines 2 mm apart with a hole the curve crosses, a bare scan)
+// and seed 6 (a 2.2 mm bend, a twist and two pushes; lines 4.5 mm apart, an unexplored strip the
+// curve runs into; a bare model). A rigid fit takes part of the bend as a tilt and a slide along
+// the surface, and the nonrigid stage keeps them; the bending stage takes the bend with the pose
+// and ends with no rigid part of its own. Known answer: the member's deformed curve.
+TEST(Deformable, BendingStageTakesTheBendWithThePoseNotATiltAndASlide) {
+  const std::vector<phantom::MemberSpec> specs = phantom::family_specs(24);
+  for (const std::uint64_t seed : {22u, 6u}) {
+    const phantom::Member m = phantom::make_member(specs[seed - 1]);
+    ASSERT_EQ(m.spec.seed, seed);
+    auto curve_rms = [&](const Transform& T) {  // ε_o (eq. 5) against the deformed curve
+      const Points c = T.apply(m.curve_model);
+      double e = 0;
+      int n = 0;
+      for (Eigen::Index i = 0; i < c.rows(); i += 10, ++n)
+        e += std::pow(geometry::closest_point_on_polyline(m.curve_truth, c.row(i).transpose()).distance, 2);
+      return std::sqrt(e / n);
+    };
+    std::vector<std::string> stages;
+    DeformableOptions o;
+    o.bend_beta_mm = 200.0;
+    o.progress = [&](const IterationInfo& i) {
+      if (stages.empty() || stages.back() != i.stage) stages.emplace_back(i.stage);
+      return true;
+    };
+    const DeformableStart start = deformable_start(m.scan, m.model_points, o);
+    EXPECT_TRUE(start.bent);
+    const auto bent = register_deformable(m.scan, m.model_points, o, start);
+    EXPECT_EQ((std::vector<std::string>{"rigid", "rigid, weighted", "bend", "nonrigid"}), stages);
+    EXPECT_EQ(bent.transform.kind(), "rigid+nonrigid+rigid+nonrigid");
+    EXPECT_LT((bent.transform.apply(m.model_points.points) - bent.moved).cwiseAbs().maxCoeff(), 1e-9);
+    const DeformableOptions off;  // the default: no bending stage
+    EXPECT_FALSE(deformable_start(m.scan, m.model_points, off).bent);
+    const auto flat = register_deformable(m.scan, m.model_points, off);
+    EXPECT_EQ(flat.transform.kind(), "rigid+nonrigid+rigid");
+    const double with = curve_rms(bent.transform), without = curve_rms(flat.transform);
+    std::printf("seed %d: curve RMS with the bending stage %.3f mm, without %.3f mm\n",
+                static_cast<int>(seed), with, without);
+    EXPECT_LT(with, without - 0.15) << seed;
+  }
+}
+
+// A closed surface is no patch: its normals average to about 0, and DReg runs as without the
+// bending stage, to the bit.
+TEST(Deformable, NoBendingStageOnAClosedSurface) {
+  const geometry::PointSet ball = geometry::sample_surface(geometry::make_icosphere(20.0, 3),
+                                                           {.count = 600, .seed = 5});
+  geometry::PointSet X = ball;
+  X.normals.resize(0, 3);
+  for (Eigen::Index m = 0; m < X.size(); ++m) {
+    X.points.row(m) *= 1.0 + 0.05 * X.points(m, 2) / 20.0;  // a mild squash
+    X.points.row(m) += Eigen::RowVector3d(2.0, -1.0, 0.5);
+  }
+  DeformableOptions o, off;
+  o.backend = off.backend = Backend::serial;
+  o.bend_beta_mm = 200.0;
+  EXPECT_FALSE(deformable_start(X, ball, o).bent);
+  const auto a = register_deformable(X, ball, o), b = register_deformable(X, ball, off);
+  EXPECT_EQ(a.transform.kind(), "rigid+nonrigid+rigid");
+  EXPECT_EQ((a.moved - b.moved).cwiseAbs().maxCoeff(), 0.0);
+}
+
 TEST(Deformable, RejectsBadOptions) {
   const Fixture f;
   DeformableOptions o;
   o.beta_mm = 0;
   EXPECT_THROW(register_deformable(f.ph.exploration, f.Pa, o), RegistrationError);
   EXPECT_THROW(register_deformable(geometry::PointSet{}, f.Pa, {}), RegistrationError);
+  for (const double bad : {-1.0, std::nan(""), HUGE_VAL}) {
+    DeformableOptions b;
+    b.bend_beta_mm = bad;
+    EXPECT_THROW(deformable_start(f.ph.exploration, f.Pa, b), RegistrationError) << bad;
+    b.bend_beta_mm = 200.0;
+    b.bend_lambda = bad;
+    EXPECT_THROW(deformable_start(f.ph.exploration, f.Pa, b), RegistrationError) << bad;
+    b.bend_lambda = 0.1;
+    b.bend_min_flatness = bad;
+    EXPECT_THROW(deformable_start(f.ph.exploration, f.Pa, b), RegistrationError) << bad;
+  }
+
+  DeformableOptions off;
+  off.bend_lambda = 0.0;  // not used without a bending stage
+  off.bend_beta_mm = 0.0;
+  EXPECT_NO_THROW(deformable_start(f.ph.exploration, f.Pa, off));
 }
 
 }  // namespace

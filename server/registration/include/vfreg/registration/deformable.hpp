@@ -3,6 +3,10 @@
 // robot exploration data. Plain nonrigid CPD from a large σ² fits the surface but lets the model
 // slide along it; here a rigid stage aligns first, and the nonrigid stage then starts from that
 // alignment's σ² with its kernel width and regularization set in the caller's units.
+// Between the two, on a patch of tissue (not a closed organ), an optional bending stage fits the
+// patch's low-order out-of-plane bending (a droop, a twist) together with its pose: a surface's
+// shape cannot tell a bend from a tilt plus a slide along it, and a rigid fit of bent tissue takes
+// the tilt and the slide (RESULTS.md, "Phantom family, third part").
 
 #include "vfreg/geometry/types.hpp"
 #include "vfreg/registration/options.hpp"
@@ -30,12 +34,25 @@ struct DeformableOptions {
   // The second, coverage-weighted rigid pass starts from the first pass's pose (true) or again
   // from the model's (false, as landed); RESULTS.md "Phantom family" compares them.
   bool weighted_rigid_from_first = false;
-  RigidPart rigid_part = RigidPart::rigid;  // the nonrigid stage re-estimates a free rigid part
+  // The free rigid part of the first nonrigid stage: the bending stage's where one runs, else the
+  // nonrigid stage's.
+  RigidPart rigid_part = RigidPart::rigid;
   // Point-to-plane pull of the nonrigid stage where Y has normals (NonrigidOptions): the share of
   // each centroid's tangential pull kept. 1: isotropic CPD. 0 with β = 20 mm and coverage at 2σ
   // took the phantom's 5 mm bend from ε_o 0.77 to 0.43 mm (β = 40 isotropic chases nothing but
   // cannot bend enough; narrower isotropic fields chase the raster lines).
   double tangential_weight = 0.0;
+  // The bending stage: a field this wide (mm; 0: no bending stage), this weakly regularized, whose
+  // pulls keep only their part along the patch's mean normal (a plate bends out of its plane),
+  // with a free rigid part. The nonrigid stage after it has no rigid part of its own. It runs only
+  // on a patch: the model's normals (weighted by coverage) must average at least
+  // `bend_min_flatness` long (a hemisphere's average 1/2, a closed surface's about 0).
+  // Off by default: β 200 mm, λ 0.1 took the phantom family's held-out median ε_o from 0.80 to
+  // 0.64 mm, but perf/table1's 5 mm row from 0.43 to 0.62 mm, where a local push tilts the pose
+  // the nonrigid stage can no longer correct (RESULTS.md, "Phantom family, third part").
+  double bend_beta_mm = 0.0;
+  double bend_lambda = 0.1;
+  double bend_min_flatness = 0.5;
   NonrigidSolver solver = NonrigidSolver::automatic;
   int rank = 0;  // low-rank K; 0: automatic
   Backend backend = Backend::tbb;
@@ -48,19 +65,22 @@ struct DeformableOptions {
 RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
                                        const DeformableOptions& options = {});
 
-// DReg's rigid stage alone: the alignment, and which model points the data reach (the weights
-// of the unexplored ones). It depends on `rigid` and the coverage options only, so two nonrigid
-// stages of other β, λ, … on the same X and Y may share one (fixture/update.cpp does).
-struct RigidStart {
-  RegistrationResult rigid;  // the last rigid pass (its transform: every pass, chained)
-  Eigen::VectorXd cover;     // per model point: 1 or unexplored_weight; empty: all weigh the same
-  RegistrationStats done;    // work of every rigid pass
+// DReg's alignment before its nonrigid stage: the rigid stage, the bending stage where it runs,
+// and which model points the data reach (the weights of the unexplored ones). It depends on
+// `rigid`, the coverage and the bending options only, so two nonrigid stages of other β, λ, … on
+// the same X and Y may share one (fixture/update.cpp does).
+struct DeformableStart {
+  RegistrationResult aligned;  // the last pass (its transform: every pass, chained)
+  Eigen::VectorXd cover;       // per model point: 1 or unexplored_weight; empty: all weigh the same
+  RegistrationStats done;      // work of every pass
+  bool bent = false;           // the bending stage ran (the nonrigid stage then has no rigid part)
   double seconds = 0.0;
 };
-RigidStart deformable_rigid_stage(const PointSet& X, const PointSet& Y,
-                                  const DeformableOptions& options = {});
-// The nonrigid stage from `start` (made by deformable_rigid_stage on the same X and Y).
+DeformableStart deformable_start(const PointSet& X, const PointSet& Y,
+                                 const DeformableOptions& options = {});
+// The nonrigid stage from `start` (made by deformable_start on the same X and Y).
 RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
-                                       const DeformableOptions& options, const RigidStart& start);
+                                       const DeformableOptions& options,
+                                       const DeformableStart& start);
 
 }  // namespace vfreg::registration

@@ -22,7 +22,7 @@ struct IterationInfo {
   double sigma2 = 0.0;     // σ², caller's units squared
   double objective = 0.0;  // negative log-likelihood (plus the nonrigid regularizer)
   double change = 0.0;     // relative change of the objective since the previous iteration
-  const char* stage = "";  // DReg: which of its stages runs ("rigid", "rigid, weighted", "nonrigid")
+  const char* stage = "";  // DReg: which of its stages runs ("rigid", "rigid, weighted", "bend", "nonrigid")
 };
 using ProgressCallback = std::function<bool(const IterationInfo&)>;
 
