@@ -32,8 +32,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("DReg bending stage: %s\n\n",
-              uo.dreg.bend_beta_mm > 0 ? (std::to_string(uo.dreg.bend_beta_mm) + " mm").c_str() : "off");
+  std::printf("DReg bending stage: %.0f mm (0: off), λ %.2f\n\n", uo.dreg.bend_beta_mm,
+              uo.dreg.bend_lambda);
   struct Row {
     double bend, translation, rotation, noise;
   };

@@ -20,9 +20,14 @@ using namespace vfreg;
 
 int main(int argc, char** argv) {
   const int reps = argc > 1 ? std::max(1, std::atoi(argv[1])) : 3;
-  const double bend = argc > 2 && std::string(argv[2]).rfind("bend=", 0) == 0
-                          ? std::atof(argv[2] + 5)
-                          : registration::DeformableOptions{}.bend_beta_mm;
+  double bend = registration::DeformableOptions{}.bend_beta_mm;
+  if (argc > 2) {
+    if (std::string(argv[2]).rfind("bend=", 0) != 0) {
+      std::fprintf(stderr, "update_time: unknown argument %s\n", argv[2]);
+      return 2;
+    }
+    bend = std::atof(argv[2] + 5);
+  }
   std::printf("DReg bending stage: %.0f mm (0: off)\n\n", bend);
   std::printf("| points (P_a × scan) | update, both fields s | narrow field alone s | ratio | "
               "eps_o both / alone mm |\n| --- | --- | --- | --- | --- |\n");

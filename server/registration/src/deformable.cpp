@@ -36,9 +36,9 @@ void check(const DeformableOptions& o) {
     bad("register_deformable: bend_min_flatness must be in [0, 1]");
 }
 
-// Y's unit normals where the alignment has put Y: its own turned by the alignment's rigid stages
-// (the bending stage's field tilts them by a few degrees at most and is left out), or estimated
-// from the moved points for a bare model.
+// Y's normals where the alignment has put Y: its own turned by the alignment's rigid stages, or
+// estimated from the moved points for a bare model. Given normals do not follow the bending
+// stage's field: where it bends the patch they keep the rigid pose's tilt (not measured apart).
 Points moved_normals(const PointSet& Y, const RegistrationResult& aligned) {
   if (!Y.has_normals()) return geometry::estimate_normals(aligned.moved);
   Points n = Y.normals;
@@ -81,6 +81,13 @@ NonrigidOptions stage_options(const DeformableOptions& o, const detail::Frame& f
   return no;
 }
 
+// `first`'s stages, then `then`'s: the transform of one stage run on another's output.
+Transform chain(const Transform& first, const Transform& then) {
+  std::vector<Stage> stages = first.stages();
+  stages.insert(stages.end(), then.stages().begin(), then.stages().end());
+  return Transform(std::move(stages));
+}
+
 // Progress of a stage, numbered on from the stages before (`done`).
 void relay(const DeformableOptions& o, const RegistrationStats& done, ProgressCallback& target,
            const char* stage) {
@@ -99,50 +106,46 @@ DeformableStart deformable_start(const PointSet& X, const PointSet& Y, const Def
   const long long t0 = detail::now_ns();
   check(o);
   DeformableStart start;
-  RegistrationResult& rigid = start.aligned;
+  RegistrationResult& aligned = start.aligned;  // the last pass so far
   RigidOptions ro = o.rigid;
   ro.backend = o.backend;
   relay(o, start.done, ro.progress, "rigid");
-  rigid = register_rigid(X.points, Y.points, ro);
+  aligned = register_rigid(X.points, Y.points, ro);
   const double reach =
-      o.coverage_mm > 0.0 ? o.coverage_mm : o.coverage_sigmas * std::sqrt(rigid.stats.sigma2);
-  if (reach > 0.0 && rigid.stats.termination != Termination::cancelled) {
+      o.coverage_mm > 0.0 ? o.coverage_mm : o.coverage_sigmas * std::sqrt(aligned.stats.sigma2);
+  if (reach > 0.0 && aligned.stats.termination != Termination::cancelled) {
     // Which model points the data reach after a first alignment; then align again without the rest.
-    start.cover = coverage(X.points, rigid.moved, reach, o.unexplored_weight);
+    start.cover = coverage(X.points, aligned.moved, reach, o.unexplored_weight);
     ro.centroid_weights = start.cover;
     relay(o, start.done, ro.progress, "rigid, weighted");  // unexplored points muted
-    start.done.add_work(rigid.stats);
+    start.done.add_work(aligned.stats);
     if (o.weighted_rigid_from_first) {  // on from the first pose: its stage, then this one's
-      RegistrationResult second = register_rigid(X.points, rigid.moved, ro);
-      std::vector<Stage> stages = rigid.transform.stages();
-      stages.insert(stages.end(), second.transform.stages().begin(), second.transform.stages().end());
-      second.transform = Transform(std::move(stages));
-      rigid = std::move(second);
+      RegistrationResult second = register_rigid(X.points, aligned.moved, ro);
+      second.transform = chain(aligned.transform, second.transform);
+      aligned = std::move(second);
     } else {  // again from the start
-      rigid = register_rigid(X.points, Y.points, ro);
+      aligned = register_rigid(X.points, Y.points, ro);
     }
   }
-  if (o.bend_beta_mm > 0.0 && rigid.stats.termination != Termination::cancelled && Y.size() >= 3) {
-    const Eigen::RowVector3d up = mean_normal(moved_normals(Y, rigid), start.cover);
+  if (o.bend_beta_mm > 0.0 && aligned.stats.termination != Termination::cancelled && Y.size() >= 3) {
+    const Eigen::RowVector3d up = mean_normal(moved_normals(Y, aligned), start.cover);
     if (up.norm() >= o.bend_min_flatness && up.norm() > 0.0) {
       // The bending stage: pulls along the patch's normal only, a wide field, its own rigid part.
-      const detail::Frame frame = detail::make_frame(X.points, rigid.moved, true);
-      NonrigidOptions bo = stage_options(o, frame, rigid.stats.sigma2, start.cover);
+      const detail::Frame frame = detail::make_frame(X.points, aligned.moved, true);
+      NonrigidOptions bo = stage_options(o, frame, aligned.stats.sigma2, start.cover);
       bo.beta = o.bend_beta_mm / frame.normalization.scale;
       bo.lambda = o.bend_lambda;
       bo.moving_normals = up.normalized().replicate(Y.size(), 1);
       bo.tangential_weight = 0.0;
-      start.done.add_work(rigid.stats);
+      start.done.add_work(aligned.stats);
       relay(o, start.done, bo.progress, "bend");
-      RegistrationResult bent = register_nonrigid(X.points, rigid.moved, bo);
-      std::vector<Stage> stages = rigid.transform.stages();
-      stages.insert(stages.end(), bent.transform.stages().begin(), bent.transform.stages().end());
-      bent.transform = Transform(std::move(stages));
-      rigid = std::move(bent);
+      RegistrationResult bent = register_nonrigid(X.points, aligned.moved, bo);
+      bent.transform = chain(aligned.transform, bent.transform);
+      aligned = std::move(bent);
       start.bent = true;
     }
   }
-  start.done.add_work(rigid.stats);
+  start.done.add_work(aligned.stats);
   start.seconds = detail::seconds_since(t0);
   return start;
 }
@@ -175,9 +178,7 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
   if (no.tangential_weight < 1.0 && Y.size() >= 3) no.moving_normals = moved_normals(Y, aligned);
   relay(o, done, no.progress, "nonrigid");
   RegistrationResult r = register_nonrigid(X.points, aligned.moved, no);
-  std::vector<Stage> stages = aligned.transform.stages();
-  stages.insert(stages.end(), r.transform.stages().begin(), r.transform.stages().end());
-  r.transform = Transform(std::move(stages));
+  r.transform = chain(aligned.transform, r.transform);
   r.stats.add_work(done);
   r.stats.solver = "rigid+" + r.stats.solver;
   r.stats.seconds_total = start.seconds + detail::seconds_since(t0);
