@@ -6,6 +6,7 @@
 #include <pthread.h>
 
 #include <thread>
+#include <vector>
 
 #include "flat_fixture.hpp"
 #include "vfreg/robot/model/fixture_slot.hpp"
@@ -140,14 +141,34 @@ TEST(Watchdog, TripsOnAFrozenLoopAndStaysTrippedUntilCleared) {
 }
 
 TEST(Watchdog, TripsOnRepeatedOverruns) {
-  rt::LoopStats s("late", 500);
+  rt::LoopStats quiet("baseline", 1000);  // a bare loop that missed nothing: the limit is absolute
+  for (const rt::LoopStats* baseline : std::vector<const rt::LoopStats*>{nullptr, &quiet}) {
+    rt::LoopStats s("late", 500);
+    rt::FaultLatch latch;
+    rt::WatchdogOptions w;
+    w.max_overrun_events = 5;
+    rt::Watchdog dog({&s}, latch, w, baseline);
+    s.last_cycle_ns = rt::monotonic_ns();
+    EXPECT_FALSE(dog.check(rt::monotonic_ns()));
+    s.overrun_events = 6;
+    EXPECT_TRUE(dog.check(rt::monotonic_ns()));
+    EXPECT_EQ(latch.reason(), rt::FaultReason::overruns);
+  }
+}
+
+TEST(Watchdog, OverrunsTheBareBaselineSeesTooAreTheMachinesNotTheLoops) {
+  rt::LoopStats s("late", 500), bare("baseline", 1000);
   rt::FaultLatch latch;
   rt::WatchdogOptions w;
   w.max_overrun_events = 5;
-  rt::Watchdog dog({&s}, latch, w);
+  w.baseline_allowance = 2.0;
+  rt::Watchdog dog({&s}, latch, w, &bare);
   s.last_cycle_ns = rt::monotonic_ns();
+  EXPECT_FALSE(dog.check(rt::monotonic_ns()));  // opens the window
+  bare.overrun_events = 10;  // the machine: 10 at 1 kHz, so 2 * 10 * 500/1000 = 10 more allowed
+  s.overrun_events = 15;
   EXPECT_FALSE(dog.check(rt::monotonic_ns()));
-  s.overrun_events = 6;
+  s.overrun_events = 16;
   EXPECT_TRUE(dog.check(rt::monotonic_ns()));
   EXPECT_EQ(latch.reason(), rt::FaultReason::overruns);
 }

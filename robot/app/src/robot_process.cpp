@@ -277,7 +277,7 @@ RobotProcess::RobotProcess(ProcessOptions options)
   tasks_.push_back(std::make_unique<SlaveMlcTask>(*this));
   slave_thread_.add(tasks_.back().get(), &slave_mlc_stats_, 2);
   baseline_thread_.add(&noop_, &baseline_stats_, 1);
-  watchdog_ = std::make_unique<rt::Watchdog>(loops(), fault_, o_.watchdog);
+  watchdog_ = std::make_unique<rt::Watchdog>(loops(), fault_, o_.watchdog, &baseline_stats_);
 }
 
 RobotProcess::~RobotProcess() {

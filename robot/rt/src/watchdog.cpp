@@ -8,8 +8,12 @@
 namespace vfreg::robot::rt {
 
 Watchdog::Watchdog(std::vector<const LoopStats*> loops, FaultLatch& latch,
-                   const WatchdogOptions& o)
-    : loops_(std::move(loops)), latch_(latch), o_(o), window_overruns_(loops_.size(), 0) {}
+                   const WatchdogOptions& o, const LoopStats* baseline)
+    : loops_(std::move(loops)),
+      latch_(latch),
+      o_(o),
+      baseline_(baseline),
+      window_overruns_(loops_.size(), 0) {}
 
 Watchdog::~Watchdog() {
   stop();
@@ -32,6 +36,11 @@ void Watchdog::stop() {
 bool Watchdog::check(std::int64_t now) {
   bool tripped = false;
   const bool new_window = now - window_start_ns_ > static_cast<std::int64_t>(o_.overrun_window_s * 1e9);
+  const std::uint64_t baseline_now =
+      baseline_ ? baseline_->overrun_events.load(std::memory_order_relaxed) : 0;
+  // The machine's own misses in this window per hertz: a loop at r Hz may have allowance·r·this more.
+  const double machine_per_hz =
+      baseline_ ? static_cast<double>(baseline_now - window_baseline_) / baseline_->rate_hz : 0.0;
   for (std::size_t i = 0; i < loops_.size(); ++i) {
     const LoopStats& s = *loops_[i];
     const std::int64_t last = s.last_cycle_ns.load(std::memory_order_relaxed);
@@ -39,11 +48,15 @@ bool Watchdog::check(std::int64_t now) {
     if (last > 0 && now - last > static_cast<std::int64_t>(limit_s * 1e9))
       tripped |= latch_.trip(FaultReason::loop_stopped, now, static_cast<int>(i));
     const std::uint64_t overruns = s.overrun_events.load(std::memory_order_relaxed);
-    if (overruns - window_overruns_[i] > static_cast<std::uint64_t>(o_.max_overrun_events))
+    const double allowed = o_.max_overrun_events + o_.baseline_allowance * machine_per_hz * s.rate_hz;
+    if (static_cast<double>(overruns - window_overruns_[i]) > allowed)
       tripped |= latch_.trip(FaultReason::overruns, now, static_cast<int>(i));
     if (new_window) window_overruns_[i] = overruns;
   }
-  if (new_window) window_start_ns_ = now;
+  if (new_window) {
+    window_start_ns_ = now;
+    window_baseline_ = baseline_now;
+  }
   return tripped;
 }
 
