@@ -36,6 +36,14 @@ void check(const DeformableOptions& o) {
     bad("register_deformable: bend_min_flatness must be in [0, 1]");
 }
 
+// `start` was made for Y (deformable_start on the same moving set).
+void check_start(const DeformableStart& start, const PointSet& Y, const char* who) {
+  if (start.aligned.moved.rows() != Y.size() ||
+      (start.cover.size() != 0 && start.cover.size() != Y.size()))
+    throw RegistrationError(RegistrationError::Kind::invalid_input,
+                            std::string(who) + ": a start of another moving set");
+}
+
 // Y's normals where the alignment has put Y: its own turned by the alignment's rigid stages, or
 // estimated from the moved points for a bare model. Given normals do not follow the bending
 // stage's field: where it bends the patch they keep the rigid pose's tilt (not measured apart).
@@ -127,26 +135,36 @@ DeformableStart deformable_start(const PointSet& X, const PointSet& Y, const Def
       aligned = register_rigid(X.points, Y.points, ro);
     }
   }
-  if (o.bend_beta_mm > 0.0 && aligned.stats.termination != Termination::cancelled && Y.size() >= 3) {
-    const Eigen::RowVector3d up = mean_normal(moved_normals(Y, aligned), start.cover);
-    if (up.norm() >= o.bend_min_flatness && up.norm() > 0.0) {
-      // The bending stage: pulls along the patch's normal only, a wide field, its own rigid part.
-      const detail::Frame frame = detail::make_frame(X.points, aligned.moved, true);
-      NonrigidOptions bo = stage_options(o, frame, aligned.stats.sigma2, start.cover);
-      bo.beta = o.bend_beta_mm / frame.normalization.scale;
-      bo.lambda = o.bend_lambda;
-      bo.moving_normals = up.normalized().replicate(Y.size(), 1);
-      bo.tangential_weight = 0.0;
-      start.done.add_work(aligned.stats);
-      relay(o, start.done, bo.progress, "bend");
-      RegistrationResult bent = register_nonrigid(X.points, aligned.moved, bo);
-      bent.transform = chain(aligned.transform, bent.transform);
-      aligned = std::move(bent);
-      start.bent = true;
-    }
-  }
   start.done.add_work(aligned.stats);
   start.seconds = detail::seconds_since(t0);
+  return o.bend_beta_mm > 0.0 ? bend_start(X, Y, o, std::move(start)) : start;
+}
+
+DeformableStart bend_start(const PointSet& X, const PointSet& Y, const DeformableOptions& o,
+                           DeformableStart start) {
+  const long long t0 = detail::now_ns();
+  check(o);
+  RegistrationResult& aligned = start.aligned;
+  if (start.bent || !(o.bend_beta_mm > 0.0) || aligned.stats.termination == Termination::cancelled ||
+      Y.size() < 3)
+    return start;
+  check_start(start, Y, "bend_start");
+  const Eigen::RowVector3d up = mean_normal(moved_normals(Y, aligned), start.cover);
+  if (!(up.norm() >= o.bend_min_flatness && up.norm() > 0.0)) return start;
+  // The bending stage: pulls along the patch's normal only, a wide field, its own rigid part.
+  const detail::Frame frame = detail::make_frame(X.points, aligned.moved, true);
+  NonrigidOptions bo = stage_options(o, frame, aligned.stats.sigma2, start.cover);
+  bo.beta = o.bend_beta_mm / frame.normalization.scale;
+  bo.lambda = o.bend_lambda;
+  bo.moving_normals = up.normalized().replicate(Y.size(), 1);
+  bo.tangential_weight = 0.0;
+  relay(o, start.done, bo.progress, "bend");
+  RegistrationResult bent = register_nonrigid(X.points, aligned.moved, bo);
+  bent.transform = chain(aligned.transform, bent.transform);
+  aligned = std::move(bent);
+  start.bent = true;
+  start.done.add_work(aligned.stats);
+  start.seconds += detail::seconds_since(t0);
   return start;
 }
 
@@ -166,10 +184,7 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
     r.stats.add_work(start.done);
     return r;
   }
-  if (aligned.moved.rows() != Y.size() ||
-      (start.cover.size() != 0 && start.cover.size() != Y.size()))
-    throw RegistrationError(RegistrationError::Kind::invalid_input,
-                            "register_deformable: a start of another moving set");
+  check_start(start, Y, "register_deformable");
   const RegistrationStats& done = start.done;
   // The nonrigid stage from the alignment and its σ², in the caller's units.
   const detail::Frame frame = detail::make_frame(X.points, aligned.moved, true);

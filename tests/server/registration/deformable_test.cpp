@@ -207,7 +207,20 @@ TEST(Deformable, BendingStageTakesTheBendWithThePoseNotATiltAndASlide) {
     EXPECT_EQ(bent.transform.kind(), "rigid+nonrigid+rigid+nonrigid");
     EXPECT_LT((bent.transform.apply(m.model_points.points) - bent.moved).cwiseAbs().maxCoeff(), 1e-9);
     const DeformableOptions off;  // the default: no bending stage
-    EXPECT_FALSE(deformable_start(m.scan, m.model_points, off).bent);
+    const DeformableStart rigid = deformable_start(m.scan, m.model_points, off);
+    EXPECT_FALSE(rigid.bent);
+    // Bending a rigid start later is the same start (up to the parallel sums' order); a bent one
+    // is left as it is.
+    o.progress = nullptr;
+    const DeformableStart later = bend_start(m.scan, m.model_points, o, rigid);
+    EXPECT_TRUE(later.bent);
+    EXPECT_LT((later.aligned.moved - start.aligned.moved).cwiseAbs().maxCoeff(), 1e-6);
+    EXPECT_EQ(later.done.iterations, start.done.iterations);
+    EXPECT_EQ(bend_start(m.scan, m.model_points, o, later).done.iterations, start.done.iterations);
+    EXPECT_FALSE(bend_start(m.scan, m.model_points, off, rigid).bent);
+    geometry::PointSet fewer;
+    fewer.points = m.model_points.points.topRows(50);
+    EXPECT_THROW(bend_start(m.scan, fewer, o, rigid), RegistrationError);
     const auto flat = register_deformable(m.scan, m.model_points, off);
     EXPECT_EQ(flat.transform.kind(), "rigid+nonrigid+rigid");
     const double with = curve_rms(bent.transform), without = curve_rms(flat.transform);

@@ -51,6 +51,7 @@ FixtureVersion version_tagged(double tag) {
   v.stats.solver = "low-rank";
   v.options.dreg.beta_mm = 40.0;
   v.options.dreg.lambda = 3.0;
+  v.options.dreg.bend_beta_mm = 200.0;
   return v;
 }
 
@@ -134,6 +135,7 @@ TEST_P(Contract, VersionsAreNumberedAndKeepEverything) {
   EXPECT_EQ(back.stats.solver, "low-rank");
   EXPECT_EQ(back.options.dreg.beta_mm, 40.0);
   EXPECT_EQ(back.options.dreg.lambda, 3.0);
+  EXPECT_EQ(back.options.dreg.bend_beta_mm, 200.0);
   EXPECT_EQ(other->version("m", 2).curve, v2.curve);
 }
 

@@ -78,6 +78,13 @@ struct DeformableStart {
 };
 DeformableStart deformable_start(const PointSet& X, const PointSet& Y,
                                  const DeformableOptions& options = {});
+// The bending stage on a start made without one (deformable_start with bend_beta_mm 0): the start
+// deformable_start makes with `options`' bending stage, sharing the rigid stage's work. Returns
+// `start` as it is where the stage does not run (bend_beta_mm 0, already bent, cancelled, a closed
+// surface). fixture/update.cpp bends the second field's start so.
+DeformableStart bend_start(const PointSet& X, const PointSet& Y, const DeformableOptions& options,
+                           DeformableStart start);
+
 // The nonrigid stage from `start` (made by deformable_start on the same X and Y).
 RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
                                        const DeformableOptions& options,
