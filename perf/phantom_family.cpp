@@ -9,8 +9,8 @@
 //
 //   phantom_family [members=24] [only=SEED] [half=0|1] [beta=MM] [lambda=L] [w=W]
 //                  [coverage=SIGMAS] [from_first=0|1] [tangential=T] [bend=MM] [bend_lambda=L]
-//                  [wide=MM] [prefer_wide=MM] [disagreement=K] [wide_disagreement=K]
-//                  [wide_pairs=N]
+//                  [wide=MM] [wide_bend=MM] [prefer_wide=MM] [disagreement=K]
+//                  [wide_disagreement=K] [wide_pairs=N]
 //   (half: the tuning (0) or held-out (1) half alone; bend: DReg's bending stage, 0 off)
 //   (unset: UpdateOptions{}, the defaults the server uses)
 
@@ -138,6 +138,7 @@ int main(int argc, char** argv) {
     else if (k == "only") only = static_cast<int>(v);
     else if (k == "half") half = static_cast<int>(v);
     else if (k == "wide") uo.wide_beta_mm = v;
+    else if (k == "wide_bend") uo.wide_bend_beta_mm = v;
     else if (k == "prefer_wide") uo.prefer_wide_above_mm = v;
     else if (k == "wide_pairs") uo.wide_max_pairs = v;
     else if (k == "disagreement") uo.confidence.disagreement = v;
@@ -147,10 +148,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("phantom_family: %d members, β = %.1f mm (wide %.1f mm, kept above %.2f mm apart), "
-              "λ = %.1f, w = %.2f, coverage %.1f σ, tangential %.2f, bending stage %.0f mm "
-              "(λ %.2f), disagreement ×%.1f\n\n",
-              members, uo.dreg.beta_mm, uo.wide_beta_mm, uo.prefer_wide_above_mm, uo.dreg.lambda,
+  std::printf("phantom_family: %d members, β = %.1f mm (wide %.1f mm bending %.0f mm, kept above "
+              "%.2f mm apart), λ = %.1f, w = %.2f, coverage %.1f σ, tangential %.2f, bending stage "
+              "%.0f mm (λ %.2f), disagreement ×%.1f\n\n",
+              members, uo.dreg.beta_mm, uo.wide_beta_mm, uo.wide_bend_beta_mm,
+              uo.prefer_wide_above_mm, uo.dreg.lambda,
               uo.dreg.w, uo.dreg.coverage_sigmas, uo.dreg.tangential_weight, uo.dreg.bend_beta_mm,
               uo.dreg.bend_lambda, uo.confidence.disagreement);
   std::printf("| seed | half | member | coverage | curve explored | eps_o mm | explored RMS mm | "

@@ -49,7 +49,8 @@ struct DeformableOptions {
   // `bend_min_flatness` long (a hemisphere's average 1/2, a closed surface's about 0).
   // Off by default: β 200 mm, λ 0.1 took the phantom family's held-out median ε_o from 0.80 to
   // 0.64 mm, but perf/table1's 5 mm row from 0.43 to 0.62 mm, where a local push tilts the pose
-  // the nonrigid stage can no longer correct (RESULTS.md, "Phantom family, third part").
+  // the nonrigid stage can no longer correct (RESULTS.md, "Phantom family, third part"). The
+  // fixture update's wide run uses it (fixture::UpdateOptions::wide_bend_beta_mm).
   double bend_beta_mm = 0.0;
   double bend_lambda = 0.1;
   double bend_min_flatness = 0.5;
