@@ -9,7 +9,7 @@
 //
 //   phantom_family [members=24] [only=SEED] [half=0|1] [beta=MM] [lambda=L] [w=W]
 //                  [coverage=SIGMAS] [from_first=0|1] [tangential=T] [bend=MM] [bend_lambda=L]
-//                  [wide=MM] [wide_bend=MM] [prefer_wide=MM] [disagreement=K]
+//                  [wide=MM] [wide_bend=MM] [prefer_wide=MM] [prefer_wide_sigma=R] [disagreement=K]
 //                  [wide_disagreement=K] [wide_pairs=N]
 //   (half: the tuning (0) or held-out (1) half alone; bend: DReg's bending stage, 0 off)
 //   (unset: UpdateOptions{}, the defaults the server uses)
@@ -140,6 +140,7 @@ int main(int argc, char** argv) {
     else if (k == "wide") uo.wide_beta_mm = v;
     else if (k == "wide_bend") uo.wide_bend_beta_mm = v;
     else if (k == "prefer_wide") uo.prefer_wide_above_mm = v;
+    else if (k == "prefer_wide_sigma") uo.prefer_wide_sigma_ratio = v;
     else if (k == "wide_pairs") uo.wide_max_pairs = v;
     else if (k == "disagreement") uo.confidence.disagreement = v;
     else if (k == "wide_disagreement") uo.wide_kept_disagreement = v;
