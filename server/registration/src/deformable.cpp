@@ -137,7 +137,7 @@ DeformableStart deformable_start(const PointSet& X, const PointSet& Y, const Def
   }
   start.done.add_work(aligned.stats);
   start.seconds = detail::seconds_since(t0);
-  return o.bend_beta_mm > 0.0 ? bend_start(X, Y, o, std::move(start)) : start;
+  return bend_start(X, Y, o, std::move(start));  // as it is where no bending stage runs
 }
 
 DeformableStart bend_start(const PointSet& X, const PointSet& Y, const DeformableOptions& o,
