@@ -4,7 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <array>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <cstdio>
@@ -12,6 +18,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <thread>
 
 #include "console.hpp"
 #include "recording.hpp"
@@ -87,6 +94,41 @@ TEST(VfregRobot, ExploresThePhantomUnderForceControlWithoutAllocatingInCycles) {
   expect_no_allocation_or_lock_in_cycles(s);
   EXPECT_EQ(s["watchdog_trips"].get<long>(), 0);
   EXPECT_TRUE(fs::file_size(d / "scan.ply") > 1000);
+  fs::remove_all(d);
+}
+
+// The whole process stopped for 300 ms, six times (SIGSTOP, SIGCONT), as a hypervisor pauses the
+// whole VM: every thread resumes together, the watchdog perhaps first. A real run: that silence is
+// the machine's, no loop stopped, and the hold ends cleanly (it used to end in FAULT, loop_stopped).
+TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
+  const fs::path d = temp_dir("robot", "pause");
+  const std::string stats = (d / "stats.json").string(), log = (d / "log.txt").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    ::execl(VFREG_ROBOT, VFREG_ROBOT, "--scenario", "hold", "--duration-s", "6", "--no-realtime",
+            "--stats", stats.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  for (int i = 0; i < 6; ++i) {
+    ::kill(pid, SIGSTOP);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    ::kill(pid, SIGCONT);
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  }
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  std::ifstream in(log);
+  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_TRUE(WIFEXITED(status)) << out;
+  EXPECT_EQ(WEXITSTATUS(status), 0) << out;
+  const nlohmann::json s = read_json(d / "stats.json");
+  EXPECT_EQ(s["watchdog_trips"].get<long>(), 0) << out;
+  EXPECT_EQ(s["fault"].get<std::string>(), "none") << out;
   fs::remove_all(d);
 }
 

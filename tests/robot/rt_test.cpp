@@ -140,6 +140,32 @@ TEST(Watchdog, TripsOnAFrozenLoopAndStaysTrippedUntilCleared) {
   t.stop();
 }
 
+// The whole machine stalls 300 ms (a hypervisor's pause): this thread and the loop resume
+// together, and the watchdog may look first. That silence is the machine's; from the watchdog's
+// resumption the loop has its full limit again, and only silence past it trips.
+TEST(Watchdog, SilenceWhileTheWholeMachineStalledIsNotALoopStopping) {
+  rt::LoopStats s("loop", 1000);
+  rt::FaultLatch latch;
+  rt::WatchdogOptions w;  // 150 ms of silence (min_stall_s) and a check each 5 ms
+  rt::Watchdog dog({&s}, latch, w);
+  constexpr std::int64_t ms = 1'000'000;
+  const std::int64_t t0 = rt::monotonic_ns();
+  s.last_cycle_ns = t0;
+  EXPECT_FALSE(dog.check(t0 + 1 * ms));
+  EXPECT_FALSE(dog.check(t0 + 301 * ms));  // 300 ms late itself, and the loop silent since t0
+  for (std::int64_t t = 306; t <= 451; t += 5) EXPECT_FALSE(dog.check(t0 + t * ms)) << t;
+  EXPECT_TRUE(dog.check(t0 + 456 * ms));  // 155 ms of silence while the watchdog ran on time
+  EXPECT_EQ(latch.reason(), rt::FaultReason::loop_stopped);
+  // On a machine that did not stall, the same silence trips at its limit.
+  rt::FaultLatch on_time;
+  rt::Watchdog watched({&s}, on_time, w);
+  s.last_cycle_ns = t0;
+  std::int64_t t = 1;
+  while (!watched.check(t0 + t * ms) && t < 1000) t += 5;
+  EXPECT_EQ(t, 151);
+  EXPECT_EQ(on_time.reason(), rt::FaultReason::loop_stopped);
+}
+
 TEST(Watchdog, TripsOnRepeatedOverruns) {
   rt::LoopStats quiet("baseline", 1000);  // a bare loop that missed nothing: the limit is absolute
   for (const rt::LoopStats* baseline : std::vector<const rt::LoopStats*>{nullptr, &quiet}) {

@@ -35,6 +35,11 @@ void Watchdog::stop() {
 
 bool Watchdog::check(std::int64_t now) {
   bool tripped = false;
+  // A loop's silence counts only while this thread runs on time: after a stall of the whole
+  // machine (this thread late by half a stall limit), each loop has its full limit again to run.
+  if (last_check_ns_ > 0 && now - last_check_ns_ > static_cast<std::int64_t>(o_.min_stall_s / 2 * 1e9))
+    observing_since_ns_ = now;
+  last_check_ns_ = now;
   const bool new_window = now - window_start_ns_ > static_cast<std::int64_t>(o_.overrun_window_s * 1e9);
   const std::uint64_t baseline_now =
       baseline_ ? baseline_->overrun_events.load(std::memory_order_relaxed) : 0;
@@ -45,7 +50,7 @@ bool Watchdog::check(std::int64_t now) {
     const LoopStats& s = *loops_[i];
     const std::int64_t last = s.last_cycle_ns.load(std::memory_order_relaxed);
     const double limit_s = std::max(o_.min_stall_s, o_.stall_periods / s.rate_hz);
-    if (last > 0 && now - last > static_cast<std::int64_t>(limit_s * 1e9))
+    if (last > 0 && now - std::max(last, observing_since_ns_) > static_cast<std::int64_t>(limit_s * 1e9))
       tripped |= latch_.trip(FaultReason::loop_stopped, now, static_cast<int>(i));
     const std::uint64_t overruns = s.overrun_events.load(std::memory_order_relaxed);
     const double allowed = o_.max_overrun_events + o_.baseline_allowance * machine_per_hz * s.rate_hz;

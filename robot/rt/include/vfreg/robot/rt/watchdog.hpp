@@ -1,7 +1,8 @@
 #pragma once
 // The watchdog: a plain (non-real-time) thread that looks at every loop's heartbeat and overrun
 // count each few milliseconds, and trips the fault latch when a loop has not run for
-// `stall_periods` of its periods (it stopped, or its thread is starved) or overran more than
+// `stall_periods` of its periods (it stopped, or its thread is starved; silence while this thread
+// itself was stalled — the whole machine was — does not count) or overran more than
 // `max_overrun_events` times within `overrun_window_s` — beyond what the machine misses on its own:
 // given the bare baseline loop (a thread that does nothing but sleep to its deadlines), a loop is
 // allowed `baseline_allowance` times the baseline's episodes in the same window, scaled to its
@@ -50,6 +51,8 @@ class Watchdog {
   std::vector<std::uint64_t> window_overruns_;
   std::uint64_t window_baseline_ = 0;
   std::int64_t window_start_ns_ = 0;
+  std::int64_t last_check_ns_ = 0;
+  std::int64_t observing_since_ns_ = 0;  // since the last check that found this thread late
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
