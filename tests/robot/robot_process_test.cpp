@@ -100,9 +100,12 @@ TEST(VfregRobot, ExploresThePhantomUnderForceControlWithoutAllocatingInCycles) {
 // The whole process stopped for 300 ms, six times (SIGSTOP, SIGCONT), as a hypervisor pauses the
 // whole VM: every thread resumes together, the watchdog perhaps first. A real run: that silence is
 // the machine's, no loop stopped, and the hold ends cleanly (it used to end in FAULT, loop_stopped).
+// The paused time is loop time (the operator's and the records' clock): it once was not, and a
+// trace after stalls began with the simulated hand that far along its path.
 TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
   const fs::path d = temp_dir("robot", "pause");
-  const std::string stats = (d / "stats.json").string(), log = (d / "log.txt").string();
+  const std::string stats = (d / "stats.json").string(), report = (d / "report.json").string(),
+                    log = (d / "log.txt").string();
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -110,9 +113,10 @@ TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
     ::dup2(fd, 1);
     ::dup2(fd, 2);
     ::execl(VFREG_ROBOT, VFREG_ROBOT, "--scenario", "hold", "--duration-s", "6", "--no-realtime",
-            "--stats", stats.c_str(), static_cast<char*>(nullptr));
+            "--stats", stats.c_str(), "--report", report.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
+  const auto t0 = std::chrono::steady_clock::now();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   for (int i = 0; i < 6; ++i) {
     ::kill(pid, SIGSTOP);
@@ -122,6 +126,7 @@ TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
   }
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::ifstream in(log);
   const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   ASSERT_TRUE(WIFEXITED(status)) << out;
@@ -129,6 +134,13 @@ TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
   const nlohmann::json s = read_json(d / "stats.json");
   EXPECT_EQ(s["watchdog_trips"].get<long>(), 0) << out;
   EXPECT_EQ(s["fault"].get<std::string>(), "none") << out;
+  // One clock, the loops' nominal time, paused deadlines included: the 6 s hold took about 6 s of
+  // wall time (not 6 s plus the 1.8 s paused), and about 1.8 s of it ran no cycle.
+  EXPECT_LT(wall_s, 7.3) << out;
+  double mlc_cycles = 0.0;
+  for (const auto& l : s["loops"])
+    if (l["name"] == "master_mlc") mlc_cycles = l["cycles"].get<double>();
+  EXPECT_GT(read_json(report)["loop_time_s"].get<double>() - mlc_cycles / 500.0, 1.5) << s.dump();
   fs::remove_all(d);
 }
 

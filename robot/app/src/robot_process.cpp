@@ -82,6 +82,7 @@ struct RobotProcess::MasterMlc final : rt::CycleTask {
                                     : vf_force(cmd.spec, s.p, s.v);
     s.time = c.time_s;
     p.master_state_.write(s);
+    p.loop_time_.store(c.time_s, std::memory_order_relaxed);
     if (p.fault_.tripped() || !cmd.spec.enabled) {
       m.servo_cf(Wrench{});
     } else {
@@ -313,7 +314,7 @@ bool RobotProcess::operator_finished() const {
 }
 
 double RobotProcess::loop_time() const {
-  return static_cast<double>(master_mlc_stats_.cycles.load()) / 500.0;
+  return loop_time_.load(std::memory_order_relaxed);
 }
 
 void RobotProcess::drain(std::vector<ContactSample>* contacts, std::vector<RecordSample>* records) {

@@ -86,7 +86,9 @@ class RobotProcess {
   FixtureSlot& fixtures() { return fixtures_; }
   bool can_scan() const { return scan_ != nullptr; }  // a scan plan was given
   rt::FaultLatch& fault() { return fault_; }
-  double loop_time() const;  // seconds of loop time so far
+  // Seconds of loop time so far: the nominal time (CycleContext::time_s) of the master MLC's last
+  // cycle, the clock of the records and of the operator, deadlines a stall skipped included.
+  double loop_time() const;
   // Drains what the loops produced since the last call.
   void drain(std::vector<ContactSample>* contacts, std::vector<RecordSample>* records);
   std::uint64_t dropped_samples() const { return contacts_.dropped() + records_.dropped(); }
@@ -136,6 +138,7 @@ class RobotProcess {
   std::unique_ptr<OperatorModel> operator_owned_;
   std::atomic<OperatorModel*> operator_{nullptr};
   std::atomic<double> operator_t0_{0.0};
+  std::atomic<double> loop_time_{0.0};
   std::atomic<bool> operator_done_{false};
   // Control.
   std::unique_ptr<ScanController> scan_;
