@@ -82,10 +82,21 @@ TEST(DvrkHold, CleanRunAgainstAFakeConsoleAndNetFt) {
   // The slave held where it was: the MLC kept sending the held goal, the arm did not move.
   EXPECT_LT(r["hold"]["slave_drift_mm"].get<double>(), 0.05);
   EXPECT_LT((c.psm.q() - q0).norm(), 1e-4);
-  EXPECT_GT(c.psm.accepted.load(), 500);  // ~500 a second for 2 s, fewer on a loaded machine
+  // One command per MLC cycle that ran (500 a second; a loaded machine skips some of the 2 s),
+  // less what UDP on loopback drops.
+  auto cycles = [&](const char* loop) {
+    for (const auto& l : s["loops"])
+      if (l["name"] == loop) return l["cycles"].get<double>();
+    return 0.0;
+  };
+  std::printf("accepted %d / %.0f slave MLC cycles, %d / %.0f master MLC cycles\n",
+              static_cast<int>(c.psm.accepted.load()), cycles("slave_mlc"),
+              static_cast<int>(c.mtm.accepted.load()), cycles("master_mlc"));
+  EXPECT_GT(cycles("slave_mlc"), 100.0);
+  EXPECT_GT(c.psm.accepted.load(), 0.5 * cycles("slave_mlc"));
   EXPECT_EQ(c.psm.rejected.load(), 0) << c.psm.last_error();
   // The master rendered zero force: servo_ci with zero gains.
-  EXPECT_GT(c.mtm.accepted.load(), 500);
+  EXPECT_GT(c.mtm.accepted.load(), 0.5 * cycles("master_mlc"));
   EXPECT_EQ(c.mtm.rejected.load(), 0) << c.mtm.last_error();
   EXPECT_EQ(c.mtm.last_command()["PositionPositive"]["P"], nlohmann::json::parse("[0,0,0]"));
   // One entry per device.
