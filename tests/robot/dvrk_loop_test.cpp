@@ -84,19 +84,13 @@ TEST(DvrkHold, CleanRunAgainstAFakeConsoleAndNetFt) {
   EXPECT_LT((c.psm.q() - q0).norm(), 1e-4);
   // One command per MLC cycle that ran (500 a second; a loaded machine skips some of the 2 s),
   // less what UDP on loopback drops.
-  auto cycles = [&](const char* loop) {
-    for (const auto& l : s["loops"])
-      if (l["name"] == loop) return l["cycles"].get<double>();
-    return 0.0;
-  };
-  std::printf("accepted %d / %.0f slave MLC cycles, %d / %.0f master MLC cycles\n",
-              static_cast<int>(c.psm.accepted.load()), cycles("slave_mlc"),
-              static_cast<int>(c.mtm.accepted.load()), cycles("master_mlc"));
-  EXPECT_GT(cycles("slave_mlc"), 100.0);
-  EXPECT_GT(c.psm.accepted.load(), 0.5 * cycles("slave_mlc"));
+  const double slave_cycles = testing::loop_cycles(s, "slave_mlc"),
+               master_cycles = testing::loop_cycles(s, "master_mlc");
+  EXPECT_GT(slave_cycles, 100.0);
+  EXPECT_GT(c.psm.accepted.load(), 0.5 * slave_cycles) << slave_cycles << " slave MLC cycles";
   EXPECT_EQ(c.psm.rejected.load(), 0) << c.psm.last_error();
   // The master rendered zero force: servo_ci with zero gains.
-  EXPECT_GT(c.mtm.accepted.load(), 0.5 * cycles("master_mlc"));
+  EXPECT_GT(c.mtm.accepted.load(), 0.5 * master_cycles) << master_cycles << " master MLC cycles";
   EXPECT_EQ(c.mtm.rejected.load(), 0) << c.mtm.last_error();
   EXPECT_EQ(c.mtm.last_command()["PositionPositive"]["P"], nlohmann::json::parse("[0,0,0]"));
   // One entry per device.

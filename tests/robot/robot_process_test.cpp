@@ -127,8 +127,7 @@ TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
   const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::ifstream in(log);
-  const std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string out = vfreg::testing::read_text(log);
   ASSERT_TRUE(WIFEXITED(status)) << out;
   EXPECT_EQ(WEXITSTATUS(status), 0) << out;
   const nlohmann::json s = read_json(d / "stats.json");
@@ -137,10 +136,10 @@ TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
   // One clock, the loops' nominal time, paused deadlines included: the 6 s hold took about 6 s of
   // wall time (not 6 s plus the 1.8 s paused), and about 1.8 s of it ran no cycle.
   EXPECT_LT(wall_s, 7.3) << out;
-  double mlc_cycles = 0.0;
-  for (const auto& l : s["loops"])
-    if (l["name"] == "master_mlc") mlc_cycles = l["cycles"].get<double>();
-  EXPECT_GT(read_json(report)["loop_time_s"].get<double>() - mlc_cycles / 500.0, 1.5) << s.dump();
+  EXPECT_GT(read_json(report)["loop_time_s"].get<double>() -
+                vfreg::testing::loop_cycles(s, "master_mlc") / 500.0,
+            1.5)
+      << s.dump();
   fs::remove_all(d);
 }
 

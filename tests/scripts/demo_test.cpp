@@ -127,8 +127,7 @@ TEST(Demo, ShortRunWritesAReportThatAgreesWithItsOwnOutputs) {
   EXPECT_EQ(seq[0]["iterations"].get<int>(), 1);
 
   // The page shows every figure; each is a PNG with its data beside it.
-  std::ifstream page(report_dir / "index.html");
-  const std::string html((std::istreambuf_iterator<char>(page)), std::istreambuf_iterator<char>());
+  const std::string html = vfreg::testing::read_text(report_dir / "index.html");
   ASSERT_EQ(r["figures"].size(), 6u);
   for (const auto& f : r["figures"]) {
     const std::string file = f["file"];

@@ -1,11 +1,12 @@
 #pragma once
 // What a test of vfreg-robot checks in its --stats: no allocation and no lock in any control
-// cycle. The interposer counts only where it is linked: not in sanitizer builds, whose runtimes
+// cycle, and how many cycles a loop ran. The interposer counts only where it is linked: not in sanitizer builds, whose runtimes
 // own malloc (there the stats say null). Needs VFREG_CYCLE_HOOKS defined 0 or 1.
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
+#include <string>
 
 namespace vfreg::testing {
 
@@ -17,6 +18,13 @@ inline void expect_no_allocation_or_lock_in_cycles(const nlohmann::json& stats) 
   EXPECT_TRUE(stats["allocations_in_cycles"].is_null());
   EXPECT_TRUE(stats["locks_in_cycles"].is_null());
 #endif
+}
+
+// The cycles the loop named `loop` ran (its "loops" entry); 0 when there is none.
+inline double loop_cycles(const nlohmann::json& stats, const std::string& loop) {
+  for (const auto& l : stats["loops"])
+    if (l["name"] == loop) return l["cycles"].get<double>();
+  return 0.0;
 }
 
 }  // namespace vfreg::testing

@@ -1,11 +1,12 @@
 #pragma once
 // Files for tests that run whole programs: a fresh folder per test and process, and reading the
-// JSON and the numbers a program wrote.
+// JSON, text and numbers a program wrote.
 
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -24,6 +25,12 @@ inline std::filesystem::path temp_dir(const std::string& group, const std::strin
 inline nlohmann::json read_json(const std::filesystem::path& p) {
   std::ifstream in(p);
   return nlohmann::json::parse(in);
+}
+
+// The whole file as text (empty when it cannot be read).
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 // Whitespace-separated numbers (one per line, as `fixture --out-confidence` writes them).

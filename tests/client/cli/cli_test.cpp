@@ -224,8 +224,7 @@ TEST_F(Cli, ADirectoryWhereAFileBelongsIsNamed) {
                                 " --moving " + p("model_points.ply") + " --out " + p("x.ply") +
                                 " > /dev/null 2> " + err).c_str());
   EXPECT_EQ(WEXITSTATUS(code), 3);
-  std::ifstream in(err);
-  const std::string msg((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string msg = vfreg::testing::read_text(err);
   EXPECT_NE(msg.find("some_dir.xyz"), std::string::npos) << msg;
   EXPECT_NE(msg.find("is a directory"), std::string::npos) << msg;
 }
