@@ -8,6 +8,7 @@ add_library(vfreg_geometry
   src/mesh_closest_point.cpp
   src/sampling.cpp
   src/normals.cpp
+  src/pose_stability.cpp
   src/polyline.cpp
   src/bernstein.cpp
   src/io/parse_support.cpp

@@ -5,7 +5,8 @@
 // region's correspondence RMS (warped model points against their true positions) and surface RMS
 // (against the deformed tissue), the curve error of the rigid stage alone, the update's time —
 // the confidence (per-sample error estimate) and its rank correlation with the true errors — and
-// the median / worst of each half (tuning: even seeds; held out: odd seeds).
+// the median / worst of each half (tuning: even seeds; held out: odd seeds), with the estimate's
+// scale against the true errors (mean over mean, the share of samples it covers).
 //
 //   phantom_family [members=24] [only=SEED] [half=0|1] [beta=MM] [lambda=L] [w=W]
 //                  [coverage=SIGMAS] [from_first=0|1] [tangential=T] [bend=MM] [bend_lambda=L]
@@ -95,23 +96,25 @@ void summary(const char* name, const std::vector<Row>& rows, bool held) {
   if (e.empty()) return;  // `only=` left this half empty
   // The confidence's honesty over every curve sample of the half.
   std::vector<double> est, tru;
-  double in_sum = 0, out_sum = 0;
-  long in_n = 0, out_n = 0;
+  double in_sum = 0, out_sum = 0, est_sum = 0, tru_sum = 0;
+  long in_n = 0, out_n = 0, covered = 0;  // covered: samples whose estimate is at least their error
   for (const Row& r : rows) {
     if (r.held_out != held) continue;
     for (Eigen::Index i = 0; i < r.truth.size(); ++i) {
       est.push_back(r.estimated[i]), tru.push_back(r.truth[i]);
+      est_sum += r.estimated[i], tru_sum += r.truth[i], covered += r.estimated[i] >= r.truth[i];
       (r.explored[static_cast<std::size_t>(i)] ? in_sum : out_sum) += r.truth[i];
       ++(r.explored[static_cast<std::size_t>(i)] ? in_n : out_n);
     }
   }
   const double rho = fixture::spearman(Eigen::Map<Eigen::VectorXd>(est.data(), static_cast<Eigen::Index>(est.size())),
                                        Eigen::Map<Eigen::VectorXd>(tru.data(), static_cast<Eigen::Index>(tru.size())));
-  std::printf("| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.2f | %.3f (%ld) | %.3f (%ld) |\n", name, e.size(), median(e),
-              *std::max_element(e.begin(), e.end()), median(x), *std::max_element(x.begin(), x.end()),
-              median(s),
+  std::printf("| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.2f | %.3f (%ld) | %.3f (%ld) | %.2f | %.0f %% |\n", name,
+              e.size(), median(e), *std::max_element(e.begin(), e.end()), median(x),
+              *std::max_element(x.begin(), x.end()), median(s),
               worst_vs_rigid > -1e9 ? (std::to_string(worst_vs_rigid).substr(0, 6) + " mm").c_str() : "–",
-              rho, in_n ? in_sum / in_n : 0.0, in_n, out_n ? out_sum / out_n : 0.0, out_n);
+              rho, in_n ? in_sum / in_n : 0.0, in_n, out_n ? out_sum / out_n : 0.0, out_n,
+              tru_sum > 0 ? est_sum / tru_sum : 0.0, 100.0 * static_cast<double>(covered) / static_cast<double>(est.size()));
 }
 
 }  // namespace
@@ -176,8 +179,9 @@ int main(int argc, char** argv) {
   }
   std::printf("\n| half | members | median eps_o | worst eps_o | median explored RMS | worst explored RMS | "
               "median surface RMS | no-deformation members: worst eps_o − rigid | confidence: Spearman | "
-              "true error, estimated explored (samples) | estimated unexplored |\n"
-              "|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "true error, estimated explored (samples) | estimated unexplored | mean estimate / mean "
+              "true error | samples estimated at least their error |\n"
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   summary("tuning", rows, false);
   summary("held out", rows, true);
   return 0;

@@ -10,6 +10,7 @@ vfreg_add_test(geometry_test
     io_roundtrip_test.cpp
     io_malformed_test.cpp
     normals_test.cpp
+    pose_stability_test.cpp
   LIBS vfreg::geometry vfreg_test_support)
 
 vfreg_add_test(phantom_test SOURCES phantom_test.cpp family_test.cpp LIBS vfreg::phantom)
