@@ -116,6 +116,17 @@ TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
             "--stats", stats.c_str(), "--report", report.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
+  // Wall time from the loops' start (the line saying how they were scheduled), not the process's:
+  // a sanitizer build's start-up alone takes a second or more.
+  const auto spawned = std::chrono::steady_clock::now();
+  while (vfreg::testing::read_text(log).find("scenario hold") == std::string::npos &&
+         std::chrono::steady_clock::now() - spawned < std::chrono::seconds(60))
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (vfreg::testing::read_text(log).find("scenario hold") == std::string::npos) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, nullptr, 0);
+    FAIL() << "the loops never started: " << vfreg::testing::read_text(log);
+  }
   const auto t0 = std::chrono::steady_clock::now();
   std::this_thread::sleep_for(std::chrono::milliseconds(1500));
   for (int i = 0; i < 6; ++i) {
@@ -134,8 +145,9 @@ TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
   EXPECT_EQ(s["watchdog_trips"].get<long>(), 0) << out;
   EXPECT_EQ(s["fault"].get<std::string>(), "none") << out;
   // One clock, the loops' nominal time, paused deadlines included: the 6 s hold took about 6 s of
-  // wall time (not 6 s plus the 1.8 s paused), and about 1.8 s of it ran no cycle.
-  EXPECT_LT(wall_s, 7.3) << out;
+  // wall time from the loops' start (not 6 s plus the 1.8 s paused), and about 1.8 s of it ran no
+  // cycle.
+  EXPECT_LT(wall_s, 7.0) << out;
   EXPECT_GT(read_json(report)["loop_time_s"].get<double>() -
                 vfreg::testing::loop_cycles(s, "master_mlc") / 500.0,
             1.5)
