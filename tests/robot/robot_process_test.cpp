@@ -119,10 +119,10 @@ TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
   // Wall time from the loops' start (the line saying how they were scheduled), not the process's:
   // a sanitizer build's start-up alone takes a second or more.
   const auto spawned = std::chrono::steady_clock::now();
-  while (vfreg::testing::read_text(log).find("scenario hold") == std::string::npos &&
-         std::chrono::steady_clock::now() - spawned < std::chrono::seconds(60))
+  auto started = [&] { return vfreg::testing::read_text(log).find("scenario hold") != std::string::npos; };
+  while (!started() && std::chrono::steady_clock::now() - spawned < std::chrono::seconds(60))
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  if (vfreg::testing::read_text(log).find("scenario hold") == std::string::npos) {
+  if (!started()) {
     ::kill(pid, SIGKILL);
     ::waitpid(pid, nullptr, 0);
     FAIL() << "the loops never started: " << vfreg::testing::read_text(log);
