@@ -9,6 +9,7 @@
 #include <random>
 
 #include "motion_field.hpp"
+#include "tall_products.hpp"
 #include "vfreg/registration/errors.hpp"
 
 namespace vfreg::registration::detail {
@@ -32,7 +33,8 @@ std::vector<Eigen::Index> farthest_points(const Points& Y, Eigen::Index L, unsig
 
 class LowRankField final : public MotionField {
  public:
-  LowRankField(const Points& Y, const Kernel& kernel, const NonrigidOptions& o) : kernel_(kernel) {
+  LowRankField(const Points& Y, const Kernel& kernel, const NonrigidOptions& o)
+      : kernel_(kernel), backend_(o.backend) {
     const Eigen::Index M = Y.rows();
     const int cap = o.rank > 0 ? o.rank : o.max_rank;
     const Eigen::Index L = std::min<Eigen::Index>(M, std::max<Eigen::Index>(2 * cap, 64));
@@ -48,8 +50,8 @@ class LowRankField final : public MotionField {
     while (keep < L && sw[L - 1 - keep] > 1e-12 * sw[L - 1]) ++keep;
     const Eigen::MatrixXd U = eig_w.eigenvectors().rightCols(keep) *
                               sw.tail(keep).cwiseSqrt().cwiseInverse().asDiagonal();  // L × keep
-    const Eigen::MatrixXd B = C * U;
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_b(B.transpose() * B);
+    const Eigen::MatrixXd B = tall_times(C, U, backend_);
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig_b(tall_gram(B, {}, backend_));
     const Eigen::VectorXd s = eig_b.eigenvalues().reverse();
     Eigen::Index K = 0;
     if (o.rank > 0) {
@@ -67,7 +69,7 @@ class LowRankField final : public MotionField {
     lambda_ = s.head(K);
     const Eigen::MatrixXd Vk = eig_b.eigenvectors().rowwise().reverse().leftCols(K);
     MK_ = U * Vk * lambda_.cwiseSqrt().cwiseInverse().asDiagonal();  // L × K
-    Q_ = C * MK_;                                                    // M × K, orthonormal
+    Q_ = tall_times(C, MK_, backend_);                               // M × K, orthonormal
     Z_ = Eigen::MatrixXd::Zero(K, 3);
     GW_ = Points::Zero(M, 3);
   }
@@ -75,17 +77,17 @@ class LowRankField final : public MotionField {
   void solve(const EStepResult& e, const Points& Y, double sigma2, double lambda) override {
     const double ls = lambda * sigma2;
     const Eigen::MatrixXd F = Eigen::MatrixXd(e.PX) - e.P1.asDiagonal() * Eigen::MatrixXd(Y);
-    const Eigen::MatrixXd dPQ = e.P1.asDiagonal() * Q_;
-    Eigen::MatrixXd inner = Q_.transpose() * dPQ;
+    Eigen::MatrixXd inner = tall_gram(Q_, e.P1, backend_);  // Qᵀ·dPQ, without dPQ itself
     inner.diagonal() += ls * lambda_.cwiseInverse();
     const Eigen::LDLT<Eigen::MatrixXd> ldlt(inner);
     if (ldlt.info() != Eigen::Success) {
       throw RegistrationError(RegistrationError::Kind::numerical,
                               "nonrigid lowrank solver: the Woodbury system is singular");
     }
-    const Eigen::MatrixXd W = (F - dPQ * ldlt.solve(Q_.transpose() * F)) / ls;
-    Z_ = Q_.transpose() * W;
-    GW_ = Q_ * (lambda_.asDiagonal() * Z_);
+    const Eigen::MatrixXd y = ldlt.solve(tall_transpose_times(Q_, F, backend_));
+    const Eigen::MatrixXd W = (F - e.P1.asDiagonal() * tall_times(Q_, y, backend_)) / ls;
+    Z_ = tall_transpose_times(Q_, W, backend_);
+    GW_ = tall_times(Q_, lambda_.asDiagonal() * Z_, backend_);
   }
 
   double penalty() const override { return (Z_.transpose() * lambda_.asDiagonal() * Z_).trace(); }
@@ -97,6 +99,7 @@ class LowRankField final : public MotionField {
 
  private:
   Kernel kernel_;
+  Backend backend_;
   Points landmarks_;
   Eigen::MatrixXd MK_;      // L × K: Q = G(Y, landmarks)·MK
   Eigen::MatrixXd Q_;       // M × K
