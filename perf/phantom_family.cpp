@@ -11,7 +11,7 @@
 //   phantom_family [members=24] [only=SEED] [half=0|1] [beta=MM] [lambda=L] [w=W]
 //                  [coverage=SIGMAS] [from_first=0|1] [tangential=T] [bend=MM] [bend_lambda=L]
 //                  [wide=MM] [wide_bend=MM] [prefer_wide=MM] [prefer_wide_sigma=R] [disagreement=K]
-//                  [wide_disagreement=K] [wide_pairs=N]
+//                  [wide_disagreement=K] [wide_pairs=N] [field_gain=G]
 //   (half: the tuning (0) or held-out (1) half alone; bend: DReg's bending stage, 0 off)
 //   (unset: UpdateOptions{}, the defaults the server uses)
 
@@ -37,7 +37,7 @@ namespace {
 struct Row {
   bool held_out = false, deformed = true;
   double eps_o = 0, explored_rms = 0, surface_rms = 0, rigid_eps_o = 0, seconds = 0;
-  bool wide_kept = false;  // the wide field's version was kept
+  const char* kept = "narrow";  // the version kept: the narrow field's, the wide one's, the rigid start
   int iterations = 0;    // both stages
   double sigma_mm = 0;   // the final σ
   Eigen::VectorXd estimated, truth;  // per curve sample: the confidence and the true error
@@ -64,7 +64,7 @@ Row run_member(const phantom::Member& m, const fixture::UpdateOptions& uo) {
   // The version's own estimate; which samples it calls explored from the local part alone.
   const fixture::Confidence local = fixture::estimate_confidence(v.mesh, v.curve, m.scan);
   r.estimated = v.curve_confidence_mm, r.truth = ce.per_sample, r.explored = local.curve_explored;
-  r.wide_kept = v.options.dreg.beta_mm != uo.dreg.beta_mm;
+  r.kept = v.stats.solver == "rigid" ? "rigid" : v.options.dreg.beta_mm != uo.dreg.beta_mm ? "wide" : "narrow";
   // The explored region: model points over explored tissue, against where the tissue took them.
   const geometry::MeshClosestPoint surface(m.deformed_mesh());
   const geometry::Points truth = m.deform(model.points.points);
@@ -145,6 +145,7 @@ int main(int argc, char** argv) {
     else if (k == "prefer_wide") uo.prefer_wide_above_mm = v;
     else if (k == "prefer_wide_sigma") uo.prefer_wide_sigma_ratio = v;
     else if (k == "wide_pairs") uo.wide_max_pairs = v;
+    else if (k == "field_gain") uo.field_min_gain = v;
     else if (k == "disagreement") uo.confidence.disagreement = v;
     else if (k == "wide_disagreement") uo.wide_kept_disagreement = v;
     else {
@@ -172,7 +173,7 @@ int main(int argc, char** argv) {
     std::printf("| %llu | %s | %s | %.0f %% | %.0f %% | %.3f | %.3f | %.3f | %.3f | %s | %.2f | %d | %.3f | %.3f | %.2f |\n",
                 static_cast<unsigned long long>(s.seed), s.held_out ? "held out" : "tuning",
                 s.describe().c_str(), 100 * m.coverage, 100 * m.curve_explored_share, r.eps_o,
-                r.explored_rms, r.surface_rms, r.rigid_eps_o, r.wide_kept ? "wide" : "narrow", r.seconds, r.iterations, r.sigma_mm,
+                r.explored_rms, r.surface_rms, r.rigid_eps_o, r.kept, r.seconds, r.iterations, r.sigma_mm,
                 std::sqrt(r.estimated.squaredNorm() / static_cast<double>(r.estimated.size())),
                 fixture::spearman(r.estimated, r.truth));
     std::fflush(stdout);
