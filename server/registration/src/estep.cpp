@@ -1,8 +1,6 @@
 #include "vfreg/registration/estep.hpp"
 
-#include <tbb/blocked_range.h>
 #include <tbb/enumerable_thread_specific.h>
-#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <cmath>
@@ -10,10 +8,12 @@
 #include <vector>
 
 #include "estep_kernels.hpp"
+#include "for_each_range.hpp"
 
 namespace vfreg::registration {
 namespace {
 
+using detail::for_each_range;
 using detail::kMaxLanes;
 using detail::kTileRows;
 using Index = Eigen::Index;
@@ -43,18 +43,6 @@ struct Accum {
     if (tracking) best_p.assign(Mp, -1.0), best_n.assign(Mp, -1);
   }
 };
-
-template <class Body>
-void for_each_chunk(Backend backend, Index count, Index grain, Body&& body) {
-  if (backend == Backend::serial || count <= grain) {
-    body(Index{0}, count);
-    return;
-  }
-  tbb::parallel_for(
-      tbb::blocked_range<Index>(0, count, grain),
-      [&](const tbb::blocked_range<Index>& r) { body(r.begin(), r.end()); },
-      tbb::simple_partitioner());
-}
 
 // Sums the per-thread accumulators into `out` (P1, PX, Np, log_denominators); with tracking,
 // keeps the largest posterior per centroid.
@@ -95,7 +83,7 @@ void run_exact(const Points& X, const Points& TY, double sigma2, double w, Backe
   tbb::enumerable_thread_specific<Accum> locals([&] { return Accum(soa.Mp, tracking, true); });
   const Index tiles = (N + kTileRows - 1) / kTileRows;
   const Index grain = std::max<Index>(1, (1 << 18) / (kTileRows * soa.Mp));
-  for_each_chunk(backend, tiles, grain, [&](Index t0, Index t1) {
+  for_each_range(backend, tiles, grain, [&](Index t0, Index t1) {
     Accum& a = locals.local();
     const detail::TileAccum acc{a.p1.data(),
                                 a.pxx.data(),
@@ -224,7 +212,7 @@ void run_truncated(const Points& X, const Points& TY, double sigma2, double w, d
   tbb::enumerable_thread_specific<Local> locals([&] { return Local(Accum(M, tracking, false)); });
   const double c = outlier_constant(sigma2, w, M, N);
   const Index cells = static_cast<Index>(xs.keys.size());
-  for_each_chunk(backend, cells, 8, [&](Index c0, Index c1) {
+  for_each_range(backend, cells, 8, [&](Index c0, Index c1) {
     Local& l = locals.local();
     for (Index cell = c0; cell < c1; ++cell) {
       l.gathered.clear();

@@ -1,21 +1,14 @@
 #include "vfreg/registration/kernel.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <cmath>
 
+#include "for_each_range.hpp"
 #include "vfreg/geometry/kdtree.hpp"
 
 namespace vfreg::registration {
 namespace {
 
-template <class Body>
-void rows(Backend backend, Eigen::Index n, Body&& body) {
-  if (backend == Backend::serial) return body(Eigen::Index{0}, n);
-  tbb::parallel_for(tbb::blocked_range<Eigen::Index>(0, n, 64),
-                    [&](const tbb::blocked_range<Eigen::Index>& r) { body(r.begin(), r.end()); });
-}
+constexpr Eigen::Index kRowGrain = 64;  // output rows per task (each row on its own)
 
 }  // namespace
 
@@ -30,7 +23,7 @@ double Kernel::operator()(double r2) const {
 Eigen::MatrixXd kernel_matrix(const Points& A, const Points& B, const Kernel& kernel,
                               Backend backend) {
   Eigen::MatrixXd G(A.rows(), B.rows());
-  rows(backend, A.rows(), [&](Eigen::Index i0, Eigen::Index i1) {
+  detail::for_each_range(backend, A.rows(), kRowGrain, [&](Eigen::Index i0, Eigen::Index i1) {
     for (Eigen::Index i = i0; i < i1; ++i) {
       for (Eigen::Index j = 0; j < B.rows(); ++j)
         G(i, j) = kernel((A.row(i) - B.row(j)).squaredNorm());
@@ -44,7 +37,7 @@ Points kernel_apply(const Points& Z, const Points& C, const Eigen::MatrixXd& coe
   Points out = Points::Zero(Z.rows(), 3);
   if (kernel.kind == KernelKind::wendland) {
     const geometry::KdTree tree(C);
-    rows(backend, Z.rows(), [&](Eigen::Index i0, Eigen::Index i1) {
+    detail::for_each_range(backend, Z.rows(), kRowGrain, [&](Eigen::Index i0, Eigen::Index i1) {
       for (Eigen::Index i = i0; i < i1; ++i) {
         tree.for_each_within(Z.row(i).transpose(), kernel.width, [&](Eigen::Index j, double d2) {
           out.row(i) += kernel(d2) * coefficients.row(j);
@@ -53,7 +46,7 @@ Points kernel_apply(const Points& Z, const Points& C, const Eigen::MatrixXd& coe
     });
     return out;
   }
-  rows(backend, Z.rows(), [&](Eigen::Index i0, Eigen::Index i1) {
+  detail::for_each_range(backend, Z.rows(), kRowGrain, [&](Eigen::Index i0, Eigen::Index i1) {
     for (Eigen::Index i = i0; i < i1; ++i) {
       Eigen::RowVector3d acc = Eigen::RowVector3d::Zero();
       for (Eigen::Index j = 0; j < C.rows(); ++j)

@@ -1,12 +1,11 @@
 #include "tall_products.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-
 #include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "for_each_range.hpp"
 
 namespace vfreg::registration::detail {
 namespace {
@@ -18,24 +17,22 @@ constexpr Index kMaxBlocks = 16;  // the partial sums kept at once at most
 
 // Row ranges [first, end) of a tall factor's M rows: a function of M alone.
 struct Blocks {
-  Index rows = 0, count = 0;
-  explicit Blocks(Index M) {
+  Index M = 0, rows = 0, count = 0;
+  explicit Blocks(Index m) : M(m) {
     count = std::clamp<Index>(M / kMinRows, 1, kMaxBlocks);
     rows = (M + count - 1) / count;
     count = M == 0 ? 0 : (M + rows - 1) / rows;
   }
+  Index first(Index b) const { return b * rows; }
+  Index size(Index b) const { return std::min(rows, M - first(b)); }
 };
 
+// body(block) for each block, one task each.
 template <class Body>
 void for_each_block(Backend backend, Index count, Body&& body) {
-  if (backend == Backend::serial || count <= 1) {
-    for (Index b = 0; b < count; ++b) body(b);
-    return;
-  }
-  tbb::parallel_for(tbb::blocked_range<Index>(0, count, 1),
-                    [&](const tbb::blocked_range<Index>& r) {
-                      for (Index b = r.begin(); b < r.end(); ++b) body(b);
-                    });
+  for_each_range(backend, count, 1, [&](Index b0, Index b1) {
+    for (Index b = b0; b < b1; ++b) body(b);
+  });
 }
 
 // Σ_blocks part(block's rows), the parts added in block order.
@@ -44,8 +41,7 @@ Eigen::MatrixXd sum_of_blocks(Index M, Index rows_out, Index cols_out, Backend b
   const Blocks blocks(M);
   std::vector<Eigen::MatrixXd> parts(static_cast<std::size_t>(blocks.count));
   for_each_block(backend, blocks.count, [&](Index b) {
-    const Index first = b * blocks.rows, n = std::min(blocks.rows, M - first);
-    parts[static_cast<std::size_t>(b)] = part(first, n);
+    parts[static_cast<std::size_t>(b)] = part(blocks.first(b), blocks.size(b));
   });
   Eigen::MatrixXd sum = Eigen::MatrixXd::Zero(rows_out, cols_out);
   for (const Eigen::MatrixXd& p : parts) sum += p;
@@ -65,8 +61,8 @@ Eigen::MatrixXd tall_times(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, B
   Eigen::MatrixXd out(A.rows(), B.cols());
   const Blocks blocks(A.rows());
   for_each_block(backend, blocks.count, [&](Index b) {
-    const Index first = b * blocks.rows, n = std::min(blocks.rows, A.rows() - first);
-    out.middleRows(first, n).noalias() = A.middleRows(first, n) * B;
+    out.middleRows(blocks.first(b), blocks.size(b)).noalias() =
+        A.middleRows(blocks.first(b), blocks.size(b)) * B;
   });
   return out;
 }
