@@ -7,7 +7,6 @@ sequence and the user trials with and without the VF; writes report.json, index.
 figures. Exits non-zero naming the step that failed; no process it started outlives it."""
 
 import argparse
-import json
 import os
 import platform
 import shutil
@@ -53,8 +52,7 @@ def main():
         runner.end()
         report["steps"] = runner.timings
         report["total_seconds"] = round(time.monotonic() - t0, 1)
-        with open(os.path.join(a.report_dir, "report.json"), "w") as f:
-            json.dump(report, f, indent=2)
+        analysis.write_json(os.path.join(a.report_dir, "report.json"), report)
         page.write_page(os.path.join(a.report_dir, "index.html"), report)
     except StepFailed as e:
         die(str(e))  # (the finally below stops the children before the exit)
@@ -78,8 +76,8 @@ def summary(report, report_dir):
               f" RMS {u['mean_rms_off_mm']:.2f} -> {u['mean_rms_on_mm']:.2f} mm")
     st = report["user_study"]
     if st["ttest_rms_all"]:
-        print(f"  paired t-test, all users: RMS p = {st['ttest_rms_all']['p']:.3g}, "
-              f"time p = {st['ttest_time_all']['p']:.3g}")
+        print(f"  paired t-test, all users: RMS p = {page.p_value(st['ttest_rms_all'])}, "
+              f"time p = {page.p_value(st['ttest_time_all'])}")
     for k, sw in report["swap"].items():
         print(f"Swap ({k}): update {sw['update_seconds']:.2f} s, largest TeleOp gap "
               f"{sw.get('largest_teleop_gap_ms') or 0:.1f} ms")

@@ -38,9 +38,10 @@ def write_csv(path, columns):
 
 
 def write_json(path, obj):
+    """Strict JSON: a NaN or infinity anywhere is an error here, not an unreadable file later."""
     os.makedirs(os.path.dirname(path), exist_ok=True)
     with open(path, "w") as f:
-        json.dump(obj, f, indent=2)
+        json.dump(obj, f, indent=2, allow_nan=False)
 
 
 def table1(s, out):
@@ -68,9 +69,16 @@ def table1(s, out):
 
 
 def paired(off, on):
-    """Paired t-test (scipy.stats.ttest_rel) of the with-VF values against the without-VF ones."""
+    """Paired t-test (scipy.stats.ttest_rel) of the with-VF values against the without-VF ones.
+    Where every pair differs by the same amount (to rounding) the differences have no spread and t
+    is undefined: t and p are None and `same_difference` says by how much, never ±inf or NaN."""
     if len(off) < 2:
         return None
+    d = np.asarray(on, dtype=float) - np.asarray(off, dtype=float)
+    scale = max(1.0, float(np.max(np.abs(np.concatenate([np.asarray(off, float),
+                                                         np.asarray(on, float)])))))
+    if np.ptp(d) <= 1e-9 * scale:
+        return {"t": None, "p": None, "pairs": len(off), "same_difference": float(np.mean(d))}
     t = scipy_stats.ttest_rel(on, off)
     return {"t": float(t.statistic), "p": float(t.pvalue), "pairs": len(off)}
 

@@ -127,7 +127,8 @@ def trials(data, path, study):
         t = study["ttest_time_all" if key == "time" else "ttest_rms_all"]
         ax.set_xticks(x, [f"{u['user']}\n({u['skill']})" for u in users])
         ax.set_ylabel(f"{title} [{unit}]")
-        ax.set_title(f"{title}" + (f" (paired t-test, all users: p = {t['p']:.2g})" if t else ""))
+        tested = t and t["p"] is not None
+        ax.set_title(f"{title}" + (f" (paired t-test, all users: p = {t['p']:.2g})" if tested else ""))
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3, axis="y")
     save(fig, path)

@@ -18,7 +18,11 @@ def table(headers, rows):
 
 
 def p_value(t):
-    return "–" if not t else f"{t['p']:.3g} (t = {t['t']:.2f}, {t['pairs']} pairs)"
+    if not t:
+        return "–"
+    if t["p"] is None:
+        return f"undefined (each of {t['pairs']} pairs differs by {t['same_difference']:.3g})"
+    return f"{t['p']:.3g} (t = {t['t']:.2f}, {t['pairs']} pairs)"
 
 
 def study_table(study, key):
