@@ -12,8 +12,10 @@
 //                  [coverage=SIGMAS] [from_first=0|1] [tangential=T] [bend=MM] [bend_lambda=L]
 //                  [wide=MM] [wide_bend=MM] [prefer_wide=MM] [prefer_wide_sigma=R] [disagreement=K]
 //                  [wide_disagreement=K] [wide_pairs=N] [field_gain=G]
-//                  [reg_sigma=MM]
-//   (half: the tuning (0) or held-out (1) half alone; bend: DReg's bending stage, 0 off)
+//                  [reg_sigma=MM] [rigid_w=W] [rigid_iter=N]
+//   (half: the tuning (0) or held-out (1) half alone; bend: DReg's bending stage, 0 off;
+//    rigid_w / rigid_iter: the outlier weight and iteration cap of DReg's rigid stage, which the
+//    rigid-only column uses too)
 //   (unset: UpdateOptions{}, the defaults the server uses)
 
 #include <algorithm>
@@ -148,6 +150,8 @@ int main(int argc, char** argv) {
     else if (k == "wide_pairs") uo.wide_max_pairs = v;
     else if (k == "field_gain") uo.field_min_gain = v;
     else if (k == "reg_sigma") uo.dreg.regularization_sigma_mm = v;
+    else if (k == "rigid_w") uo.dreg.rigid.w = v;
+    else if (k == "rigid_iter") uo.dreg.rigid.max_iterations = static_cast<int>(v);
     else if (k == "disagreement") uo.confidence.disagreement = v;
     else if (k == "wide_disagreement") uo.wide_kept_disagreement = v;
     else {
