@@ -74,10 +74,9 @@ def paired(off, on):
     is undefined: t and p are None and `same_difference` says by how much, never ±inf or NaN."""
     if len(off) < 2:
         return None
-    d = np.asarray(on, dtype=float) - np.asarray(off, dtype=float)
-    scale = max(1.0, float(np.max(np.abs(np.concatenate([np.asarray(off, float),
-                                                         np.asarray(on, float)])))))
-    if np.ptp(d) <= 1e-9 * scale:
+    off_a, on_a = np.asarray(off, dtype=float), np.asarray(on, dtype=float)
+    d = on_a - off_a
+    if np.ptp(d) <= 1e-9 * max(1.0, np.abs(off_a).max(), np.abs(on_a).max()):
         return {"t": None, "p": None, "pairs": len(off), "same_difference": float(np.mean(d))}
     t = scipy_stats.ttest_rel(on, off)
     return {"t": float(t.statistic), "p": float(t.pvalue), "pairs": len(off)}

@@ -9,7 +9,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <sstream>
 #include <string>
 
 #include "support/command.hpp"
@@ -23,7 +22,7 @@ namespace fs = std::filesystem;
 // Runs `body` (Python, with analysis imported) and returns its exit status and output.
 int run_python(const fs::path& dir, const std::string& body, std::string* out) {
   const fs::path script = dir / "script.py";
-  std::ofstream(script) << "import json, sys\nfrom vfreg_demo import analysis, page\n" << body;
+  std::ofstream(script) << "import sys\nfrom vfreg_demo import analysis, page\n" << body;
   int code = 0;
   *out = run_command(std::string("env PYTHONPATH=") + VFREG_SOURCE_DIR + "/scripts " +
                          VFREG_PYTHON + " " + script.string(),

@@ -6,7 +6,7 @@
 // In a ThreadSanitizer build the loop runs inline, as the serial backend does. Debian's TBB is not
 // instrumented, so TSan cannot see it hand a task to a worker: every task would be a race report
 // that tests/tsan.supp drops, and TSan's bookkeeping of the dropped reports grows with each one
-// (the watch tests spent 98 % of their time in it and ran past 300 s). The parallel loops are
+// (a watch test spent 98 % of its time in it, and both ran past 300 s). The parallel loops are
 // checked instead by the tests that compare the serial and TBB backends in the other builds.
 
 #include <tbb/blocked_range.h>

@@ -61,8 +61,8 @@ Eigen::MatrixXd tall_times(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B, B
   Eigen::MatrixXd out(A.rows(), B.cols());
   const Blocks blocks(A.rows());
   for_each_block(backend, blocks.count, [&](Index b) {
-    out.middleRows(blocks.first(b), blocks.size(b)).noalias() =
-        A.middleRows(blocks.first(b), blocks.size(b)) * B;
+    const Index first = blocks.first(b), n = blocks.size(b);
+    out.middleRows(first, n).noalias() = A.middleRows(first, n) * B;
   });
   return out;
 }
