@@ -53,3 +53,6 @@ target_include_directories(store_replicas PRIVATE ${PROJECT_SOURCE_DIR}/tests)  
 target_compile_definitions(store_replicas PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>"
                                                   VFREG_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(store_replicas vfreg-server)
+
+add_executable(phantom_identifiability phantom_identifiability.cpp)
+target_link_libraries(phantom_identifiability PRIVATE vfreg::fixture vfreg::phantom vfreg::warnings)

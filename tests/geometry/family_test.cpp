@@ -102,5 +102,23 @@ TEST(PhantomFamily, SameSpecSameMember) {
   EXPECT_THROW(family_specs(1), std::invalid_argument);
 }
 
+TEST(PhantomFamily, TheBendsCreaseLiesWhereTheSpecPutsIt) {
+  MemberSpec s;  // the bend alone, no rigid motion
+  s.pushes.clear(), s.twist_deg = 0.0, s.rotation_deg = 0.0, s.translation_mm = 0.0;
+  s.bend_mm = 5.0, s.bend_axis_deg = 30.0, s.bend_centre_mm = 12.0;
+  Member m;  // Member::deform reads only the spec
+  m.spec = s;
+  const Vec3 axis(std::cos(30.0 * M_PI / 180.0), std::sin(30.0 * M_PI / 180.0), 0.0);
+  const double half = s.size_x_mm / 2;
+  for (const double u : {-20.0, 0.0, 12.0, 12.0 + half}) {
+    const Vec3 p = u * axis + Vec3(0.0, 0.0, 3.0) + 7.0 * Vec3(-axis.y(), axis.x(), 0.0);
+    const Vec3 q = m.deform(p);
+    EXPECT_NEAR((q - p).head<2>().norm(), 0.0, 1e-12);
+    EXPECT_NEAR(q.z() - p.z(), -5.0 * (u - 12.0) * (u - 12.0) / (half * half), 1e-12) << u;
+  }
+  EXPECT_NEAR(m.deform(Vec3(12.0 * axis)).z(), 0.0, 1e-12);          // no droop at the crease
+  EXPECT_NEAR(m.deform(Vec3((12.0 + half) * axis)).z(), -5.0, 1e-12);  // the full droop a half-length on
+}
+
 }  // namespace
 }  // namespace vfreg::phantom

@@ -67,7 +67,8 @@ bool mask(const MemberSpec& s, const Box& b, double x, double y) {
 
 Vec3 deform_point(const MemberSpec& s, const geometry::Similarity& rigid, const Vec3& p) {
   Vec3 q = p;
-  const double u = p.x() * std::cos(s.bend_axis_deg * kDeg) + p.y() * std::sin(s.bend_axis_deg * kDeg);
+  const double u = p.x() * std::cos(s.bend_axis_deg * kDeg) + p.y() * std::sin(s.bend_axis_deg * kDeg) -
+                   s.bend_centre_mm;
   q.z() -= s.bend_mm * (u / (s.size_x_mm / 2)) * (u / (s.size_x_mm / 2));  // the ends droop
   for (const Push& k : s.pushes) {
     const double sg = k.width_mm / 2.0;

@@ -54,6 +54,7 @@ struct MemberSpec {
   // The deformation, then the rigid motion.
   double bend_mm = 3.0;
   double bend_axis_deg = 0.0;  // in the model's XY
+  double bend_centre_mm = 0.0; // where the crease lies along that axis (the family keeps it at 0)
   std::vector<Push> pushes;
   double twist_deg = 0.0;      // about the model's x axis, end to end
   double rotation_deg = 15.0, translation_mm = 10.0;

@@ -1,0 +1,187 @@
+// How far apart two truths can lie that give every member of the phantom family the same data:
+// a floor under any method's ε_o (eq. 5) there, whatever its prior.
+//
+// A member's bend droops the tissue by bend·((u − c)/half-length)² along an axis u, with its
+// crease at c = 0 of the model frame (geometry/phantom/family.cpp). Moving the crease to c = a
+// adds bend·(a² − 2a·u)/half-length²: a tilt and a lift, which a rigid motion all but undoes. So
+// the alternative truth is the member with its crease at a, then the rigid motion δ that best
+// returns its explored tissue onto the member's own (Kabsch over the explored model points), then
+// the short move along the normal that lays it exactly on the member's deformed surface (the
+// "correction", reported: it must stay small beside the family's pushes, 1–4 mm deep). Both
+// truths then put the same tissue surface where the robot touched it, so the a-priori model, the
+// laser scan, the digitized curve and the exploration are alike in distribution, and any
+// estimate E of the curve has ε_o(E, C₀) + ε_o(E, C_a) ≥ the distance between the two truths'
+// curves (a sample's distances to the two curves add up to at least the distance between its
+// closest points on them). The floor is half that distance, the smaller of its two directions,
+// for an estimate whose samples spread along the curve as the model's do: one of the two truths
+// is missed by at least that much. Where the crease lies is a convention of the generator, not
+// something the tissue shows.
+//
+//   phantom_identifiability [members=24] [estimate=0|1] [shift=F]
+//   (shift: the crease moved by ±F and ±F/2 of the organ's half-length, 0.5 unless set;
+//    estimate: also run the section 4 pipeline on defaults and measure its curve against each
+//    alternative truth, 1 unless set)
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "vfreg/fixture/metrics.hpp"
+#include "vfreg/fixture/model.hpp"
+#include "vfreg/fixture/update.hpp"
+#include "vfreg/geometry/mesh_closest_point.hpp"
+#include "vfreg/phantom/family.hpp"
+
+using namespace vfreg;
+
+namespace {
+
+struct Alternative {
+  double shift_mm = 0, tilt_deg = 0, correction_rms = 0, correction_max = 0;
+  double floor_mm = 0;     // half the distance between the two truths' curves
+  double estimate_mm = 0;  // the pipeline's curve against this truth (0 when not run)
+};
+
+// Points on the surface: `points` moved by `delta`, each onto its closest point of `surface`;
+// `moved` gets how far each went.
+geometry::Points lay_on(const geometry::MeshClosestPoint& surface, const geometry::Points& points,
+                        const geometry::Similarity& delta, std::vector<double>* moved = nullptr) {
+  geometry::Points out(points.rows(), 3);
+  for (Eigen::Index i = 0; i < points.rows(); ++i) {
+    const geometry::MeshPoint c = surface.closest(delta.apply(geometry::Vec3(points.row(i).transpose())));
+    out.row(i) = c.point.transpose();
+    if (moved) moved->push_back(c.distance);
+  }
+  return out;
+}
+
+// Every 10th sample of a dense curve (the truth's own is at 0.1 mm).
+geometry::Points every_tenth(const geometry::Points& c) {
+  geometry::Points out((c.rows() + 9) / 10, 3);
+  for (Eigen::Index i = 0; i < out.rows(); ++i) out.row(i) = c.row(10 * i);
+  return out;
+}
+
+double rms(const std::vector<double>& v) {
+  double s = 0;
+  for (const double x : v) s += x * x;
+  return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
+}
+
+Alternative alternative(const phantom::Member& m, const geometry::MeshClosestPoint& surface,
+                        const geometry::Points& explored, double shift_mm, const geometry::Points* estimate) {
+  Alternative a;
+  a.shift_mm = shift_mm;
+  phantom::Member alt;  // its true map alone: Member::deform reads only the spec
+  alt.spec = m.spec;
+  alt.spec.bend_centre_mm += shift_mm;
+  const geometry::Points here = m.deform(explored), there = alt.deform(explored);
+  const Eigen::Matrix4d k = Eigen::umeyama(there.transpose(), here.transpose(), false);
+  geometry::Similarity delta;
+  delta.R = k.topLeftCorner<3, 3>();
+  delta.t = k.topRightCorner<3, 1>();
+  a.tilt_deg = Eigen::AngleAxisd(delta.R).angle() * 180.0 / M_PI;
+  std::vector<double> moved;
+  lay_on(surface, there, delta, &moved);
+  a.correction_rms = rms(moved);
+  a.correction_max = *std::max_element(moved.begin(), moved.end());
+  const geometry::Points curve = lay_on(surface, alt.deform(m.curve_model), delta);
+  const double there_to_here = fixture::curve_error(every_tenth(curve), m.curve_truth).rms;
+  const double here_to_there = fixture::curve_error(every_tenth(m.curve_truth), curve).rms;
+  a.floor_mm = 0.5 * std::min(there_to_here, here_to_there);
+  if (estimate) a.estimate_mm = fixture::curve_error(*estimate, curve).rms;
+  return a;
+}
+
+// The mean of the two middle values for an even count, as phantom_family reports its halves.
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int members = 24;
+  bool estimate = true;
+  double shift = 0.5;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto eq = arg.find('=');
+    const std::string key = arg.substr(0, eq);
+    const double v = eq == std::string::npos ? 0.0 : std::atof(arg.c_str() + eq + 1);
+    if (key == "members") members = static_cast<int>(v);
+    else if (key == "estimate") estimate = v != 0.0;
+    else if (key == "shift") shift = v;
+    else {
+      std::fprintf(stderr, "phantom_identifiability: unknown argument %s\n", arg.c_str());
+      return 2;
+    }
+  }
+  const std::vector<double> fractions = {-shift, -shift / 2, shift / 2, shift};
+  std::printf("phantom_identifiability: %d members, the crease moved by ±%.2f and ±%.2f of the "
+              "half-length\n\n| seed | half | bend mm | eps_o of the pipeline | per shift: a mm, δ °, "
+              "correction RMS / max mm, floor mm, pipeline against it mm | floor at ±%.2f | floor "
+              "at ±%.2f |\n|---|---|---|---|---|---|---|\n",
+              members, shift, shift / 2, shift / 2, shift);
+  // Per half: the floors at each size of shift (every member; 0 where nothing bends), the
+  // pipeline's ε_o.
+  std::vector<double> small[2], large[2], eps[2], best_alt[2];
+  for (const phantom::MemberSpec& s : phantom::family_specs(members)) {
+    const phantom::Member m = phantom::make_member(s);
+    const int h = s.held_out ? 1 : 0;
+    geometry::Points ours;
+    double eps_o = 0;
+    if (estimate) {
+      fixture::AprioriModel model = fixture::build_model(m.model, m.curve_digitized, &m.laser_scan);
+      model.points = m.model_points;
+      ours = fixture::update_fixture(model, m.scan, 1, fixture::UpdateOptions{}).curve;
+      eps_o = fixture::curve_error(ours, m.curve_truth).rms;
+      eps[h].push_back(eps_o);
+    }
+    double f_small = 0, f_large = 0, nearest = eps_o;
+    std::string cells;
+    if (s.bend_mm > 0) {
+      // The explored tissue, every 1 mm of the model's (x, y).
+      std::vector<geometry::Vec3> grid;
+      for (double x = -s.size_x_mm / 2; x <= s.size_x_mm / 2; x += 1.0)
+        for (double y = -s.size_y_mm / 2; y <= s.size_y_mm / 2; y += 1.0)
+          if (m.explored(x, y)) grid.emplace_back(x, y, m.height(x, y));
+      geometry::Points explored(static_cast<Eigen::Index>(grid.size()), 3);
+      for (std::size_t i = 0; i < grid.size(); ++i) explored.row(static_cast<Eigen::Index>(i)) = grid[i].transpose();
+      const geometry::MeshClosestPoint surface(m.deformed_mesh());
+      for (const double f : fractions) {
+        const Alternative a = alternative(m, surface, explored, f * s.size_x_mm / 2, estimate ? &ours : nullptr);
+        char cell[160];
+        std::snprintf(cell, sizeof cell, "%s%.0f: %.2f°, %.2f / %.2f, **%.3f**%s", cells.empty() ? "" : "; ",
+                      a.shift_mm, a.tilt_deg, a.correction_rms, a.correction_max, a.floor_mm,
+                      estimate ? (", " + std::to_string(a.estimate_mm).substr(0, 5)).c_str() : "");
+        cells += cell;
+        (std::abs(f) < shift ? f_small : f_large) = std::max(std::abs(f) < shift ? f_small : f_large, a.floor_mm);
+        if (estimate) nearest = std::min(nearest, a.estimate_mm);
+      }
+    } else {
+      cells = "no bend";
+    }
+    small[h].push_back(f_small), large[h].push_back(f_large), best_alt[h].push_back(nearest);
+    std::printf("| %llu | %s | %.2f | %.3f | %s | %.3f | %.3f |\n", static_cast<unsigned long long>(s.seed),
+                h ? "held out" : "tuning", s.bend_mm, eps_o, cells.c_str(), f_small, f_large);
+    std::fflush(stdout);
+  }
+  std::printf("\n| half | members | floor at ±%.2f: median / worst | floor at ±%.2f: median / worst | "
+              "pipeline eps_o: median / worst | pipeline against the nearest of the truths: median / "
+              "worst |\n|---|---|---|---|---|---|\n",
+              shift / 2, shift);
+  for (const int h : {0, 1}) {
+    if (small[h].empty()) continue;
+    const auto worst = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
+    std::printf("| %s | %zu | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f |\n", h ? "held out" : "tuning",
+                small[h].size(), median(small[h]), worst(small[h]), median(large[h]), worst(large[h]),
+                median(eps[h]), worst(eps[h]), median(best_alt[h]), worst(best_alt[h]));
+  }
+  return 0;
+}
