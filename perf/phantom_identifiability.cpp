@@ -17,16 +17,22 @@
 // is missed by at least that much. Where the crease lies is a convention of the generator, not
 // something the tissue shows.
 //
-//   phantom_identifiability [members=24] [estimate=0|1] [shift=F]
+// Beside the moved crease, a random search over the family's other deformations of the same
+// tissue (the bend's size, axis and crease, the twist, each dent's place, width and depth) keeps
+// the widest-apart truth whose correction stays within a tolerance (0.1 mm RMS unless set): a
+// search, so its floor is a lower bound on the widest such truth, not the widest itself.
+//
+//   phantom_identifiability [members=24] [estimate=0|1] [shift=F] [search=N] [tolerance=MM]
 //   (shift: the crease moved by ±F and ±F/2 of the organ's half-length, 0.5 unless set;
 //    estimate: also run the section 4 pipeline on defaults and measure its curve against each
-//    alternative truth, 1 unless set)
+//    moved-crease truth, 1 unless set; search: tries per member, 1500 unless set)
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -72,13 +78,15 @@ double rms(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
 }
 
+// The truth of `spec` (another deformation of the member's tissue), moved back by the rigid motion
+// that best returns its explored tissue and laid onto the member's deformed surface.
 Alternative alternative(const phantom::Member& m, const geometry::MeshClosestPoint& surface,
-                        const geometry::Points& explored, double shift_mm, const geometry::Points* estimate) {
+                        const geometry::Points& explored, const phantom::MemberSpec& spec,
+                        const geometry::Points* estimate) {
   Alternative a;
-  a.shift_mm = shift_mm;
+  a.shift_mm = spec.bend_centre_mm - m.spec.bend_centre_mm;
   phantom::Member alt;  // its true map alone: Member::deform reads only the spec
-  alt.spec = m.spec;
-  alt.spec.bend_centre_mm += shift_mm;
+  alt.spec = spec;
   const geometry::Points here = m.deform(explored), there = alt.deform(explored);
   const Eigen::Matrix4d k = Eigen::umeyama(there.transpose(), here.transpose(), false);
   geometry::Similarity delta;
@@ -97,6 +105,39 @@ Alternative alternative(const phantom::Member& m, const geometry::MeshClosestPoi
   return a;
 }
 
+// The widest-apart truth that a random search (a (1+1) evolution strategy from the member's own
+// deformation) finds among the family's deformations — the bend's size, axis and crease, the
+// twist, each dent's place, width and depth, in the family's ranges — whose laid-on correction
+// stays within `tolerance_mm` RMS.
+struct Searched {
+  Alternative best;
+  phantom::MemberSpec spec;
+};
+Searched search(const phantom::Member& m, const geometry::MeshClosestPoint& surface,
+                const geometry::Points& explored, int tries, double tolerance_mm) {
+  std::mt19937_64 rng(m.spec.seed * 7919 + 1);
+  std::normal_distribution<double> step(0.0, 1.0);
+  const phantom::MemberSpec& s = m.spec;
+  const double hx = s.size_x_mm / 2, hy = s.size_y_mm / 2;
+  Searched out{Alternative{}, s};
+  for (int t = 0; t < tries; ++t) {
+    phantom::MemberSpec c = out.spec;
+    c.bend_mm = std::clamp(c.bend_mm + 0.3 * step(rng), 0.0, 8.0);
+    c.bend_axis_deg = std::clamp(c.bend_axis_deg + 2.0 * step(rng), -30.0, 30.0);
+    c.bend_centre_mm = std::clamp(c.bend_centre_mm + 2.0 * step(rng), -hx / 2, hx / 2);
+    c.twist_deg = std::clamp(c.twist_deg + 0.5 * step(rng), -6.0, 6.0);
+    for (phantom::Push& p : c.pushes) {
+      p.x = std::clamp(p.x + step(rng), -0.7 * hx, 0.7 * hx);
+      p.y = std::clamp(p.y + step(rng), -0.7 * hy, 0.7 * hy);
+      p.width_mm = std::clamp(p.width_mm + step(rng), 10.0, 25.0);
+      p.depth_mm = std::clamp(p.depth_mm + 0.2 * step(rng), 1.0, 4.0);
+    }
+    const Alternative a = alternative(m, surface, explored, c, nullptr);
+    if (a.correction_rms <= tolerance_mm && a.floor_mm > out.best.floor_mm) out = {a, c};
+  }
+  return out;
+}
+
 // The mean of the two middle values for an even count, as phantom_family reports its halves.
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
@@ -106,9 +147,9 @@ double median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  int members = 24;
+  int members = 24, tries = 1500;
   bool estimate = true;
-  double shift = 0.5;
+  double shift = 0.5, tolerance = 0.1;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto eq = arg.find('=');
@@ -117,6 +158,8 @@ int main(int argc, char** argv) {
     if (key == "members") members = static_cast<int>(v);
     else if (key == "estimate") estimate = v != 0.0;
     else if (key == "shift") shift = v;
+    else if (key == "search") tries = static_cast<int>(v);
+    else if (key == "tolerance") tolerance = v;
     else {
       std::fprintf(stderr, "phantom_identifiability: unknown argument %s\n", arg.c_str());
       return 2;
@@ -124,13 +167,14 @@ int main(int argc, char** argv) {
   }
   const std::vector<double> fractions = {-shift, -shift / 2, shift / 2, shift};
   std::printf("phantom_identifiability: %d members, the crease moved by ±%.2f and ±%.2f of the "
-              "half-length\n\n| seed | half | bend mm | eps_o of the pipeline | per shift: a mm, δ °, "
-              "correction RMS / max mm, floor mm, pipeline against it mm | floor at ±%.2f | floor "
-              "at ±%.2f |\n|---|---|---|---|---|---|---|\n",
-              members, shift, shift / 2, shift / 2, shift);
-  // Per half: the floors at each size of shift (every member; 0 where nothing bends), the
-  // pipeline's ε_o.
-  std::vector<double> small[2], large[2], eps[2], best_alt[2];
+              "half-length; a search of %d tries within %.2f mm RMS of correction\n\n| seed | half | "
+              "bend mm | eps_o of the pipeline | per shift: a mm, δ °, correction RMS / max mm, floor mm, "
+              "pipeline against it mm | floor at ±%.2f | floor at ±%.2f | searched floor (correction "
+              "RMS / max mm; bend, crease, twist moved by) |\n|---|---|---|---|---|---|---|---|\n",
+              members, shift, shift / 2, tries, tolerance, shift / 2, shift);
+  // Per half: the floors at each size of shift (0 where nothing bends), the searched floor, the
+  // pipeline's ε_o and its distance to the nearest crease-moved truth.
+  std::vector<double> small[2], large[2], searched[2], eps[2], best_alt[2];
   for (const phantom::MemberSpec& s : phantom::family_specs(members)) {
     const phantom::Member m = phantom::make_member(s);
     const int h = s.held_out ? 1 : 0;
@@ -143,44 +187,53 @@ int main(int argc, char** argv) {
       eps_o = fixture::curve_error(ours, m.curve_truth).rms;
       eps[h].push_back(eps_o);
     }
+    // The explored tissue, every 1 mm of the model's (x, y).
+    std::vector<geometry::Vec3> grid;
+    for (double x = -s.size_x_mm / 2; x <= s.size_x_mm / 2; x += 1.0)
+      for (double y = -s.size_y_mm / 2; y <= s.size_y_mm / 2; y += 1.0)
+        if (m.explored(x, y)) grid.emplace_back(x, y, m.height(x, y));
+    geometry::Points explored(static_cast<Eigen::Index>(grid.size()), 3);
+    for (std::size_t i = 0; i < grid.size(); ++i) explored.row(static_cast<Eigen::Index>(i)) = grid[i].transpose();
+    const geometry::MeshClosestPoint surface(m.deformed_mesh());
     double f_small = 0, f_large = 0, nearest = eps_o;
     std::string cells;
-    if (s.bend_mm > 0) {
-      // The explored tissue, every 1 mm of the model's (x, y).
-      std::vector<geometry::Vec3> grid;
-      for (double x = -s.size_x_mm / 2; x <= s.size_x_mm / 2; x += 1.0)
-        for (double y = -s.size_y_mm / 2; y <= s.size_y_mm / 2; y += 1.0)
-          if (m.explored(x, y)) grid.emplace_back(x, y, m.height(x, y));
-      geometry::Points explored(static_cast<Eigen::Index>(grid.size()), 3);
-      for (std::size_t i = 0; i < grid.size(); ++i) explored.row(static_cast<Eigen::Index>(i)) = grid[i].transpose();
-      const geometry::MeshClosestPoint surface(m.deformed_mesh());
-      for (const double f : fractions) {
-        const Alternative a = alternative(m, surface, explored, f * s.size_x_mm / 2, estimate ? &ours : nullptr);
-        char cell[160];
-        std::snprintf(cell, sizeof cell, "%s%.0f: %.2f°, %.2f / %.2f, **%.3f**%s", cells.empty() ? "" : "; ",
-                      a.shift_mm, a.tilt_deg, a.correction_rms, a.correction_max, a.floor_mm,
-                      estimate ? (", " + std::to_string(a.estimate_mm).substr(0, 5)).c_str() : "");
-        cells += cell;
-        (std::abs(f) < shift ? f_small : f_large) = std::max(std::abs(f) < shift ? f_small : f_large, a.floor_mm);
-        if (estimate) nearest = std::min(nearest, a.estimate_mm);
+    for (const double f : fractions) {
+      if (!(s.bend_mm > 0)) {
+        cells = "no bend";
+        break;
       }
-    } else {
-      cells = "no bend";
+      phantom::MemberSpec moved = s;
+      moved.bend_centre_mm += f * s.size_x_mm / 2;
+      const Alternative a = alternative(m, surface, explored, moved, estimate ? &ours : nullptr);
+      char cell[160];
+      std::snprintf(cell, sizeof cell, "%s%.0f: %.2f°, %.2f / %.2f, **%.3f**%s", cells.empty() ? "" : "; ",
+                    a.shift_mm, a.tilt_deg, a.correction_rms, a.correction_max, a.floor_mm,
+                    estimate ? (", " + std::to_string(a.estimate_mm).substr(0, 5)).c_str() : "");
+      cells += cell;
+      double& f_here = std::abs(f) < shift ? f_small : f_large;
+      f_here = std::max(f_here, a.floor_mm);
+      if (estimate) nearest = std::min(nearest, a.estimate_mm);
     }
+    const Searched found = search(m, surface, explored, tries, tolerance);
     small[h].push_back(f_small), large[h].push_back(f_large), best_alt[h].push_back(nearest);
-    std::printf("| %llu | %s | %.2f | %.3f | %s | %.3f | %.3f |\n", static_cast<unsigned long long>(s.seed),
-                h ? "held out" : "tuning", s.bend_mm, eps_o, cells.c_str(), f_small, f_large);
+    searched[h].push_back(found.best.floor_mm);
+    std::printf("| %llu | %s | %.2f | %.3f | %s | %.3f | %.3f | **%.3f** (%.2f / %.2f; %+.2f mm, %+.1f mm, %+.2f°) |\n",
+                static_cast<unsigned long long>(s.seed), h ? "held out" : "tuning", s.bend_mm, eps_o,
+                cells.c_str(), f_small, f_large, found.best.floor_mm, found.best.correction_rms,
+                found.best.correction_max, found.spec.bend_mm - s.bend_mm,
+                found.spec.bend_centre_mm - s.bend_centre_mm, found.spec.twist_deg - s.twist_deg);
     std::fflush(stdout);
   }
   std::printf("\n| half | members | floor at ±%.2f: median / worst | floor at ±%.2f: median / worst | "
-              "pipeline eps_o: median / worst | pipeline against the nearest of the truths: median / "
-              "worst |\n|---|---|---|---|---|---|\n",
+              "searched floor: median / worst | pipeline eps_o: median / worst | pipeline against the "
+              "nearest crease-moved truth: median / worst |\n|---|---|---|---|---|---|---|\n",
               shift / 2, shift);
+  const auto worst = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
   for (const int h : {0, 1}) {
     if (small[h].empty()) continue;
-    const auto worst = [](const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); };
-    std::printf("| %s | %zu | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f |\n", h ? "held out" : "tuning",
-                small[h].size(), median(small[h]), worst(small[h]), median(large[h]), worst(large[h]),
+    std::printf("| %s | %zu | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f |\n",
+                h ? "held out" : "tuning", small[h].size(), median(small[h]), worst(small[h]),
+                median(large[h]), worst(large[h]), median(searched[h]), worst(searched[h]),
                 median(eps[h]), worst(eps[h]), median(best_alt[h]), worst(best_alt[h]));
   }
   return 0;
