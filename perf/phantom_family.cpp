@@ -33,6 +33,8 @@
 #include "vfreg/phantom/family.hpp"
 #include "vfreg/registration/cpd.hpp"
 
+#include "family_runs.hpp"
+
 using namespace vfreg;
 
 namespace {
@@ -47,17 +49,13 @@ struct Row {
   std::vector<char> explored;        // per curve sample, as the confidence calls it
 };
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
-}
+using perf::half_median;
 
 Row run_member(const phantom::Member& m, const fixture::UpdateOptions& uo) {
   Row r;
   r.held_out = m.spec.held_out;
   r.deformed = m.spec.bend_mm > 0 || !m.spec.pushes.empty() || m.spec.twist_deg != 0;
-  fixture::AprioriModel model = fixture::build_model(m.model, m.curve_digitized, &m.laser_scan);
-  model.points = m.model_points;
+  const fixture::AprioriModel model = perf::member_model(m);
   const auto t0 = std::chrono::steady_clock::now();
   const fixture::FixtureVersion v = fixture::update_fixture(model, m.scan, 1, uo);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -113,8 +111,8 @@ void summary(const char* name, const std::vector<Row>& rows, bool held) {
   const double rho = fixture::spearman(Eigen::Map<Eigen::VectorXd>(est.data(), static_cast<Eigen::Index>(est.size())),
                                        Eigen::Map<Eigen::VectorXd>(tru.data(), static_cast<Eigen::Index>(tru.size())));
   std::printf("| %s | %zu | %.3f | %.3f | %.3f | %.3f | %.3f | %s | %.2f | %.3f (%ld) | %.3f (%ld) | %.2f | %.0f %% |\n", name,
-              e.size(), median(e), *std::max_element(e.begin(), e.end()), median(x),
-              *std::max_element(x.begin(), x.end()), median(s),
+              e.size(), half_median(e), *std::max_element(e.begin(), e.end()), half_median(x),
+              *std::max_element(x.begin(), x.end()), half_median(s),
               worst_vs_rigid > -1e9 ? (std::to_string(worst_vs_rigid).substr(0, 6) + " mm").c_str() : "–",
               rho, in_n ? in_sum / in_n : 0.0, in_n, out_n ? out_sum / out_n : 0.0, out_n,
               tru_sum > 0 ? est_sum / tru_sum : 0.0, 100.0 * static_cast<double>(covered) / static_cast<double>(est.size()));

@@ -37,10 +37,11 @@
 #include <vector>
 
 #include "vfreg/fixture/metrics.hpp"
-#include "vfreg/fixture/model.hpp"
 #include "vfreg/fixture/update.hpp"
 #include "vfreg/geometry/mesh_closest_point.hpp"
 #include "vfreg/phantom/family.hpp"
+
+#include "family_runs.hpp"
 
 using namespace vfreg;
 
@@ -78,16 +79,37 @@ double rms(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
 }
 
+// What every alternative of a member is measured against, found once per member.
+struct Truth {
+  const phantom::Member& member;
+  geometry::MeshClosestPoint surface;  // the deformed tissue
+  geometry::Points explored;           // explored model points, every 1 mm of the model's (x, y)
+  geometry::Points explored_there;     // where the member's deformation takes them
+  geometry::Points curve_sparse;       // every 10th sample of the true curve
+
+  explicit Truth(const phantom::Member& m) : member(m), surface(m.deformed_mesh()) {
+    std::vector<geometry::Vec3> grid;
+    for (double x = -m.spec.size_x_mm / 2; x <= m.spec.size_x_mm / 2; x += 1.0)
+      for (double y = -m.spec.size_y_mm / 2; y <= m.spec.size_y_mm / 2; y += 1.0)
+        if (m.explored(x, y)) grid.emplace_back(x, y, m.height(x, y));
+    explored.resize(static_cast<Eigen::Index>(grid.size()), 3);
+    for (std::size_t i = 0; i < grid.size(); ++i) explored.row(static_cast<Eigen::Index>(i)) = grid[i].transpose();
+    explored_there = m.deform(explored);
+    curve_sparse = every_tenth(m.curve_truth);
+  }
+};
+
 // The truth of `spec` (another deformation of the member's tissue), moved back by the rigid motion
 // that best returns its explored tissue and laid onto the member's deformed surface.
-Alternative alternative(const phantom::Member& m, const geometry::MeshClosestPoint& surface,
-                        const geometry::Points& explored, const phantom::MemberSpec& spec,
-                        const geometry::Points* estimate) {
+Alternative alternative(const Truth& truth, const phantom::MemberSpec& spec, const geometry::Points* estimate) {
+  const phantom::Member& m = truth.member;
+  const geometry::MeshClosestPoint& surface = truth.surface;
   Alternative a;
   a.shift_mm = spec.bend_centre_mm - m.spec.bend_centre_mm;
   phantom::Member alt;  // its true map alone: Member::deform reads only the spec
   alt.spec = spec;
-  const geometry::Points here = m.deform(explored), there = alt.deform(explored);
+  const geometry::Points& here = truth.explored_there;
+  const geometry::Points there = alt.deform(truth.explored);
   const Eigen::Matrix4d k = Eigen::umeyama(there.transpose(), here.transpose(), false);
   geometry::Similarity delta;
   delta.R = k.topLeftCorner<3, 3>();
@@ -99,7 +121,7 @@ Alternative alternative(const phantom::Member& m, const geometry::MeshClosestPoi
   a.correction_max = *std::max_element(moved.begin(), moved.end());
   const geometry::Points curve = lay_on(surface, alt.deform(m.curve_model), delta);
   const double there_to_here = fixture::curve_error(every_tenth(curve), m.curve_truth).rms;
-  const double here_to_there = fixture::curve_error(every_tenth(m.curve_truth), curve).rms;
+  const double here_to_there = fixture::curve_error(truth.curve_sparse, curve).rms;
   a.floor_mm = 0.5 * std::min(there_to_here, here_to_there);
   if (estimate) a.estimate_mm = fixture::curve_error(*estimate, curve).rms;
   return a;
@@ -113,11 +135,10 @@ struct Searched {
   Alternative best;
   phantom::MemberSpec spec;
 };
-Searched search(const phantom::Member& m, const geometry::MeshClosestPoint& surface,
-                const geometry::Points& explored, int tries, double tolerance_mm) {
-  std::mt19937_64 rng(m.spec.seed * 7919 + 1);
+Searched search(const Truth& truth, int tries, double tolerance_mm) {
+  const phantom::MemberSpec& s = truth.member.spec;
+  std::mt19937_64 rng(s.seed * 7919 + 1);
   std::normal_distribution<double> step(0.0, 1.0);
-  const phantom::MemberSpec& s = m.spec;
   const double hx = s.size_x_mm / 2, hy = s.size_y_mm / 2;
   Searched out{Alternative{}, s};
   for (int t = 0; t < tries; ++t) {
@@ -132,16 +153,10 @@ Searched search(const phantom::Member& m, const geometry::MeshClosestPoint& surf
       p.width_mm = std::clamp(p.width_mm + step(rng), 10.0, 25.0);
       p.depth_mm = std::clamp(p.depth_mm + 0.2 * step(rng), 1.0, 4.0);
     }
-    const Alternative a = alternative(m, surface, explored, c, nullptr);
+    const Alternative a = alternative(truth, c, nullptr);
     if (a.correction_rms <= tolerance_mm && a.floor_mm > out.best.floor_mm) out = {a, c};
   }
   return out;
-}
-
-// The mean of the two middle values for an even count, as phantom_family reports its halves.
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 }  // namespace
@@ -181,40 +196,27 @@ int main(int argc, char** argv) {
     geometry::Points ours;
     double eps_o = 0;
     if (estimate) {
-      fixture::AprioriModel model = fixture::build_model(m.model, m.curve_digitized, &m.laser_scan);
-      model.points = m.model_points;
-      ours = fixture::update_fixture(model, m.scan, 1, fixture::UpdateOptions{}).curve;
+      ours = fixture::update_fixture(perf::member_model(m), m.scan, 1, fixture::UpdateOptions{}).curve;
       eps_o = fixture::curve_error(ours, m.curve_truth).rms;
       eps[h].push_back(eps_o);
     }
-    // The explored tissue, every 1 mm of the model's (x, y).
-    std::vector<geometry::Vec3> grid;
-    for (double x = -s.size_x_mm / 2; x <= s.size_x_mm / 2; x += 1.0)
-      for (double y = -s.size_y_mm / 2; y <= s.size_y_mm / 2; y += 1.0)
-        if (m.explored(x, y)) grid.emplace_back(x, y, m.height(x, y));
-    geometry::Points explored(static_cast<Eigen::Index>(grid.size()), 3);
-    for (std::size_t i = 0; i < grid.size(); ++i) explored.row(static_cast<Eigen::Index>(i)) = grid[i].transpose();
-    const geometry::MeshClosestPoint surface(m.deformed_mesh());
+    const Truth truth(m);
     double f_small = 0, f_large = 0, nearest = eps_o;
-    std::string cells;
-    for (const double f : fractions) {
-      if (!(s.bend_mm > 0)) {
-        cells = "no bend";
-        break;
-      }
+    std::string cells = s.bend_mm > 0 ? "" : "no bend";
+    for (const double f : s.bend_mm > 0 ? fractions : std::vector<double>{}) {
       phantom::MemberSpec moved = s;
       moved.bend_centre_mm += f * s.size_x_mm / 2;
-      const Alternative a = alternative(m, surface, explored, moved, estimate ? &ours : nullptr);
-      char cell[160];
+      const Alternative a = alternative(truth, moved, estimate ? &ours : nullptr);
+      char cell[160], against[32] = "";
+      if (estimate) std::snprintf(against, sizeof against, ", %.3f", a.estimate_mm);
       std::snprintf(cell, sizeof cell, "%s%.0f: %.2f°, %.2f / %.2f, **%.3f**%s", cells.empty() ? "" : "; ",
-                    a.shift_mm, a.tilt_deg, a.correction_rms, a.correction_max, a.floor_mm,
-                    estimate ? (", " + std::to_string(a.estimate_mm).substr(0, 5)).c_str() : "");
+                    a.shift_mm, a.tilt_deg, a.correction_rms, a.correction_max, a.floor_mm, against);
       cells += cell;
       double& f_here = std::abs(f) < shift ? f_small : f_large;
       f_here = std::max(f_here, a.floor_mm);
       if (estimate) nearest = std::min(nearest, a.estimate_mm);
     }
-    const Searched found = search(m, surface, explored, tries, tolerance);
+    const Searched found = search(truth, tries, tolerance);
     small[h].push_back(f_small), large[h].push_back(f_large), best_alt[h].push_back(nearest);
     searched[h].push_back(found.best.floor_mm);
     std::printf("| %llu | %s | %.2f | %.3f | %s | %.3f | %.3f | **%.3f** (%.2f / %.2f; %+.2f mm, %+.1f mm, %+.2f°) |\n",
@@ -232,9 +234,9 @@ int main(int argc, char** argv) {
   for (const int h : {0, 1}) {
     if (small[h].empty()) continue;
     std::printf("| %s | %zu | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f | %.3f / %.3f |\n",
-                h ? "held out" : "tuning", small[h].size(), median(small[h]), worst(small[h]),
-                median(large[h]), worst(large[h]), median(searched[h]), worst(searched[h]),
-                median(eps[h]), worst(eps[h]), median(best_alt[h]), worst(best_alt[h]));
+                h ? "held out" : "tuning", small[h].size(), perf::half_median(small[h]), worst(small[h]),
+                perf::half_median(large[h]), worst(large[h]), perf::half_median(searched[h]), worst(searched[h]),
+                perf::half_median(eps[h]), worst(eps[h]), perf::half_median(best_alt[h]), worst(best_alt[h]));
   }
   return 0;
 }
