@@ -12,8 +12,11 @@
 //                  [coverage=SIGMAS] [from_first=0|1] [tangential=T] [bend=MM] [bend_lambda=L]
 //                  [wide=MM] [wide_bend=MM] [prefer_wide=MM] [prefer_wide_sigma=R] [disagreement=K]
 //                  [wide_disagreement=K] [wide_pairs=N] [field_gain=G]
-//                  [reg_sigma=MM] [rigid_w=W] [rigid_iter=N]
+//                  [reg_sigma=MM] [rigid_w=W] [rigid_iter=N] [family=dome|lobes] [first=SEED]
+//                  [rigid_planes=0|1]
 //   (half: the tuning (0) or held-out (1) half alone; bend: DReg's bending stage, 0 off;
+//    family: which generator makes the tissue (family.hpp; lobes: the second family, made another
+//    way, for checking what was chosen on the first); first: the first member's seed (1);
 //    rigid_w / rigid_iter: the outlier weight and iteration cap of DReg's rigid stage, which the
 //    rigid-only column uses too)
 //   (unset: UpdateOptions{}, the defaults the server uses)
@@ -54,7 +57,7 @@ using perf::half_median;
 Row run_member(const phantom::Member& m, const fixture::UpdateOptions& uo) {
   Row r;
   r.held_out = m.spec.held_out;
-  r.deformed = m.spec.bend_mm > 0 || !m.spec.pushes.empty() || m.spec.twist_deg != 0;
+  r.deformed = m.spec.deformed();
   const fixture::AprioriModel model = perf::member_model(m);
   const auto t0 = std::chrono::steady_clock::now();
   const fixture::FixtureVersion v = fixture::update_fixture(model, m.scan, 1, uo);
@@ -124,13 +127,18 @@ int main(int argc, char** argv) {
   int members = 24;
   int only = 0;  // one seed alone (0: every member)
   int half = -1;  // 0: the tuning half alone, 1: the held-out half alone
+  phantom::FamilyKind kind = phantom::FamilyKind::dome;
+  std::uint64_t first = 1;
   fixture::UpdateOptions uo;
   for (int i = 1; i < argc; ++i) {  // key=value: members, beta, lambda, w, coverage
     const std::string a = argv[i];
     const auto eq = a.find('=');
     const std::string k = a.substr(0, eq);
     const double v = eq == std::string::npos ? 0.0 : std::atof(a.c_str() + eq + 1);
-    if (k == "members") members = static_cast<int>(v);
+    if (k == "family" && (a.substr(eq + 1) == "dome" || a.substr(eq + 1) == "lobes"))
+      kind = a.substr(eq + 1) == "lobes" ? phantom::FamilyKind::lobes : phantom::FamilyKind::dome;
+    else if (k == "first" && v >= 1) first = static_cast<std::uint64_t>(v);
+    else if (k == "members") members = static_cast<int>(v);
     else if (k == "beta") uo.dreg.beta_mm = v;
     else if (k == "lambda") uo.dreg.lambda = v;
     else if (k == "w") uo.dreg.w = v;
@@ -147,6 +155,7 @@ int main(int argc, char** argv) {
     else if (k == "prefer_wide_sigma") uo.prefer_wide_sigma_ratio = v;
     else if (k == "wide_pairs") uo.wide_max_pairs = v;
     else if (k == "field_gain") uo.field_min_gain = v;
+    else if (k == "rigid_planes") uo.rigid_to_planes = v != 0.0;
     else if (k == "reg_sigma") uo.dreg.regularization_sigma_mm = v;
     else if (k == "rigid_w") uo.dreg.rigid.w = v;
     else if (k == "rigid_iter") uo.dreg.rigid.max_iterations = static_cast<int>(v);
@@ -157,10 +166,11 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("phantom_family: %d members, β = %.1f mm (wide %.1f mm bending %.0f mm, kept above "
+  std::printf("phantom_family: %d members of the %s family from seed %llu, β = %.1f mm (wide %.1f mm bending %.0f mm, kept above "
               "%.2f mm apart), λ = %.1f, w = %.2f, coverage %.1f σ, tangential %.2f, bending stage "
               "%.0f mm (λ %.2f), disagreement ×%.1f\n\n",
-              members, uo.dreg.beta_mm, uo.wide_beta_mm, uo.wide_bend_beta_mm,
+              members, phantom::to_string(kind), static_cast<unsigned long long>(first),
+              uo.dreg.beta_mm, uo.wide_beta_mm, uo.wide_bend_beta_mm,
               uo.prefer_wide_above_mm, uo.dreg.lambda,
               uo.dreg.w, uo.dreg.coverage_sigmas, uo.dreg.tangential_weight, uo.dreg.bend_beta_mm,
               uo.dreg.bend_lambda, uo.confidence.disagreement);
@@ -168,7 +178,7 @@ int main(int argc, char** argv) {
               "surface RMS mm | rigid eps_o mm | field kept | update s | iterations | final σ mm | confidence RMS mm | "
               "its Spearman |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   std::vector<Row> rows;
-  for (const phantom::MemberSpec& s : phantom::family_specs(members)) {
+  for (const phantom::MemberSpec& s : phantom::family_specs(members, first, kind)) {
     if (only > 0 && s.seed != static_cast<std::uint64_t>(only)) continue;
     if (half >= 0 && s.held_out != (half == 1)) continue;
     const phantom::Member m = phantom::make_member(s);

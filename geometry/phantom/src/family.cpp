@@ -9,6 +9,7 @@
 
 #include "vfreg/geometry/primitives.hpp"
 #include "vfreg/geometry/sampling.hpp"
+#include "lobes.hpp"
 #include "scan_noise.hpp"
 
 namespace vfreg::phantom {
@@ -18,6 +19,7 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kDeg = kPi / 180.0;
 
 double organ_height(const MemberSpec& s, double x, double y) {
+  if (s.kind == FamilyKind::lobes) return detail::lobes_height(s.lobes, x, y);
   return s.dome_mm * std::exp(-(x * x / (2.0 * s.dome_sx_mm * s.dome_sx_mm) +
                                 y * y / (2.0 * s.dome_sy_mm * s.dome_sy_mm))) +
          s.ripple_mm * std::sin(x / s.ripple_px_mm + s.ripple_phase) * std::cos(y / s.ripple_py_mm) +
@@ -66,6 +68,7 @@ bool mask(const MemberSpec& s, const Box& b, double x, double y) {
 }
 
 Vec3 deform_point(const MemberSpec& s, const geometry::Similarity& rigid, const Vec3& p) {
+  if (s.kind == FamilyKind::lobes) return rigid.apply(detail::lobes_deform(s.lobes, p));
   Vec3 q = p;
   const double u = p.x() * std::cos(s.bend_axis_deg * kDeg) + p.y() * std::sin(s.bend_axis_deg * kDeg) -
                    s.bend_centre_mm;
@@ -123,6 +126,7 @@ const char* to_string(ExplorePattern p) { return p == ExplorePattern::raster ? "
 const char* to_string(CurveRoute r) {
   return r == CurveRoute::explored ? "explored" : r == CurveRoute::crosses_hole ? "hole" : "runs-out";
 }
+const char* to_string(FamilyKind k) { return k == FamilyKind::dome ? "dome" : "lobes"; }
 const char* to_string(ModelSampling s) {
   return s == ModelSampling::even ? "even" : s == ModelSampling::random ? "random" : "vertices";
 }
@@ -134,14 +138,25 @@ std::string MemberSpec::describe() const {
   if (pattern == ExplorePattern::raster) o << " " << line_spacing_mm << "mm";
   else o << " " << patches.size() << "x";
   o << (hole_r_mm > 0 ? " hole" : "") << (strip_edge >= 0 ? " strip" : "") << ", curve "
-    << to_string(route) << ", bend " << bend_mm << ", " << pushes.size() << " push"
-    << (twist_deg != 0 ? ", twist" : "") << ", " << rotation_deg << "°/" << translation_mm
+    << to_string(route);
+  if (kind == FamilyKind::lobes)
+    o << ", " << lobes.lobes.size() << " lobes, fold " << lobes.fold_deg << "°, "
+      << lobes.presses.size() << " press" << (lobes.stretch != 0 ? ", stretch" : "");
+  else
+    o << ", bend " << bend_mm << ", " << pushes.size() << " push" << (twist_deg != 0 ? ", twist" : "");
+  o << ", " << rotation_deg << "°/" << translation_mm
     << "mm, noise " << noise_mm << ", out " << outlier_fraction << ", " << to_string(sampling)
     << (model_normals ? "" : " no-n") << (scan_normals ? "" : ", scan no-n");
   return o.str();
 }
 
-std::vector<MemberSpec> family_specs(int count, std::uint64_t first_seed) {
+bool MemberSpec::deformed() const {
+  if (kind == FamilyKind::lobes)
+    return lobes.fold_deg != 0.0 || !lobes.presses.empty() || lobes.stretch != 0.0;
+  return bend_mm > 0.0 || !pushes.empty() || twist_deg != 0.0;
+}
+
+std::vector<MemberSpec> family_specs(int count, std::uint64_t first_seed, FamilyKind kind) {
   if (count < 2) throw std::invalid_argument("family_specs: at least 2 members");
   std::vector<MemberSpec> out;
   for (int i = 0; i < count; ++i) {
@@ -234,7 +249,8 @@ std::vector<MemberSpec> family_specs(int count, std::uint64_t first_seed) {
         s.box_x0 = std::max(-hx, s.box_x0 - 1.0);
       }
     }
-    if (u(rng) < 0.2) {  // no deformation at all: rigid motion only
+    const bool deformed = u(rng) >= 0.2;  // else no deformation at all: rigid motion only
+    if (!deformed) {
       s.bend_mm = 0.0;
     } else {
       s.bend_mm = in(0, 8);
@@ -249,6 +265,12 @@ std::vector<MemberSpec> family_specs(int count, std::uint64_t first_seed) {
     s.translation_dir = Vec3(in(-1, 1), in(-1, 1), in(-1, 1));
     if (s.translation_dir.norm() < 1e-3) s.translation_dir = Vec3::UnitX();
     s.noise_mm = in(0.1, 0.5), s.outlier_fraction = in(0.0, 0.15);
+    if (kind == FamilyKind::lobes) {  // the second family's organ and deformation, its own stream
+      std::mt19937_64 lobes_rng(s.seed * 0xD1B54A32D192ED03ULL + 777);
+      s.kind = kind;
+      s.lobes = detail::draw_lobes(s.size_x_mm, s.size_y_mm, deformed, lobes_rng);
+      s.bend_mm = 0.0, s.pushes.clear(), s.twist_deg = 0.0;
+    }
     out.push_back(std::move(s));
   }
   return out;

@@ -168,6 +168,28 @@ DeformableStart bend_start(const PointSet& X, const PointSet& Y, const Deformabl
   return start;
 }
 
+RegistrationResult refine_rigid_start(const PointSet& X, const PointSet& Y,
+                                      const DeformableOptions& o, const DeformableStart& start) {
+  check(o);
+  const RegistrationResult& aligned = start.aligned;
+  if (aligned.stats.termination == Termination::cancelled || start.bent || Y.size() < 3)
+    return aligned;
+  check_start(start, Y, "refine_rigid_start");
+  RigidOptions ro = o.rigid;
+  ro.backend = o.backend;
+  ro.scale = false;
+  ro.sigma2 = aligned.stats.sigma2;  // on from where the start's EM ended
+  ro.centroid_weights = start.cover;
+  ro.moving_normals = moved_normals(Y, aligned);
+  relay(o, start.done, ro.progress, "rigid, to planes");
+  RegistrationResult r = register_rigid(X.points, aligned.moved, ro);
+  if (r.stats.termination == Termination::cancelled) return aligned;
+  r.transform = chain(aligned.transform, r.transform);
+  r.stats.add_work(aligned.stats);
+  r.stats.seconds_total += aligned.stats.seconds_total;
+  return r;
+}
+
 RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
                                        const DeformableOptions& o) {
   return register_deformable(X, Y, o, deformable_start(X, Y, o));

@@ -1,6 +1,7 @@
 #include "procrustes.hpp"
 
 #include <Eigen/SVD>
+#include <algorithm>
 
 namespace vfreg::registration::detail {
 
@@ -25,6 +26,41 @@ Procrustes procrustes(const Moments& m, bool scale) {
   p.S.s = scale && p.yPy > 0.0 ? p.trAR / p.yPy : 1.0;
   p.S.t = m.mu_x - p.S.s * (p.S.R * m.mu_y);
   return p;
+}
+
+geometry::Similarity plane_refine(const EStepResult& e, const Points& Y, const Points& normals,
+                                  geometry::Similarity S, int steps, double damping) {
+  using Vec6 = Eigen::Matrix<double, 6, 1>;
+  using Mat6 = Eigen::Matrix<double, 6, 6>;
+  const double floor = 1e-12 * std::max(e.Np, 1e-300);
+  for (int step = 0; step < steps; ++step) {
+    const Points T = S.apply(Y);
+    const geometry::Vec3 c = (T.transpose() * e.P1) / std::max(e.Np, 1e-300);
+    Mat6 H = Mat6::Zero();
+    Vec6 g = Vec6::Zero();
+    for (Eigen::Index m = 0; m < Y.rows(); ++m) {
+      const double p = e.P1[m];
+      const geometry::Vec3 n0 = normals.row(m).transpose();
+      if (!(p > floor) || n0.squaredNorm() < 0.25) continue;
+      const geometry::Vec3 n = S.R * n0.normalized(), y = T.row(m).transpose();
+      const double r = n.dot(e.PX.row(m).transpose() / p - y);
+      Vec6 J;
+      J << (y - c).cross(n), n;
+      H.selfadjointView<Eigen::Lower>().rankUpdate(J, p);
+      g += p * r * J;
+    }
+    H = H.selfadjointView<Eigen::Lower>();
+    const double mu = damping * H.trace() / 6.0;
+    if (!(mu > 0.0)) break;  // nothing to fit
+    const Vec6 d = (H + mu * Mat6::Identity()).ldlt().solve(g);
+    if (!d.allFinite()) break;
+    const geometry::Vec3 w = d.head<3>();
+    geometry::Similarity delta;  // x ↦ R_w·(x − c) + c + t
+    delta.R = w.norm() > 0.0 ? geometry::rotation_about(w, w.norm()) : geometry::Mat3::Identity();
+    delta.t = c + d.tail<3>() - delta.R * c;
+    S = delta.compose(S);
+  }
+  return S;
 }
 
 geometry::Similarity denormalize(const geometry::Similarity& s, const geometry::Normalization& n) {

@@ -32,20 +32,35 @@ RegistrationResult finish(const detail::Frame& frame, const Points& Y, const Com
 RegistrationResult register_rigid(const Points& X, const Points& Y, const RigidOptions& o) {
   const long long t0 = detail::now_ns();
   detail::validate(X, Y, o, "register_rigid");
+  if (o.moving_normals.rows() != 0 &&
+      (o.moving_normals.rows() != Y.rows() || !o.moving_normals.allFinite()))
+    throw RegistrationError(RegistrationError::Kind::invalid_input,
+                            "register_rigid: " + std::to_string(o.moving_normals.rows()) +
+                                " moving normals for " + std::to_string(Y.rows()) +
+                                " moving points (need one finite normal per point)");
+  const bool to_planes = o.moving_normals.rows() != 0 && !o.scale;
   const detail::Frame frame = detail::make_frame(X, Y, o.normalize);
   RegistrationStats stats;
   stats.solver = "rigid";
   geometry::Similarity S;
   detail::EmState state{frame.Y, detail::starting_sigma2(frame, o), {}};
   stats.seconds_setup = detail::seconds_since(t0);
-  const detail::PhaseFactory factory = [&](const Points& Yp, bool) {
+  const detail::PhaseFactory factory = [&](const Points& Yp, bool coarse) {
     detail::Phase phase;
-    phase.mstep = [&, Yp](const Points& X, const EStepResult& e, Points& T, double&) {
+    const bool planes = to_planes && !coarse && Yp.rows() == Y.rows();
+    phase.mstep = [&, Yp, planes](const Points& X, const EStepResult& e, Points& T, double&) {
       const Moments m = moments(X, Yp, e);
       const detail::Procrustes p = detail::procrustes(m, o.scale);  // Fig. 2
       S = p.S;
+      if (!planes) {
+        T = S.apply(Yp);
+        return (m.xPx - 2.0 * S.s * p.trAR + S.s * S.s * p.yPy) / (e.Np * 3.0);
+      }
+      S = detail::plane_refine(e, Yp, o.moving_normals, S);
       T = S.apply(Yp);
-      return (m.xPx - 2.0 * S.s * p.trAR + S.s * S.s * p.yPy) / (e.Np * 3.0);
+      const double xPx = (X.rowwise().squaredNorm().transpose() * e.Pt1)(0);
+      const double tPt = (T.rowwise().squaredNorm().transpose() * e.P1)(0);
+      return (xPx - 2.0 * (e.PX.array() * T.array()).sum() + tPt) / (e.Np * 3.0);
     };
     phase.carry = [&](const Points& Yall) { return S.apply(Yall); };
     return phase;

@@ -274,5 +274,47 @@ TEST(Deformable, RejectsBadOptions) {
   EXPECT_NO_THROW(deformable_start(f.ph.exploration, f.Pa, off));
 }
 
+
+// An undeformed member of the second family (seed 7: smooth lobes, patches over half the organ,
+// 14 % outliers, 0.44 mm noise): CPD's point-to-point rigid stage holds the scan's points to
+// where the model's samples lie and ends about 1 mm along the surface from the true pose; the
+// point-to-plane refinement of that start comes back by more than half of it. Known answer: the
+// member's true map (a rigid motion).
+TEST(Deformable, RefiningTheRigidStartToPlanesUndoesItsSlideOnUndeformedTissue) {
+  const phantom::Member m =
+      phantom::make_member(phantom::family_specs(24, 1, phantom::FamilyKind::lobes)[6]);
+  ASSERT_EQ(m.spec.seed, 7u);
+  ASSERT_FALSE(m.spec.deformed());
+  const Points truth = m.deform(m.model_points.points);
+  auto rms = [&](const Points& moved) {
+    return std::sqrt((moved - truth).rowwise().squaredNorm().mean());
+  };
+  std::vector<std::string> stages;
+  DeformableOptions o;
+  const DeformableStart start = deformable_start(m.scan, m.model_points, o);
+  o.progress = [&](const IterationInfo& i) {
+    if (stages.empty() || stages.back() != i.stage) stages.emplace_back(i.stage);
+    return true;
+  };
+  const RegistrationResult refined = refine_rigid_start(m.scan, m.model_points, o, start);
+  EXPECT_EQ(stages, std::vector<std::string>{"rigid, to planes"});
+  EXPECT_EQ(refined.transform.kind(), "rigid+rigid");  // the start's pass, then this one
+  EXPECT_LT((refined.transform.apply(m.model_points.points) - refined.moved).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_GT(refined.stats.iterations, start.aligned.stats.iterations);  // the start's pass counted
+  const double before = rms(start.aligned.moved), after = rms(refined.moved);
+  std::printf("model points against the truth: start %.3f mm, refined %.3f mm\n", before, after);
+  EXPECT_LT(after, 0.6);  // measured 0.47 (start 1.14)
+  EXPECT_LT(after, 0.6 * before);
+  // A bent start is left as it is; a start of another moving set is refused.
+  o.progress = nullptr;
+  o.bend_beta_mm = 200.0;
+  const DeformableStart bent = bend_start(m.scan, m.model_points, o, start);
+  ASSERT_TRUE(bent.bent);
+  EXPECT_EQ(refine_rigid_start(m.scan, m.model_points, o, bent).moved, bent.aligned.moved);
+  geometry::PointSet fewer;
+  fewer.points = m.model_points.points.topRows(50);
+  EXPECT_THROW(refine_rigid_start(m.scan, fewer, {}, start), RegistrationError);
+}
+
 }  // namespace
 }  // namespace vfreg::registration

@@ -9,6 +9,14 @@
 // (even, random, the mesh's vertices) and whether the model and the scan carry normals. Every
 // ground truth is kept: the true map, the deformed curve, which curve samples and model points lie
 // in explored tissue. Members with odd seeds form the held-out half.
+//
+// A second family (FamilyKind::lobes) makes the organ and its deformation another way, so that a
+// default chosen on the first can be checked on tissue it was not made like: Gaussian lobes over a
+// cylindrical curl instead of a dome, ripple and saddle; a fold of one side about a hinge line
+// (a rotation, so the tissue also moves along itself), presses along the surface's own normal
+// with a sideways drag on a compact support, and an in-plane stretch, instead of a droop, dents
+// and a twist all along the model's z. The exploration, the curve, the rigid motion and the
+// measurement are drawn as in the first family (the same seed gives the same ones).
 
 #include <cstdint>
 #include <string>
@@ -33,11 +41,40 @@ struct Push {
   double depth_mm = 2.0;
 };
 
+// Which generator made the organ's shape and its deformation.
+enum class FamilyKind { dome, lobes };
+
+// The second family's organ and deformation (model frame, mm).
+struct Lobe {
+  double x = 0.0, y = 0.0;            // centre
+  double sx_mm = 15.0, sy_mm = 10.0;  // σ along its own axes
+  double angle_deg = 0.0;             // its x axis against the model's
+  double height_mm = 8.0;             // negative: a hollow
+};
+struct Press {  // along the undeformed surface's inward normal, with a drag in the model's XY
+  double x = 0.0, y = 0.0;
+  double radius_mm = 20.0;  // support of the Wendland C2 profile (1 − r/R)⁴(1 + 4r/R)
+  double depth_mm = 2.0;
+  double drag_x_mm = 0.0, drag_y_mm = 0.0;
+};
+struct LobesSpec {
+  std::vector<Lobe> lobes;
+  double curl_per_mm = 0.0, curl_axis_deg = 0.0;  // z −= curl·v²/2, v along that axis
+  // The side at u = (x, y)·axis − offset > 0 turns down about the hinge line (u = 0 at the
+  // surface's height where it crosses the axis) by fold_deg·(1 + tanh(u / fold_width_mm)) / 2;
+  // the other side stays.
+  double fold_deg = 0.0, fold_axis_deg = 0.0, fold_offset_mm = 0.0, fold_width_mm = 8.0;
+  std::vector<Press> presses;
+  double stretch = 0.0, stretch_axis_deg = 0.0;  // in-plane: p += stretch·(p·b)·b
+};
+
 struct MemberSpec {
   int index = 0;
+  FamilyKind kind = FamilyKind::dome;
   std::uint64_t seed = 1;
   bool held_out = false;
-  // The organ: a dome, a ripple and a saddle over size_x × size_y (mm).
+  // The organ: a dome, a ripple and a saddle over size_x × size_y (mm); for `lobes`, `lobes`'
+  // shape over the same extent (the dome's fields unused).
   double size_x_mm = 80.0, size_y_mm = 60.0;
   double dome_mm = 12.0, dome_sx_mm = 24.0, dome_sy_mm = 17.0;
   double ripple_mm = 4.0, ripple_px_mm = 6.0, ripple_py_mm = 7.0, ripple_phase = 0.0;
@@ -51,7 +88,8 @@ struct MemberSpec {
   int strip_edge = -1;         // -1 none; 0..3: x0, x1, y0, y1 side of the explored area
   double strip_mm = 0.0;
   CurveRoute route = CurveRoute::explored;
-  // The deformation, then the rigid motion.
+  // The deformation (for `lobes`: `lobes`' fold, presses and stretch; these unused), then the
+  // rigid motion.
   double bend_mm = 3.0;
   double bend_axis_deg = 0.0;  // in the model's XY
   double bend_centre_mm = 0.0; // where the crease lies along that axis (the family keeps it at 0)
@@ -63,8 +101,10 @@ struct MemberSpec {
   double noise_mm = 0.3, outlier_fraction = 0.05, normal_noise_deg = 3.0;
   ModelSampling sampling = ModelSampling::even;
   bool model_normals = true, scan_normals = true;
+  LobesSpec lobes;  // kind == lobes: the organ and its deformation
 
   std::string describe() const;  // one line: the values that vary
+  bool deformed() const;         // anything but the rigid motion moves the tissue
 };
 
 struct Member {
@@ -90,12 +130,16 @@ struct Member {
 };
 
 // `count` members (at least 2), seeds first_seed, first_seed + 1, …; odd seeds are held out.
-std::vector<MemberSpec> family_specs(int count = 24, std::uint64_t first_seed = 1);
+// Both kinds draw the exploration, curve route, rigid motion and measurement alike for a seed, and
+// leave the same members undeformed.
+std::vector<MemberSpec> family_specs(int count = 24, std::uint64_t first_seed = 1,
+                                     FamilyKind kind = FamilyKind::dome);
 // Throws std::invalid_argument for a spec whose exploration leaves fewer than 100 points.
 Member make_member(const MemberSpec& spec);
 
 const char* to_string(ExplorePattern p);
 const char* to_string(CurveRoute r);
 const char* to_string(ModelSampling s);
+const char* to_string(FamilyKind k);
 
 }  // namespace vfreg::phantom

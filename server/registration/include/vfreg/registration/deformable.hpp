@@ -86,6 +86,19 @@ DeformableStart deformable_start(const PointSet& X, const PointSet& Y,
 DeformableStart bend_start(const PointSet& X, const PointSet& Y, const DeformableOptions& options,
                            DeformableStart start);
 
+// The start's rigid pose refined as a rigid fit of undeformed tissue: its rigid stage again,
+// from its pose, σ² and coverage weights, with point-to-plane M-steps (RigidOptions::
+// moving_normals: Y's normals, or normals estimated from the moved points, as the nonrigid stage
+// takes them). CPD's point-to-point pulls hold a sparse scan's lines to wherever the model's
+// samples lie, and on smooth tissue that pins the pose along the surface by up to a millimetre
+// even where nothing deformed (RESULTS.md, "Phantom family, ninth part"). The result's transform
+// chains the start's; its stats are the refinement's with the start's last pass's work added.
+// Returns the start's alignment as it is for a bent or cancelled start, or one cancelled here.
+// fixture/update.cpp uses it for the version where the field does not pay.
+RegistrationResult refine_rigid_start(const PointSet& X, const PointSet& Y,
+                                      const DeformableOptions& options,
+                                      const DeformableStart& start);
+
 // The nonrigid stage from `start` (made by deformable_start on the same X and Y).
 RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
                                        const DeformableOptions& options,

@@ -56,6 +56,11 @@ struct CommonOptions {
 
 struct RigidOptions : CommonOptions {
   bool scale = false;  // also estimate an isotropic scale s
+  // One normal per moving point (any sign): on the full sets (the coarse levels stay as published)
+  // each M-step refines Procrustes' rotation and shift toward the point-to-plane fit of the
+  // centroids to their data, so that a sparse scan's lines do not pin the pose along the surface
+  // by where the model's samples happen to lie. Ignored with `scale`. Empty: CPD as published.
+  Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> moving_normals;
 };
 
 struct AffineOptions : CommonOptions {};
