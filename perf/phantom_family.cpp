@@ -13,7 +13,7 @@
 //                  [wide=MM] [wide_bend=MM] [prefer_wide=MM] [prefer_wide_sigma=R] [disagreement=K]
 //                  [wide_disagreement=K] [wide_pairs=N] [field_gain=G]
 //                  [reg_sigma=MM] [rigid_w=W] [rigid_iter=N] [family=dome|lobes] [first=SEED]
-//                  [rigid_planes=0|1]
+//                  [rigid_planes=0|1] [rigid_disagreement=K]
 //   (half: the tuning (0) or held-out (1) half alone; bend: DReg's bending stage, 0 off;
 //    family: which generator makes the tissue (family.hpp; lobes: the second family, made another
 //    way, for checking what was chosen on the first); first: the first member's seed (1);
@@ -161,6 +161,7 @@ int main(int argc, char** argv) {
     else if (k == "rigid_iter") uo.dreg.rigid.max_iterations = static_cast<int>(v);
     else if (k == "disagreement") uo.confidence.disagreement = v;
     else if (k == "wide_disagreement") uo.wide_kept_disagreement = v;
+    else if (k == "rigid_disagreement") uo.rigid_kept_disagreement = v;
     else {
       std::fprintf(stderr, "phantom_family: unknown argument %s\n", a.c_str());
       return 2;
