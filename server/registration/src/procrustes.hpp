@@ -27,8 +27,8 @@ Procrustes procrustes(const Moments& m, bool scale);
 // The rigid motion of S refined toward the point-to-plane fit of Y's centroids to their data:
 // Gauss–Newton steps on Σ_m P1_m·(n_m·(x̄_m − S(y_m)))², x̄_m = PX_m / P1_m, with n_m Y's normal
 // turned by S (its sign does not matter). Each step is damped toward where it starts by `damping`
-// × the mean curvature of the fit, so that a direction the surface does not pin (a slide along a
-// plane) stays where the step began. Centroids without weight or a usable normal (|n|² < 1/4)
+// × the mean eigenvalue of its Gauss–Newton matrix, so that a direction the surface does not pin
+// (a slide along a plane) stays where the step began. Centroids without weight or a usable normal (|n|² < 1/4)
 // do not count. S's scale is kept.
 geometry::Similarity plane_refine(const EStepResult& e, const Points& Y, const Points& normals,
                                   geometry::Similarity S, int steps = 3, double damping = 1e-3);
