@@ -1,8 +1,9 @@
 // A Table 1 of the paper in simulation: the VF curve error ε_o (eq. 5) after the full section-4
 // pipeline (a-priori model from the laser scan, then the update), for a robot exploration and for
 // a dense laser scan of the deformed phantom, over deformation sizes and noise levels.
-// Usage: table1 [seeds] [bend=MM] [bend_lambda=L] [row=N]
-//   (bend, bend_lambda: DReg's bending stage for T1 and T2, unset: the defaults; row: that row alone)
+// Usage: table1 [seeds] [bend=MM] [bend_lambda=L] [row=N] [coverage=SIGMAS] [update_coverage=SIGMAS]
+//   (bend, bend_lambda: DReg's bending stage for T1 and T2, unset: the defaults; row: that row alone;
+//    coverage: DReg's coverage radius for T1 and T2, update_coverage: for T2 alone)
 #include <cstdio>
 #include <cstdlib>
 #include <string>
@@ -27,6 +28,8 @@ int main(int argc, char** argv) {
     if (k == "bend") mo.dreg.bend_beta_mm = uo.dreg.bend_beta_mm = v;
     else if (k == "bend_lambda") mo.dreg.bend_lambda = uo.dreg.bend_lambda = v;
     else if (k == "row") only_row = static_cast<int>(v);
+    else if (k == "coverage") mo.dreg.coverage_sigmas = uo.dreg.coverage_sigmas = v;
+    else if (k == "update_coverage") uo.dreg.coverage_sigmas = v;
     else {
       std::fprintf(stderr, "table1: unknown argument %s\n", a.c_str());
       return 2;
