@@ -104,8 +104,12 @@ TEST(RtThread, RunsTasksAtTheirDividers) {
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   t.stop();
   const auto c1 = s1.cycles.load(), c3 = s3.cycles.load();
-  EXPECT_GT(c1 + s1.overruns.load(), 500u);  // 600 ms at 1 kHz, less what a stall skipped
-  EXPECT_NEAR(static_cast<double>(c1 + s1.overruns.load()) / (c3 + s3.overruns.load()), 3.0, 0.1);
+  const auto o1 = s1.overruns.load(), o3 = s3.overruns.load();
+  EXPECT_GT(c1 + o1, 500u);  // 600 ms at 1 kHz, less what a stall skipped
+  // The cycles run, in the dividers' ratio: a stall skips both tasks' cycles in proportion. (Their
+  // overruns also count a cycle that ran but ended late, so adding them would count it twice.)
+  EXPECT_NEAR(static_cast<double>(c1) / static_cast<double>(c3), 3.0, 0.1)
+      << c1 << " and " << c3 << " cycles, " << o1 << " and " << o3 << " overruns";
   EXPECT_DOUBLE_EQ(third.last_dt, 0.003);
   EXPECT_EQ(s1.lateness.count(), c1);
   EXPECT_THROW(t.add(&every, &s1), std::logic_error);
