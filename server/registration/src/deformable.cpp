@@ -55,6 +55,12 @@ Points moved_normals(const PointSet& Y, const RegistrationResult& aligned) {
   return n;
 }
 
+// Y's normals where `start` put it: the ones the start keeps, or found again for a start made
+// elsewhere (an older or hand-made DeformableStart).
+Points start_normals(const PointSet& Y, const DeformableStart& start) {
+  return start.normals.rows() == Y.size() ? start.normals : moved_normals(Y, start.aligned);
+}
+
 // The mean of the unit normals, weighted by `cover` (empty: all 1); its length says how flat the
 // set is: 1 for a plane, 1/2 for a hemisphere, about 0 for a closed surface.
 Eigen::RowVector3d mean_normal(const Points& normals, const Eigen::VectorXd& cover) {
@@ -136,6 +142,8 @@ DeformableStart deformable_start(const PointSet& X, const PointSet& Y, const Def
     }
   }
   start.done.add_work(aligned.stats);
+  if (aligned.stats.termination != Termination::cancelled && Y.size() >= 3)
+    start.normals = moved_normals(Y, aligned);
   start.seconds = detail::seconds_since(t0);
   return bend_start(X, Y, o, std::move(start));  // as it is where no bending stage runs
 }
@@ -149,7 +157,7 @@ DeformableStart bend_start(const PointSet& X, const PointSet& Y, const Deformabl
       Y.size() < 3)
     return start;
   check_start(start, Y, "bend_start");
-  const Eigen::RowVector3d up = mean_normal(moved_normals(Y, aligned), start.cover);
+  const Eigen::RowVector3d up = mean_normal(start_normals(Y, start), start.cover);
   if (!(up.norm() >= o.bend_min_flatness && up.norm() > 0.0)) return start;
   // The bending stage: pulls along the patch's normal only, a wide field, its own rigid part.
   const detail::Frame frame = detail::make_frame(X.points, aligned.moved, true);
@@ -162,6 +170,7 @@ DeformableStart bend_start(const PointSet& X, const PointSet& Y, const Deformabl
   RegistrationResult bent = register_nonrigid(X.points, aligned.moved, bo);
   bent.transform = chain(aligned.transform, bent.transform);
   aligned = std::move(bent);
+  start.normals = moved_normals(Y, aligned);  // the bending stage's rigid part turned them
   start.bent = true;
   start.done.add_work(aligned.stats);
   start.seconds += detail::seconds_since(t0);
@@ -180,7 +189,7 @@ RegistrationResult refine_rigid_start(const PointSet& X, const PointSet& Y,
   ro.scale = false;
   ro.sigma2 = aligned.stats.sigma2;  // on from where the start's EM ended
   ro.centroid_weights = start.cover;
-  ro.moving_normals = moved_normals(Y, aligned);
+  ro.moving_normals = start_normals(Y, start);
   relay(o, start.done, ro.progress, "rigid, to planes");
   RegistrationResult r = register_rigid(X.points, aligned.moved, ro);
   if (r.stats.termination == Termination::cancelled) return aligned;
@@ -212,7 +221,7 @@ RegistrationResult register_deformable(const PointSet& X, const PointSet& Y,
   const detail::Frame frame = detail::make_frame(X.points, aligned.moved, true);
   NonrigidOptions no = stage_options(o, frame, aligned.stats.sigma2, start.cover);
   if (start.bent) no.rigid_part = RigidPart::none;  // the bending stage found the pose
-  if (no.tangential_weight < 1.0 && Y.size() >= 3) no.moving_normals = moved_normals(Y, aligned);
+  if (no.tangential_weight < 1.0 && Y.size() >= 3) no.moving_normals = start_normals(Y, start);
   relay(o, done, no.progress, "nonrigid");
   RegistrationResult r = register_nonrigid(X.points, aligned.moved, no);
   r.transform = chain(aligned.transform, r.transform);

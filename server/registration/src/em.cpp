@@ -54,6 +54,19 @@ double seconds_since(long long start_ns) {
   return static_cast<double>(now_ns() - start_ns) * 1e-9;
 }
 
+void check_moving_normals(const Points& normals, Eigen::Index points, const char* who) {
+  if (normals.rows() != 0 && (normals.rows() != points || !normals.allFinite()))
+    bad(std::string(who) + ": " + std::to_string(normals.rows()) + " moving normals for " +
+        std::to_string(points) + " moving points (need one finite normal per point)");
+}
+
+double residual_sigma2(const Points& X, const EStepResult& e, const Points& T) {
+  const double xPx = (X.rowwise().squaredNorm().transpose() * e.Pt1)(0);
+  const double cross = (e.PX.array() * T.array()).sum();
+  const double tPt = (T.rowwise().squaredNorm().transpose() * e.P1)(0);
+  return (xPx - 2.0 * cross + tPt) / (e.Np * 3.0);
+}
+
 void validate(const Points& X, const Points& Y, const CommonOptions& o, const char* who) {
   check_set(X, who, "fixed (X)");
   check_set(Y, who, "moving (Y)");

@@ -18,6 +18,8 @@ struct Frame {
 // Throws RegistrationError for bad sets or options; `who` names the caller in messages.
 void validate(const Points& X, const Points& Y, const CommonOptions& options, const char* who);
 Frame make_frame(const Points& X, const Points& Y, bool normalize);
+// Throws RegistrationError unless `normals` is empty or holds one finite normal per moving point.
+void check_moving_normals(const Points& normals, Eigen::Index points, const char* who);
 // σ² = Σ_mn |x_n − y_m|² / (3·M·N), in O(M + N).
 double initial_sigma2(const Points& X, const Points& Y);
 // The σ² EM starts from (normalized units): the options' σ² if given, else initial_sigma2.
@@ -54,6 +56,9 @@ using PhaseFactory = std::function<Phase(const Points& Y, bool coarse)>;
 // the full sets. TY ends as the last phase's T(Y).
 void run_coarse_to_fine(const Frame& frame, const CommonOptions& options,
                         const PhaseFactory& factory, EmState& state, RegistrationStats& stats);
+
+// The M-step's σ² with the centroids at T: Σ_mn P_mn·|x_n − t_m|² / (3·Σ P), from P1, Pt1, PX.
+double residual_sigma2(const Points& X, const EStepResult& e, const Points& T);
 
 // L_corr with the final TY and σ² (truncated like the E-step when σ is small).
 Correspondences final_correspondences(const Frame& frame, const EmState& state,

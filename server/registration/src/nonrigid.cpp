@@ -72,11 +72,7 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
   }
   if (!(o.tangential_weight >= 0.0 && o.tangential_weight <= 1.0))
     bad("register_nonrigid: tangential_weight must be in [0, 1]");
-  if (o.moving_normals.rows() != 0 &&
-      (o.moving_normals.rows() != Y.rows() || !o.moving_normals.allFinite())) {
-    bad("register_nonrigid: " + std::to_string(o.moving_normals.rows()) + " moving normals for " +
-        std::to_string(Y.rows()) + " points, or not finite");
-  }
+  detail::check_moving_normals(o.moving_normals, Y.rows(), "register_nonrigid");
   const bool to_planes = o.moving_normals.rows() != 0 && o.tangential_weight < 1.0;
 
   const detail::Frame frame = detail::make_frame(X, Y, o.normalize);
@@ -122,10 +118,7 @@ RegistrationResult register_nonrigid(const Points& X, const Points& Y, const Non
         T = S.apply(Points(Yp + field->displacement()));
       }
       regularizer = 0.5 * o.lambda * field->penalty();
-      const double xPx = (X.rowwise().squaredNorm().transpose() * e.Pt1)(0);
-      const double cross = (e.PX.array() * T.array()).sum();
-      const double tPt = (T.rowwise().squaredNorm().transpose() * e.P1)(0);
-      return (xPx - 2.0 * cross + tPt) / (e.Np * 3.0);
+      return detail::residual_sigma2(X, e, T);
     };
     phase.carry = [&](const Points& Yall) {
       const NonrigidStage s = field->stage(geometry::Normalization{});

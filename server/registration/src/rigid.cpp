@@ -32,12 +32,7 @@ RegistrationResult finish(const detail::Frame& frame, const Points& Y, const Com
 RegistrationResult register_rigid(const Points& X, const Points& Y, const RigidOptions& o) {
   const long long t0 = detail::now_ns();
   detail::validate(X, Y, o, "register_rigid");
-  if (o.moving_normals.rows() != 0 &&
-      (o.moving_normals.rows() != Y.rows() || !o.moving_normals.allFinite()))
-    throw RegistrationError(RegistrationError::Kind::invalid_input,
-                            "register_rigid: " + std::to_string(o.moving_normals.rows()) +
-                                " moving normals for " + std::to_string(Y.rows()) +
-                                " moving points (need one finite normal per point)");
+  detail::check_moving_normals(o.moving_normals, Y.rows(), "register_rigid");
   const bool to_planes = o.moving_normals.rows() != 0 && !o.scale;
   const detail::Frame frame = detail::make_frame(X, Y, o.normalize);
   RegistrationStats stats;
@@ -58,9 +53,7 @@ RegistrationResult register_rigid(const Points& X, const Points& Y, const RigidO
       }
       S = detail::plane_refine(e, Yp, o.moving_normals, S);
       T = S.apply(Yp);
-      const double xPx = (X.rowwise().squaredNorm().transpose() * e.Pt1)(0);
-      const double tPt = (T.rowwise().squaredNorm().transpose() * e.P1)(0);
-      return (xPx - 2.0 * (e.PX.array() * T.array()).sum() + tPt) / (e.Np * 3.0);
+      return detail::residual_sigma2(X, e, T);
     };
     phase.carry = [&](const Points& Yall) { return S.apply(Yall); };
     return phase;

@@ -75,6 +75,10 @@ struct DeformableStart {
   Eigen::VectorXd cover;       // per model point: 1 or unexplored_weight; empty: all weigh the same
   RegistrationStats done;      // work of every pass
   bool bent = false;           // the bending stage ran (the nonrigid stage then has no rigid part)
+  // Y's normals where `aligned` put it (its own turned by the rigid stages, or estimated from the
+  // moved points for a bare model), found once for every stage that starts here; empty for a
+  // cancelled start or fewer than 3 points.
+  Points normals;
   double seconds = 0.0;
 };
 DeformableStart deformable_start(const PointSet& X, const PointSet& Y,
