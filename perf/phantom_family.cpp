@@ -13,12 +13,12 @@
 //                  [wide=MM] [wide_bend=MM] [prefer_wide=MM] [prefer_wide_sigma=R] [disagreement=K]
 //                  [wide_disagreement=K] [wide_pairs=N] [field_gain=G]
 //                  [reg_sigma=MM] [rigid_w=W] [rigid_iter=N] [family=dome|lobes] [first=SEED]
-//                  [rigid_planes=0|1] [rigid_disagreement=K]
+//                  [rigid_planes=0|1] [rigid_disagreement=K] [pose=K] [pose_floor=MM]
 //   (half: the tuning (0) or held-out (1) half alone; bend: DReg's bending stage, 0 off;
 //    family: which generator makes the tissue (family.hpp; lobes: the second family, made another
 //    way, for checking what was chosen on the first); first: the first member's seed (1);
 //    rigid_w / rigid_iter: the outlier weight and iteration cap of DReg's rigid stage, which the
-//    rigid-only column uses too)
+//    rigid-only column uses too; pose / pose_floor: the confidence's pose term, ConfidenceOptions)
 //   (unset: UpdateOptions{}, the defaults the server uses)
 
 #include <algorithm>
@@ -163,6 +163,8 @@ int main(int argc, char** argv) {
     else if (k == "disagreement") uo.confidence.disagreement = v;
     else if (k == "wide_disagreement") uo.wide_kept_disagreement = v;
     else if (k == "rigid_disagreement") uo.rigid_kept_disagreement = v;
+    else if (k == "pose") uo.confidence.pose = v;
+    else if (k == "pose_floor") uo.confidence.pose_floor_mm = v;
     else {
       std::fprintf(stderr, "phantom_family: unknown argument %s\n", a.c_str());
       return 2;

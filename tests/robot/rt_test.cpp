@@ -5,6 +5,7 @@
 
 #include <pthread.h>
 
+#include <cmath>
 #include <thread>
 #include <vector>
 
@@ -91,12 +92,25 @@ struct Counter final : rt::CycleTask {
   }
 };
 
+// Records the base tick of every cycle it runs (from the nominal time), into room made before
+// the loop starts: a cycle must not allocate.
+struct TickLog final : rt::CycleTask {
+  explicit TickLog(std::size_t room) : ticks(room) {}
+  std::vector<long> ticks;
+  std::size_t n = 0;
+  double last_dt = 0.0;
+  void cycle(const rt::CycleContext& c) override {
+    if (n < ticks.size()) ticks[n++] = std::lround(c.time_s * 1000.0);
+    last_dt = c.dt_s;
+  }
+};
+
 TEST(RtThread, RunsTasksAtTheirDividers) {
   rt::RtThreadOptions o;
   o.rate_hz = 1000;
   o.realtime = false;
   rt::RtThread t(o);
-  Counter every, third;
+  TickLog every(4000), third(4000);
   rt::LoopStats s1("a", 1000), s3("b", 1000.0 / 3);
   t.add(&every, &s1, 1);
   t.add(&third, &s3, 3, 1);
@@ -104,13 +118,22 @@ TEST(RtThread, RunsTasksAtTheirDividers) {
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   t.stop();
   const auto c1 = s1.cycles.load(), c3 = s3.cycles.load();
-  const auto o1 = s1.overruns.load(), o3 = s3.overruns.load();
-  EXPECT_GT(c1 + o1, 500u);  // 600 ms at 1 kHz, less what a stall skipped
-  // The cycles run, in the dividers' ratio: a stall skips both tasks' cycles in proportion. (Their
-  // overruns also count a cycle that ran but ended late, so adding them would count it twice.)
-  EXPECT_NEAR(static_cast<double>(c1) / static_cast<double>(c3), 3.0, 0.1)
-      << c1 << " and " << c3 << " cycles, " << o1 << " and " << o3 << " overruns";
+  ASSERT_LT(c1, every.ticks.size());
+  EXPECT_EQ(every.n, c1);
+  EXPECT_EQ(third.n, c3);
+  EXPECT_GT(c1 + s1.overruns.load(), 500u);  // 600 ms at 1 kHz: every tick run or counted missed
+  // The divided task ran at exactly the ticks ≡ 1 (mod 3) that the base task ran at. A loaded
+  // machine skips ticks (counted as overruns), so the counts' ratio is 3 only where nothing was
+  // skipped; a skip pattern in step with the divider can take it anywhere. The ticks cannot.
+  std::vector<long> due;
+  for (std::size_t i = 0; i < every.n; ++i) {
+    if (i > 0) EXPECT_GT(every.ticks[i], every.ticks[i - 1]);
+    if (every.ticks[i] % 3 == 1) due.push_back(every.ticks[i]);
+  }
+  EXPECT_EQ(std::vector<long>(third.ticks.begin(), third.ticks.begin() + third.n), due);
+  EXPECT_GT(third.n, 0u);
   EXPECT_DOUBLE_EQ(third.last_dt, 0.003);
+  EXPECT_DOUBLE_EQ(every.last_dt, 0.001);
   EXPECT_EQ(s1.lateness.count(), c1);
   EXPECT_THROW(t.add(&every, &s1), std::logic_error);
 }
