@@ -22,8 +22,13 @@
 // the widest-apart truth whose correction stays within a tolerance (0.1 mm RMS unless set): a
 // search, so its floor is a lower bound on the widest such truth, not the widest itself.
 //
+// The second family (family=lobes) folds one side about a hinge line instead of bending: there
+// the hinge is what moves (LobesSpec::fold_offset_mm), and the search varies the fold's angle,
+// axis, hinge and width, each press's place, support, depth and drag, and the stretch.
+//
 //   phantom_identifiability [members=24] [estimate=0|1] [shift=F] [search=N] [tolerance=MM]
-//   (shift: the crease moved by ±F and ±F/2 of the organ's half-length, 0.5 unless set;
+//                           [family=dome|lobes]
+//   (shift: the crease (the hinge) moved by ±F and ±F/2 of the organ's half-length, 0.5 unless set;
 //    estimate: also run the section 4 pipeline on defaults and measure its curve against each
 //    moved-crease truth, 1 unless set; search: tries per member, 1500 unless set)
 
@@ -79,6 +84,19 @@ double rms(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::sqrt(s / static_cast<double>(v.size()));
 }
 
+// Where the member's crease (dome) or fold's hinge (lobes) lies along its axis, and whether it has
+// one: the bend or fold whose place the alternatives move.
+double crease(const phantom::MemberSpec& s) {
+  return s.kind == phantom::FamilyKind::lobes ? s.lobes.fold_offset_mm : s.bend_centre_mm;
+}
+bool creased(const phantom::MemberSpec& s) {
+  return s.kind == phantom::FamilyKind::lobes ? s.lobes.fold_deg != 0.0 : s.bend_mm > 0.0;
+}
+phantom::MemberSpec crease_moved(phantom::MemberSpec s, double by_mm) {
+  (s.kind == phantom::FamilyKind::lobes ? s.lobes.fold_offset_mm : s.bend_centre_mm) += by_mm;
+  return s;
+}
+
 // What every alternative of a member is measured against, found once per member.
 struct Truth {
   const phantom::Member& member;
@@ -105,7 +123,7 @@ Alternative alternative(const Truth& truth, const phantom::MemberSpec& spec, con
   const phantom::Member& m = truth.member;
   const geometry::MeshClosestPoint& surface = truth.surface;
   Alternative a;
-  a.shift_mm = spec.bend_centre_mm - m.spec.bend_centre_mm;
+  a.shift_mm = crease(spec) - crease(m.spec);
   phantom::Member alt;  // its true map alone: Member::deform reads only the spec
   alt.spec = spec;
   const geometry::Points& here = truth.explored_there;
@@ -143,15 +161,37 @@ Searched search(const Truth& truth, int tries, double tolerance_mm) {
   Searched out{Alternative{}, s};
   for (int t = 0; t < tries; ++t) {
     phantom::MemberSpec c = out.spec;
-    c.bend_mm = std::clamp(c.bend_mm + 0.3 * step(rng), 0.0, 8.0);
-    c.bend_axis_deg = std::clamp(c.bend_axis_deg + 2.0 * step(rng), -30.0, 30.0);
-    c.bend_centre_mm = std::clamp(c.bend_centre_mm + 2.0 * step(rng), -hx / 2, hx / 2);
-    c.twist_deg = std::clamp(c.twist_deg + 0.5 * step(rng), -6.0, 6.0);
-    for (phantom::Push& p : c.pushes) {
-      p.x = std::clamp(p.x + step(rng), -0.7 * hx, 0.7 * hx);
-      p.y = std::clamp(p.y + step(rng), -0.7 * hy, 0.7 * hy);
-      p.width_mm = std::clamp(p.width_mm + step(rng), 10.0, 25.0);
-      p.depth_mm = std::clamp(p.depth_mm + 0.2 * step(rng), 1.0, 4.0);
+    if (c.kind == phantom::FamilyKind::lobes) {  // the ranges of detail::draw_lobes
+      phantom::LobesSpec& l = c.lobes;
+      if (l.fold_deg != 0.0) {
+        l.fold_deg = std::clamp(l.fold_deg + 0.3 * step(rng), 2.0, 12.0);
+        l.fold_axis_deg += 2.0 * step(rng);
+        l.fold_offset_mm = std::clamp(l.fold_offset_mm + 2.0 * step(rng), -hx / 2, hx / 2);
+        l.fold_width_mm = std::clamp(l.fold_width_mm + 0.5 * step(rng), 4.0, 12.0);
+      }
+      for (phantom::Press& p : l.presses) {
+        p.x = std::clamp(p.x + step(rng), -0.7 * hx, 0.7 * hx);
+        p.y = std::clamp(p.y + step(rng), -0.7 * hy, 0.7 * hy);
+        p.radius_mm = std::clamp(p.radius_mm + step(rng), 12.0, 35.0);
+        p.depth_mm = std::clamp(p.depth_mm + 0.2 * step(rng), 1.0, 4.0);
+        p.drag_x_mm = std::clamp(p.drag_x_mm + 0.1 * step(rng), -1.0, 1.0);
+        p.drag_y_mm = std::clamp(p.drag_y_mm + 0.1 * step(rng), -1.0, 1.0);
+      }
+      if (l.stretch != 0.0) {
+        l.stretch = std::clamp(l.stretch + 0.001 * step(rng), 0.0, 0.015);
+        l.stretch_axis_deg += 2.0 * step(rng);
+      }
+    } else {
+      c.bend_mm = std::clamp(c.bend_mm + 0.3 * step(rng), 0.0, 8.0);
+      c.bend_axis_deg = std::clamp(c.bend_axis_deg + 2.0 * step(rng), -30.0, 30.0);
+      c.bend_centre_mm = std::clamp(c.bend_centre_mm + 2.0 * step(rng), -hx / 2, hx / 2);
+      c.twist_deg = std::clamp(c.twist_deg + 0.5 * step(rng), -6.0, 6.0);
+      for (phantom::Push& p : c.pushes) {
+        p.x = std::clamp(p.x + step(rng), -0.7 * hx, 0.7 * hx);
+        p.y = std::clamp(p.y + step(rng), -0.7 * hy, 0.7 * hy);
+        p.width_mm = std::clamp(p.width_mm + step(rng), 10.0, 25.0);
+        p.depth_mm = std::clamp(p.depth_mm + 0.2 * step(rng), 1.0, 4.0);
+      }
     }
     const Alternative a = alternative(truth, c, nullptr);
     if (a.correction_rms <= tolerance_mm && a.floor_mm > out.best.floor_mm) out = {a, c};
@@ -165,6 +205,7 @@ int main(int argc, char** argv) {
   int members = 24, tries = 1500;
   bool estimate = true;
   double shift = 0.5, tolerance = 0.1;
+  phantom::FamilyKind kind = phantom::FamilyKind::dome;
   for (int i = 1; i < argc; ++i) {
     const std::string arg = argv[i];
     const auto eq = arg.find('=');
@@ -175,22 +216,27 @@ int main(int argc, char** argv) {
     else if (key == "shift") shift = v;
     else if (key == "search") tries = static_cast<int>(v);
     else if (key == "tolerance") tolerance = v;
+    else if (key == "family" && (arg.substr(eq + 1) == "dome" || arg.substr(eq + 1) == "lobes"))
+      kind = arg.substr(eq + 1) == "lobes" ? phantom::FamilyKind::lobes : phantom::FamilyKind::dome;
     else {
       std::fprintf(stderr, "phantom_identifiability: unknown argument %s\n", arg.c_str());
       return 2;
     }
   }
   const std::vector<double> fractions = {-shift, -shift / 2, shift / 2, shift};
-  std::printf("phantom_identifiability: %d members, the crease moved by ±%.2f and ±%.2f of the "
-              "half-length; a search of %d tries within %.2f mm RMS of correction\n\n| seed | half | "
-              "bend mm | eps_o of the pipeline | per shift: a mm, δ °, correction RMS / max mm, floor mm, "
+  const bool lobes = kind == phantom::FamilyKind::lobes;
+  std::printf("phantom_identifiability: %d members of the %s family, the %s moved by ±%.2f and ±%.2f "
+              "of the half-length; a search of %d tries within %.2f mm RMS of correction\n\n| seed | "
+              "half | %s | eps_o of the pipeline | per shift: a mm, δ °, correction RMS / max mm, floor mm, "
               "pipeline against it mm | floor at ±%.2f | floor at ±%.2f | searched floor (correction "
-              "RMS / max mm; bend, crease, twist moved by) |\n|---|---|---|---|---|---|---|---|\n",
-              members, shift, shift / 2, tries, tolerance, shift / 2, shift);
-  // Per half: the floors at each size of shift (0 where nothing bends), the searched floor, the
+              "RMS / max mm; %s moved by) |\n|---|---|---|---|---|---|---|---|\n",
+              members, phantom::to_string(kind), lobes ? "hinge" : "crease", shift, shift / 2, tries,
+              tolerance, lobes ? "fold °" : "bend mm", shift / 2, shift,
+              lobes ? "fold °, hinge mm, stretch %" : "bend, crease, twist");
+  // Per half: the floors at each size of shift (0 where nothing bends or folds), the searched floor, the
   // pipeline's ε_o and its distance to the nearest crease-moved truth.
   std::vector<double> small[2], large[2], searched[2], eps[2], best_alt[2];
-  for (const phantom::MemberSpec& s : phantom::family_specs(members)) {
+  for (const phantom::MemberSpec& s : phantom::family_specs(members, 1, kind)) {
     const phantom::Member m = phantom::make_member(s);
     const int h = s.held_out ? 1 : 0;
     geometry::Points ours;
@@ -202,10 +248,9 @@ int main(int argc, char** argv) {
     }
     const Truth truth(m);
     double f_small = 0, f_large = 0, nearest = eps_o;
-    std::string cells = s.bend_mm > 0 ? "" : "no bend";
-    for (const double f : s.bend_mm > 0 ? fractions : std::vector<double>{}) {
-      phantom::MemberSpec moved = s;
-      moved.bend_centre_mm += f * s.size_x_mm / 2;
+    std::string cells = creased(s) ? "" : lobes ? "no fold" : "no bend";
+    for (const double f : creased(s) ? fractions : std::vector<double>{}) {
+      const phantom::MemberSpec moved = crease_moved(s, f * s.size_x_mm / 2);
       const Alternative a = alternative(truth, moved, estimate ? &ours : nullptr);
       char cell[160], against[32] = "";
       if (estimate) std::snprintf(against, sizeof against, ", %.3f", a.estimate_mm);
@@ -219,11 +264,18 @@ int main(int argc, char** argv) {
     const Searched found = search(truth, tries, tolerance);
     small[h].push_back(f_small), large[h].push_back(f_large), best_alt[h].push_back(nearest);
     searched[h].push_back(found.best.floor_mm);
-    std::printf("| %llu | %s | %.2f | %.3f | %s | %.3f | %.3f | **%.3f** (%.2f / %.2f; %+.2f mm, %+.1f mm, %+.2f°) |\n",
-                static_cast<unsigned long long>(s.seed), h ? "held out" : "tuning", s.bend_mm, eps_o,
-                cells.c_str(), f_small, f_large, found.best.floor_mm, found.best.correction_rms,
-                found.best.correction_max, found.spec.bend_mm - s.bend_mm,
-                found.spec.bend_centre_mm - s.bend_centre_mm, found.spec.twist_deg - s.twist_deg);
+    char moved_by[96];
+    if (lobes)
+      std::snprintf(moved_by, sizeof moved_by, "%+.2f°, %+.1f mm, %+.3f %%",
+                    found.spec.lobes.fold_deg - s.lobes.fold_deg, crease(found.spec) - crease(s),
+                    100 * (found.spec.lobes.stretch - s.lobes.stretch));
+    else
+      std::snprintf(moved_by, sizeof moved_by, "%+.2f mm, %+.1f mm, %+.2f°", found.spec.bend_mm - s.bend_mm,
+                    crease(found.spec) - crease(s), found.spec.twist_deg - s.twist_deg);
+    std::printf("| %llu | %s | %.2f | %.3f | %s | %.3f | %.3f | **%.3f** (%.2f / %.2f; %s) |\n",
+                static_cast<unsigned long long>(s.seed), h ? "held out" : "tuning",
+                lobes ? s.lobes.fold_deg : s.bend_mm, eps_o, cells.c_str(), f_small, f_large,
+                found.best.floor_mm, found.best.correction_rms, found.best.correction_max, moved_by);
     std::fflush(stdout);
   }
   std::printf("\n| half | members | floor at ±%.2f: median / worst | floor at ±%.2f: median / worst | "
