@@ -145,6 +145,45 @@ Alternative alternative(const Truth& truth, const phantom::MemberSpec& spec, con
   return a;
 }
 
+// One step of the search from `c`: each of its deformation's parameters moved by `step` (one
+// distribution for the whole search, which keeps a drawn pair's second value), kept in the
+// family's ranges (family.cpp for the first, detail::draw_lobes for the second).
+void perturb(phantom::MemberSpec& c, std::mt19937_64& rng, std::normal_distribution<double>& step,
+             double hx, double hy) {
+  if (c.kind == phantom::FamilyKind::lobes) {
+    phantom::LobesSpec& l = c.lobes;
+    if (l.fold_deg != 0.0) {
+      l.fold_deg = std::clamp(l.fold_deg + 0.3 * step(rng), 2.0, 12.0);
+      l.fold_axis_deg += 2.0 * step(rng);
+      l.fold_offset_mm = std::clamp(l.fold_offset_mm + 2.0 * step(rng), -hx / 2, hx / 2);
+      l.fold_width_mm = std::clamp(l.fold_width_mm + 0.5 * step(rng), 4.0, 12.0);
+    }
+    for (phantom::Press& p : l.presses) {
+      p.x = std::clamp(p.x + step(rng), -0.7 * hx, 0.7 * hx);
+      p.y = std::clamp(p.y + step(rng), -0.7 * hy, 0.7 * hy);
+      p.radius_mm = std::clamp(p.radius_mm + step(rng), 12.0, 35.0);
+      p.depth_mm = std::clamp(p.depth_mm + 0.2 * step(rng), 1.0, 4.0);
+      p.drag_x_mm = std::clamp(p.drag_x_mm + 0.1 * step(rng), -1.0, 1.0);
+      p.drag_y_mm = std::clamp(p.drag_y_mm + 0.1 * step(rng), -1.0, 1.0);
+    }
+    if (l.stretch != 0.0) {
+      l.stretch = std::clamp(l.stretch + 0.001 * step(rng), 0.0, 0.015);
+      l.stretch_axis_deg += 2.0 * step(rng);
+    }
+    return;
+  }
+  c.bend_mm = std::clamp(c.bend_mm + 0.3 * step(rng), 0.0, 8.0);
+  c.bend_axis_deg = std::clamp(c.bend_axis_deg + 2.0 * step(rng), -30.0, 30.0);
+  c.bend_centre_mm = std::clamp(c.bend_centre_mm + 2.0 * step(rng), -hx / 2, hx / 2);
+  c.twist_deg = std::clamp(c.twist_deg + 0.5 * step(rng), -6.0, 6.0);
+  for (phantom::Push& p : c.pushes) {
+    p.x = std::clamp(p.x + step(rng), -0.7 * hx, 0.7 * hx);
+    p.y = std::clamp(p.y + step(rng), -0.7 * hy, 0.7 * hy);
+    p.width_mm = std::clamp(p.width_mm + step(rng), 10.0, 25.0);
+    p.depth_mm = std::clamp(p.depth_mm + 0.2 * step(rng), 1.0, 4.0);
+  }
+}
+
 // The widest-apart truth that a random search (a (1+1) evolution strategy from the member's own
 // deformation) finds among the family's deformations — the bend's size, axis and crease, the
 // twist, each dent's place, width and depth, in the family's ranges — whose laid-on correction
@@ -161,38 +200,7 @@ Searched search(const Truth& truth, int tries, double tolerance_mm) {
   Searched out{Alternative{}, s};
   for (int t = 0; t < tries; ++t) {
     phantom::MemberSpec c = out.spec;
-    if (c.kind == phantom::FamilyKind::lobes) {  // the ranges of detail::draw_lobes
-      phantom::LobesSpec& l = c.lobes;
-      if (l.fold_deg != 0.0) {
-        l.fold_deg = std::clamp(l.fold_deg + 0.3 * step(rng), 2.0, 12.0);
-        l.fold_axis_deg += 2.0 * step(rng);
-        l.fold_offset_mm = std::clamp(l.fold_offset_mm + 2.0 * step(rng), -hx / 2, hx / 2);
-        l.fold_width_mm = std::clamp(l.fold_width_mm + 0.5 * step(rng), 4.0, 12.0);
-      }
-      for (phantom::Press& p : l.presses) {
-        p.x = std::clamp(p.x + step(rng), -0.7 * hx, 0.7 * hx);
-        p.y = std::clamp(p.y + step(rng), -0.7 * hy, 0.7 * hy);
-        p.radius_mm = std::clamp(p.radius_mm + step(rng), 12.0, 35.0);
-        p.depth_mm = std::clamp(p.depth_mm + 0.2 * step(rng), 1.0, 4.0);
-        p.drag_x_mm = std::clamp(p.drag_x_mm + 0.1 * step(rng), -1.0, 1.0);
-        p.drag_y_mm = std::clamp(p.drag_y_mm + 0.1 * step(rng), -1.0, 1.0);
-      }
-      if (l.stretch != 0.0) {
-        l.stretch = std::clamp(l.stretch + 0.001 * step(rng), 0.0, 0.015);
-        l.stretch_axis_deg += 2.0 * step(rng);
-      }
-    } else {
-      c.bend_mm = std::clamp(c.bend_mm + 0.3 * step(rng), 0.0, 8.0);
-      c.bend_axis_deg = std::clamp(c.bend_axis_deg + 2.0 * step(rng), -30.0, 30.0);
-      c.bend_centre_mm = std::clamp(c.bend_centre_mm + 2.0 * step(rng), -hx / 2, hx / 2);
-      c.twist_deg = std::clamp(c.twist_deg + 0.5 * step(rng), -6.0, 6.0);
-      for (phantom::Push& p : c.pushes) {
-        p.x = std::clamp(p.x + step(rng), -0.7 * hx, 0.7 * hx);
-        p.y = std::clamp(p.y + step(rng), -0.7 * hy, 0.7 * hy);
-        p.width_mm = std::clamp(p.width_mm + step(rng), 10.0, 25.0);
-        p.depth_mm = std::clamp(p.depth_mm + 0.2 * step(rng), 1.0, 4.0);
-      }
-    }
+    perturb(c, rng, step, hx, hy);
     const Alternative a = alternative(truth, c, nullptr);
     if (a.correction_rms <= tolerance_mm && a.floor_mm > out.best.floor_mm) out = {a, c};
   }
@@ -233,8 +241,8 @@ int main(int argc, char** argv) {
               members, phantom::to_string(kind), lobes ? "hinge" : "crease", shift, shift / 2, tries,
               tolerance, lobes ? "fold °" : "bend mm", shift / 2, shift,
               lobes ? "fold °, hinge mm, stretch %" : "bend, crease, twist");
-  // Per half: the floors at each size of shift (0 where nothing bends or folds), the searched floor, the
-  // pipeline's ε_o and its distance to the nearest crease-moved truth.
+  // Per half: the floors at each size of shift (0 where nothing bends or folds), the searched
+  // floor, the pipeline's ε_o and its distance to the nearest crease-moved truth.
   std::vector<double> small[2], large[2], searched[2], eps[2], best_alt[2];
   for (const phantom::MemberSpec& s : phantom::family_specs(members, 1, kind)) {
     const phantom::Member m = phantom::make_member(s);
