@@ -3,6 +3,8 @@
 // model they update and how they summarise a half of the family.
 
 #include <algorithm>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "vfreg/fixture/model.hpp"
@@ -23,6 +25,14 @@ inline fixture::AprioriModel member_model(const phantom::Member& m) {
 inline double half_median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v.empty() ? 0.0 : v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// The family a benchmark's `family=NAME` names, spelt as phantom::to_string spells it; none for
+// another name.
+inline std::optional<phantom::FamilyKind> family_kind(const std::string& name) {
+  for (const phantom::FamilyKind k : {phantom::FamilyKind::dome, phantom::FamilyKind::lobes})
+    if (name == phantom::to_string(k)) return k;
+  return std::nullopt;
 }
 
 }  // namespace vfreg::perf

@@ -136,8 +136,7 @@ int main(int argc, char** argv) {
     const std::string k = a.substr(0, eq);
     const double v = eq == std::string::npos ? 0.0 : std::atof(a.c_str() + eq + 1);
     const std::string text = eq == std::string::npos ? "" : a.substr(eq + 1);
-    if (k == "family" && (text == "dome" || text == "lobes"))
-      kind = text == "lobes" ? phantom::FamilyKind::lobes : phantom::FamilyKind::dome;
+    if (k == "family" && perf::family_kind(text)) kind = *perf::family_kind(text);
     else if (k == "first" && v >= 1) first = static_cast<std::uint64_t>(v);
     else if (k == "members") members = static_cast<int>(v);
     else if (k == "beta") uo.dreg.beta_mm = v;

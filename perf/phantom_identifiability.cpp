@@ -147,7 +147,9 @@ Alternative alternative(const Truth& truth, const phantom::MemberSpec& spec, con
 
 // One step of the search from `c`: each of its deformation's parameters moved by `step` (one
 // distribution for the whole search, which keeps a drawn pair's second value), kept in the
-// family's ranges (family.cpp for the first, detail::draw_lobes for the second).
+// family's ranges (family.cpp for the first, detail::draw_lobes for the second) but for the
+// crease and the hinge, which may lie anywhere within half the half-length of the centre (the
+// first family keeps its crease at 0; draw_lobes puts the hinge within a quarter).
 void perturb(phantom::MemberSpec& c, std::mt19937_64& rng, std::normal_distribution<double>& step,
              double hx, double hy) {
   if (c.kind == phantom::FamilyKind::lobes) {
@@ -224,8 +226,8 @@ int main(int argc, char** argv) {
     else if (key == "shift") shift = v;
     else if (key == "search") tries = static_cast<int>(v);
     else if (key == "tolerance") tolerance = v;
-    else if (key == "family" && (arg.substr(eq + 1) == "dome" || arg.substr(eq + 1) == "lobes"))
-      kind = arg.substr(eq + 1) == "lobes" ? phantom::FamilyKind::lobes : phantom::FamilyKind::dome;
+    else if (key == "family" && eq != std::string::npos && perf::family_kind(arg.substr(eq + 1)))
+      kind = *perf::family_kind(arg.substr(eq + 1));
     else {
       std::fprintf(stderr, "phantom_identifiability: unknown argument %s\n", arg.c_str());
       return 2;

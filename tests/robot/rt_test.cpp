@@ -92,15 +92,16 @@ struct Counter final : rt::CycleTask {
   }
 };
 
-// Records the base tick of every cycle it runs (from the nominal time), into room made before
-// the loop starts: a cycle must not allocate.
+// Records the base tick of every cycle it runs (its nominal time at the loop's rate), into room
+// made before the loop starts: a cycle must not allocate.
 struct TickLog final : rt::CycleTask {
-  explicit TickLog(std::size_t room) : ticks(room) {}
+  TickLog(std::size_t room, double rate_hz) : ticks(room), rate_hz(rate_hz) {}
   std::vector<long> ticks;
+  double rate_hz;
   std::size_t n = 0;
   double last_dt = 0.0;
   void cycle(const rt::CycleContext& c) override {
-    if (n < ticks.size()) ticks[n++] = std::lround(c.time_s * 1000.0);
+    if (n < ticks.size()) ticks[n++] = std::lround(c.time_s * rate_hz);
     last_dt = c.dt_s;
   }
 };
@@ -110,7 +111,7 @@ TEST(RtThread, RunsTasksAtTheirDividers) {
   o.rate_hz = 1000;
   o.realtime = false;
   rt::RtThread t(o);
-  TickLog every(4000), third(4000);
+  TickLog every(4000, o.rate_hz), third(4000, o.rate_hz);
   rt::LoopStats s1("a", 1000), s3("b", 1000.0 / 3);
   t.add(&every, &s1, 1);
   t.add(&third, &s3, 3, 1);
@@ -127,7 +128,9 @@ TEST(RtThread, RunsTasksAtTheirDividers) {
   // skipped; a skip pattern in step with the divider can take it anywhere. The ticks cannot.
   std::vector<long> due;
   for (std::size_t i = 0; i < every.n; ++i) {
-    if (i > 0) EXPECT_GT(every.ticks[i], every.ticks[i - 1]);
+    if (i > 0) {
+      EXPECT_GT(every.ticks[i], every.ticks[i - 1]);
+    }
     if (every.ticks[i] % 3 == 1) due.push_back(every.ticks[i]);
   }
   EXPECT_EQ(std::vector<long>(third.ticks.begin(), third.ticks.begin() + third.n), due);
