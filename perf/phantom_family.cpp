@@ -13,18 +13,23 @@
 //                  [wide=MM] [wide_bend=MM] [prefer_wide=MM] [prefer_wide_sigma=R] [disagreement=K]
 //                  [wide_disagreement=K] [wide_pairs=N] [field_gain=G]
 //                  [reg_sigma=MM] [rigid_w=W] [rigid_iter=N] [family=dome|lobes] [first=SEED]
-//                  [rigid_planes=0|1] [rigid_disagreement=K] [pose=K] [pose_floor=MM]
+//                  [rigid_planes=0|1] [rigid_disagreement=K] [pose=K] [pose_floor=MM] [dump=DIR]
 //   (half: the tuning (0) or held-out (1) half alone; bend: DReg's bending stage, 0 off;
 //    family: which generator makes the tissue (family.hpp; lobes: the second family, made another
 //    way, for checking what was chosen on the first); first: the first member's seed (1);
 //    rigid_w / rigid_iter: the outlier weight and iteration cap of DReg's rigid stage, which the
-//    rigid-only column uses too; pose / pose_floor: the confidence's pose term, ConfidenceOptions)
+//    rigid-only column uses too; pose / pose_floor: the confidence's pose term, ConfidenceOptions;
+//    dump: also write each member's inputs and truth under DIR/SEED/ for an outside registration,
+//    perf/bcpd_baseline.py: model.xyz (the model's points, model frame), scan.xyz, curve.xyz (the
+//    model's curve C_a), truth.xyz (the deformed curve), member.txt (half, deformed, describe()))
 //   (unset: UpdateOptions{}, the defaults the server uses)
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -32,6 +37,7 @@
 #include "vfreg/fixture/metrics.hpp"
 #include "vfreg/fixture/model.hpp"
 #include "vfreg/fixture/update.hpp"
+#include "vfreg/geometry/io/xyz.hpp"
 #include "vfreg/geometry/mesh_closest_point.hpp"
 #include "vfreg/phantom/family.hpp"
 #include "vfreg/registration/cpd.hpp"
@@ -54,11 +60,24 @@ struct Row {
 
 using perf::half_median;
 
-Row run_member(const phantom::Member& m, const fixture::UpdateOptions& uo) {
+// The member's section 4 inputs and its truth, as `dump=DIR` writes them (the header's list).
+void dump_member(const std::filesystem::path& dir, const phantom::Member& m, const fixture::AprioriModel& model) {
+  const std::filesystem::path d = dir / std::to_string(m.spec.seed);
+  std::filesystem::create_directories(d);
+  geometry::write_xyz(d / "model.xyz", {model.points.points, {}});
+  geometry::write_xyz(d / "scan.xyz", {m.scan.points, {}});
+  geometry::write_xyz(d / "curve.xyz", {model.curve, {}});
+  geometry::write_xyz(d / "truth.xyz", {m.curve_truth, {}});
+  std::ofstream(d / "member.txt") << (m.spec.held_out ? "held_out" : "tuning") << ' '
+                                   << (m.spec.deformed() ? "deformed" : "undeformed") << ' ' << m.spec.describe() << '\n';
+}
+
+Row run_member(const phantom::Member& m, const fixture::UpdateOptions& uo, const std::string& dump) {
   Row r;
   r.held_out = m.spec.held_out;
   r.deformed = m.spec.deformed();
   const fixture::AprioriModel model = perf::member_model(m);
+  if (!dump.empty()) dump_member(dump, m, model);
   const auto t0 = std::chrono::steady_clock::now();
   const fixture::FixtureVersion v = fixture::update_fixture(model, m.scan, 1, uo);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -129,6 +148,7 @@ int main(int argc, char** argv) {
   int half = -1;  // 0: the tuning half alone, 1: the held-out half alone
   phantom::FamilyKind kind = phantom::FamilyKind::dome;
   std::uint64_t first = 1;
+  std::string dump;  // a folder for each member's inputs (none: not written)
   fixture::UpdateOptions uo;
   for (int i = 1; i < argc; ++i) {  // key=value: members, beta, lambda, w, coverage
     const std::string a = argv[i];
@@ -138,6 +158,7 @@ int main(int argc, char** argv) {
     const std::string text = eq == std::string::npos ? "" : a.substr(eq + 1);
     if (k == "family" && perf::family_kind(text)) kind = *perf::family_kind(text);
     else if (k == "first" && v >= 1) first = static_cast<std::uint64_t>(v);
+    else if (k == "dump" && !text.empty()) dump = text;
     else if (k == "members") members = static_cast<int>(v);
     else if (k == "beta") uo.dreg.beta_mm = v;
     else if (k == "lambda") uo.dreg.lambda = v;
@@ -185,7 +206,7 @@ int main(int argc, char** argv) {
     if (only > 0 && s.seed != static_cast<std::uint64_t>(only)) continue;
     if (half >= 0 && s.held_out != (half == 1)) continue;
     const phantom::Member m = phantom::make_member(s);
-    const Row r = run_member(m, uo);
+    const Row r = run_member(m, uo, dump);
     rows.push_back(r);
     std::printf("| %llu | %s | %s | %.0f %% | %.0f %% | %.3f | %.3f | %.3f | %.3f | %s | %.2f | %d | %.3f | %.3f | %.2f |\n",
                 static_cast<unsigned long long>(s.seed), s.held_out ? "held out" : "tuning",
