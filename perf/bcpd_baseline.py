@@ -55,6 +55,7 @@ def carry(sources, displacement, queries, h_mm=1.5, k=16):
 
 
 def bcpd(binary, target, source, options, work):
+    """One BCPD run of source onto target; the moved source points (its y.txt, written under work)."""
     prefix = os.path.join(work, "out_")
     subprocess.run([binary, "-x", target, "-y", source, "-o", prefix, "-sy", "-q"] + options, check=True,
                    stdout=subprocess.DEVNULL)
