@@ -1,10 +1,11 @@
 """The public baseline of issue 11: BCPD's rigid run, then its nonrigid run from the rigid result,
 chained by hand as an expert would, on the members `phantom_family dump=DIR` wrote. The VF curve is
 carried as vfreg's is judged: the rigid run's transform, then the nonrigid run's displacement of the
-model points near each curve sample; ε_o is the RMS distance of the carried samples to the true
-curve (fixture::curve_error's definition).
+model points near each curve sample; ε_o is what `vfreg eval curve` says of the carried samples
+against the true curve (eq. 5, fixture::curve_error).
 
-    python3 perf/bcpd_baseline.py --bcpd PATH --dir DIR [--rigid ARGS] [--nonrigid ARGS]... [--seeds 1,3]
+    python3 perf/bcpd_baseline.py --bcpd PATH --dir DIR [--vfreg build/client/cli/vfreg]
+                                  [--rigid ARGS] [--nonrigid ARGS]... [--seeds 1,3]
 
 BCPD (github.com/ohirose/bcpd) is not a Debian package and nothing here builds or downloads it: give
 the path of a binary built from its sources. --rigid and each --nonrigid are BCPD options, quoted
@@ -12,6 +13,7 @@ the path of a binary built from its sources. --rigid and each --nonrigid are BCP
 member and the median / worst of each half (tuning, held out), as phantom_family does."""
 
 import argparse
+import json
 import os
 import subprocess
 import sys
@@ -35,15 +37,14 @@ def rigid_fit(a, b):
     return r, cb - r @ ca
 
 
-def polyline_distance(points, line):
-    """Each point's distance to the polyline through `line`'s rows."""
-    a, ab = line[:-1], line[1:] - line[:-1]
-    length2 = np.maximum((ab * ab).sum(1), 1e-300)
-    out = np.empty(len(points))
-    for i, p in enumerate(points):
-        t = np.clip(((p - a) * ab).sum(1) / length2, 0.0, 1.0)
-        out[i] = np.sqrt((((a + t[:, None] * ab) - p) ** 2).sum(1).min())
-    return out
+def eps_o(vfreg, curve, truth_file, work):
+    """The curve's ε_o against the true curve, as `vfreg eval curve` computes it."""
+    curve_file, report = os.path.join(work, "carried.xyz"), os.path.join(work, "eval.json")
+    np.savetxt(curve_file, curve)
+    subprocess.run([vfreg, "eval", "curve", "--curve", curve_file, "--truth", truth_file, "--report", report],
+                   check=True, stdout=subprocess.DEVNULL)
+    with open(report) as f:
+        return json.load(f)["eps_o_mm"]
 
 
 def carry(sources, displacement, queries, h_mm=1.5, k=16):
@@ -54,37 +55,33 @@ def carry(sources, displacement, queries, h_mm=1.5, k=16):
     return (w[:, :, None] * displacement[idx]).sum(1) / w.sum(1)[:, None]
 
 
-def bcpd(binary, target, source, options, work):
-    """One BCPD run of source onto target; the moved source points (its y.txt, written under work)."""
-    prefix = os.path.join(work, "out_")
+def bcpd(binary, target, source, options, prefix):
+    """One BCPD run of source onto target; its output file of the moved source points (PREFIXy.txt)."""
     subprocess.run([binary, "-x", target, "-y", source, "-o", prefix, "-sy", "-q"] + options, check=True,
                    stdout=subprocess.DEVNULL)
-    return read_points(prefix + "y.txt")
+    return prefix + "y.txt"
 
 
-def run_member(binary, folder, rigid_options, nonrigid_runs):
+def run_member(binaries, folder, rigid_options, nonrigid_runs):
     """(the rigid run's ε_o, [each nonrigid run's ε_o], seconds of BCPD for the rigid run and each
-    nonrigid one)."""
-    model, curve, truth = (read_points(os.path.join(folder, f)) for f in ("model.xyz", "curve.xyz", "truth.xyz"))
-    scan = os.path.join(folder, "scan.xyz")
+    nonrigid one). binaries: (BCPD, vfreg)."""
+    binary, vfreg = binaries
+    model_file, scan, truth = (os.path.join(folder, f) for f in ("model.xyz", "scan.xyz", "truth.xyz"))
+    model, curve = read_points(model_file), read_points(os.path.join(folder, "curve.xyz"))
     with tempfile.TemporaryDirectory() as work:
-        model_file = os.path.join(work, "model.txt")
-        np.savetxt(model_file, model)
         t0 = time.monotonic()
-        moved = bcpd(binary, scan, model_file, ["-Tr"] + rigid_options, work)
+        start = bcpd(binary, scan, model_file, ["-Tr"] + rigid_options, os.path.join(work, "rigid_"))
         seconds = [time.monotonic() - t0]
+        moved = read_points(start)
         r, t = rigid_fit(model, moved)
         rigid_curve = curve @ r.T + t
-        rigid_eps = np.sqrt((polyline_distance(rigid_curve, truth) ** 2).mean())
-        start = os.path.join(work, "rigid.txt")
-        np.savetxt(start, moved)
+        rigid_eps = eps_o(vfreg, rigid_curve, truth, work)
         eps = []
         for options in nonrigid_runs:
             t0 = time.monotonic()
-            warped = bcpd(binary, scan, start, ["-Tn"] + options, work)
+            warped = read_points(bcpd(binary, scan, start, ["-Tn"] + options, os.path.join(work, "nonrigid_")))
             seconds.append(time.monotonic() - t0)
-            carried = rigid_curve + carry(moved, warped - moved, rigid_curve)
-            eps.append(np.sqrt((polyline_distance(carried, truth) ** 2).mean()))
+            eps.append(eps_o(vfreg, rigid_curve + carry(moved, warped - moved, rigid_curve), truth, work))
     return rigid_eps, eps, seconds
 
 
@@ -92,13 +89,17 @@ def main():
     ap = argparse.ArgumentParser(prog="bcpd_baseline", description=__doc__.split("\n\n")[0])
     ap.add_argument("--bcpd", required=True, help="a BCPD binary")
     ap.add_argument("--dir", required=True, help="what `phantom_family dump=DIR` wrote")
-    ap.add_argument("--rigid", default="-ux -w0.1", help="the rigid run's options (default: %(default)s)")
+    ap.add_argument("--vfreg", default="build/client/cli/vfreg", help="the vfreg CLI that scores the curves "
+                    "(default: %(default)s)")
+    ap.add_argument("--rigid", default="-ux -w0.1 -g3", help="the rigid run's options (default: %(default)s, "
+                    "chosen on the first family's tuning half)")
     ap.add_argument("--nonrigid", action="append", help="a nonrigid run's options (repeatable; default: "
                     "-ux -g0.1 -w0.1 -b3 -l2 -A, chosen on the first family's tuning half)")
     ap.add_argument("--seeds", default=None, help="comma-separated seeds (default: every member under DIR)")
     a = ap.parse_args()
-    if not os.access(a.bcpd, os.X_OK):
-        sys.exit("bcpd_baseline: %s is not an executable BCPD binary" % a.bcpd)
+    for path, what in ((a.bcpd, "BCPD binary"), (a.vfreg, "vfreg CLI")):
+        if not os.access(path, os.X_OK):
+            sys.exit("bcpd_baseline: %s is not an executable %s" % (path, what))
     if not os.path.isdir(a.dir):
         sys.exit("bcpd_baseline: %s is not a folder (run phantom_family dump=%s first)" % (a.dir, a.dir))
     nonrigid = [s.split() for s in (a.nonrigid or ["-ux -g0.1 -w0.1 -b3 -l2 -A"])]
@@ -115,7 +116,7 @@ def main():
         folder = os.path.join(a.dir, str(seed))
         with open(os.path.join(folder, "member.txt")) as f:
             half, deformed = f.read().split()[:2]
-        rigid_eps, eps, seconds = run_member(a.bcpd, folder, a.rigid.split(), nonrigid)
+        rigid_eps, eps, seconds = run_member((a.bcpd, a.vfreg), folder, a.rigid.split(), nonrigid)
         rows.append((half, deformed, rigid_eps, eps))
         print("| %d | %s | %s | %.3f | %s | %s |" % (seed, half, deformed, rigid_eps, " | ".join("%.3f" % e for e in eps),
                                                    ", ".join("%.1f" % s for s in seconds)), flush=True)
