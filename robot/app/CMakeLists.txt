@@ -6,7 +6,7 @@ add_library(vfreg_robot_app STATIC src/config.cpp src/robot_process.cpp src/reco
                                    src/backend.cpp src/stage_server.cpp)
 target_include_directories(vfreg_robot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(vfreg_robot_app
-  PUBLIC vfreg::robot_teleop vfreg::robot_rt vfreg::robot_sim vfreg::robot_model vfreg::phantom
+  PUBLIC vfreg::robot_teleop vfreg::robot_safety vfreg::robot_rt vfreg::robot_sim vfreg::robot_model vfreg::phantom
          vfreg::robot_dvrk vfreg::robot_ati vfreg::robot_cartesian
          vfreg::fixture_link vfreg::geometry
          nlohmann_json::nlohmann_json

@@ -59,7 +59,7 @@ TEST(DvrkHold, CleanRunAgainstAFakeConsoleAndNetFt) {
       &code);
   ASSERT_EQ(code, 0) << out;
   const nlohmann::json s = read_json(d / "stats.json"), r = read_json(d / "report.json");
-  EXPECT_EQ(s["fault"], "none");
+  EXPECT_EQ(s["fault"]["reason"], "none");
   EXPECT_EQ(s["watchdog_trips"].get<int>(), 0);
   // The loops turn the tool-mounted sensor's force into the task frame, whose z points back up
   // the shaft: the sensor's +z (along the tool) is the task's -z; the magnitude stays.
@@ -92,7 +92,12 @@ TEST(DvrkHold, CleanRunAgainstAFakeConsoleAndNetFt) {
   // The master rendered zero force: servo_ci with zero gains.
   EXPECT_GT(c.mtm.accepted.load(), 0.5 * master_cycles) << master_cycles << " master MLC cycles";
   EXPECT_EQ(c.mtm.rejected.load(), 0) << c.mtm.last_error();
-  EXPECT_EQ(c.mtm.last_command()["PositionPositive"]["P"], nlohmann::json::parse("[0,0,0]"));
+  EXPECT_EQ(c.mtm.last_command("servo_ci")["PositionPositive"]["P"], nlohmann::json::parse("[0,0,0]"));
+  // The end of the scenario is a safe stop: zero gains, then the console's hold, on both arms.
+  EXPECT_EQ(c.mtm.last_command_name(), "hold");
+  EXPECT_EQ(c.psm.last_command_name(), "hold");
+  EXPECT_EQ(s["safe_stop"]["reason"], "end");
+  EXPECT_TRUE(s["safe_stop"]["confirmed"].get<bool>()) << s["safe_stop"].dump();
   // One entry per device.
   for (const char* name : {"PSM1", "MTMR", "net_ft"}) {
     const nlohmann::json* e = device(s, name);
@@ -133,7 +138,7 @@ TEST_P(DvrkHoldFault, EndsInFaultWithExitSixAndTheReason) {
   ASSERT_EQ(code, 6) << out;
   EXPECT_NE(out.find("FAULT"), std::string::npos) << out;
   const nlohmann::json s = read_json(d / "stats.json"), r = read_json(d / "report.json");
-  EXPECT_EQ(s["fault"], GetParam().fault);
+  EXPECT_EQ(s["fault"]["reason"], GetParam().fault);
   EXPECT_EQ(r["fault"], GetParam().fault);
   EXPECT_EQ((*device(s, "MTMR"))["stale_trips"].get<long>(), 0);
   if (std::string(GetParam().name) == "silent") {
@@ -159,7 +164,8 @@ TEST(DvrkHold, JointEffortMasterRendersZeroAsServoJf) {
   ASSERT_EQ(code, 0) << out;
   EXPECT_GT(c.mtm.accepted.load(), 100);
   EXPECT_EQ(c.mtm.rejected.load(), 0) << c.mtm.last_error();
-  const nlohmann::json tau = c.mtm.last_command()["ForceTorque"];
+  const nlohmann::json tau = c.mtm.last_command("servo_jf")["ForceTorque"];
+  EXPECT_EQ(c.mtm.last_command_name(), "hold");
   ASSERT_EQ(tau.size(), 7u);
   for (const auto& t : tau) EXPECT_EQ(t.get<double>(), 0.0);  // hold: no force on the hand
   testing::expect_no_allocation_or_lock_in_cycles(read_json(d / "stats.json"));

@@ -12,6 +12,9 @@
 
 #include <atomic>
 #include <chrono>
+#include <deque>
+#include <map>
+#include <vector>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -60,6 +63,20 @@ class FakeStreamer {
   nlohmann::json last_command() {  // the last accepted command's payload
     std::lock_guard<std::mutex> l(m_);
     return last_payload_;
+  }
+  std::string last_command_name() {  // the last accepted command ("hold", "servo_jp", ...)
+    std::lock_guard<std::mutex> l(m_);
+    return last_name_;
+  }
+  nlohmann::json last_command(const std::string& name) {  // the last accepted `name`'s payload
+    std::lock_guard<std::mutex> l(m_);
+    const auto it = last_by_name_.find(name);
+    return it == last_by_name_.end() ? nlohmann::json() : it->second;
+  }
+  // The names of the accepted commands in order (the last 64).
+  std::vector<std::string> recent_commands() {
+    std::lock_guard<std::mutex> l(m_);
+    return {recent_.begin(), recent_.end()};
   }
   robot::Vec6 q() {
     std::lock_guard<std::mutex> l(m_);
@@ -227,6 +244,10 @@ class FakeStreamer {
         if (err.empty()) {
           ++accepted;
           last_payload_ = payload;
+          last_name_ = name;
+          last_by_name_[name] = payload;
+          recent_.push_back(name);
+          if (recent_.size() > 64) recent_.pop_front();
         } else {
           ++rejected;
           last_error_ = err;
@@ -276,6 +297,9 @@ class FakeStreamer {
   std::string state_ = "ENABLED", last_error_;
   std::vector<std::string> raw_;
   json last_payload_;
+  std::string last_name_;
+  std::map<std::string, json> last_by_name_;
+  std::deque<std::string> recent_;
   robot::Vec6 q_, qd_ = robot::Vec6::Zero(), goal_;
   robot::Vec3 v_lin_ = robot::Vec3::Zero();
   std::atomic<bool> run_{true};

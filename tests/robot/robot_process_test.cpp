@@ -143,7 +143,7 @@ TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
   EXPECT_EQ(WEXITSTATUS(status), 0) << out;
   const nlohmann::json s = read_json(d / "stats.json");
   EXPECT_EQ(s["watchdog_trips"].get<long>(), 0) << out;
-  EXPECT_EQ(s["fault"].get<std::string>(), "none") << out;
+  EXPECT_EQ(s["fault"]["reason"].get<std::string>(), "none") << out;
   // One clock, the loops' nominal time, paused deadlines included: the 6 s hold took about 6 s of
   // wall time from the loops' start (not 6 s plus the 1.8 s paused), and about 1.8 s of it ran no
   // cycle.

@@ -50,7 +50,7 @@ TEST(StageLoop, CleanHoldOverTheStageProtocol) {
       &code);
   ASSERT_EQ(code, 0) << out;
   const nlohmann::json s = read_json(d / "stats.json"), r = read_json(d / "report.json");
-  EXPECT_EQ(s["fault"], "none");
+  EXPECT_EQ(s["fault"]["reason"], "none");
   testing::expect_no_allocation_or_lock_in_cycles(s);
   ASSERT_EQ(s["devices"].size(), 1u);
   const nlohmann::json& stage = s["devices"][0];
@@ -91,7 +91,7 @@ TEST(StageLoop, FeedbackGoingSilentEndsInFaultWithExitSix) {
       &code);
   ASSERT_EQ(code, 6) << out;
   const nlohmann::json s = read_json(d / "stats.json");
-  const std::string fault = s["fault"];
+  const std::string fault = s["fault"]["reason"];
   EXPECT_TRUE(fault == "stale_slave" || fault == "stale_sensor") << fault;
   EXPECT_GE(s["devices"][0]["stale_trips"].get<long>(), 1);
 }

@@ -80,8 +80,10 @@ void validate_hardware(const RobotConfig& c) {
   positive(c.stale_s, "stale");
   positive(c.ready_timeout_s, "ready_timeout");
   // Force control needs a force sensor: the dVRK streams none of its own.
-  if (c.backend == "dvrk" && c.ati.empty() && (c.scenario == "explore" || c.scenario == "full"))
-    throw ConfigError("--scenario " + c.scenario + " with --backend dvrk: needs --ati (force control)");
+  if (c.backend == "dvrk" && c.ati.empty() && c.scenario != "hold")
+    throw ConfigError("--scenario " + c.scenario +
+                      " with --backend dvrk: needs a force sensor, --ati (the PSM has none; "
+                      "this scenario closes a loop on force)");
 }
 
 }  // namespace
@@ -101,7 +103,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
       "update_timeout", "stale_cycles", "log_level", "operator", "dvrk_psm_listen",
       "dvrk_mtm_listen", "dvrk_command_rate", "dvrk_period", "dvrk_mtm_effort", "ati", "ati_counts_per_force",
       "ati_counts_per_torque", "ati_calibration", "ati_bias", "ati_tool", "ati_mount", "stage", "stale",
-      "ready_timeout"};
+      "ready_timeout", "force_limit", "master_force_limit", "safe_stop_timeout", "registration_rpy"};
   for (const auto& [k, v] : t) {
     bool ok = false;
     for (const char* name : known) ok |= k.str() == name;
@@ -155,6 +157,10 @@ void load_toml(const std::string& path, RobotConfig& c) {
   take(t, "stage", c.stage);
   take(t, "stale", c.stale_s);
   take(t, "ready_timeout", c.ready_timeout_s);
+  take(t, "force_limit", c.force_limit_N);
+  take(t, "master_force_limit", c.master_force_limit_N);
+  take(t, "safe_stop_timeout", c.safe_stop_timeout_s);
+  take(t, "registration_rpy", c.registration_rpy_deg);
   if (const toml::node* n = t.get("operator")) {
     const toml::table* o = n->as_table();
     if (!o) throw ConfigError("operator: expected a table");
@@ -209,6 +215,13 @@ void validate(const RobotConfig& c) {
   positive(c.watch_backoff_s, "watch_backoff");
   positive(c.update_timeout_s, "update_timeout");
   if (c.stale_cycles < 2) throw ConfigError("stale_cycles: must be >= 2");
+  positive(c.force_limit_N, "--force-limit");
+  if (c.force_N >= c.force_limit_N)
+    throw ConfigError("--force: must be below --force-limit (" + std::to_string(c.force_limit_N) + " N)");
+  positive(c.master_force_limit_N, "--master-force-limit");
+  positive(c.safe_stop_timeout_s, "safe_stop_timeout");
+  for (double v : c.registration_rpy_deg)
+    if (!std::isfinite(v)) throw ConfigError("--registration-rpy: not finite");
   positive(c.op.speed_mm_s, "operator.speed");
   positive(c.op.lag_s, "operator.lag_s");
   non_negative(c.op.tremor_mm, "operator.tremor");

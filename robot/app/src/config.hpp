@@ -49,6 +49,12 @@ struct RobotConfig {
   double watch_backoff_s = 0.2;
   double update_timeout_s = 120.0;    // `full`: how long to wait for the server's update
   int stale_cycles = 20;              // device data unchanged this many cycles: FAULT
+  double force_limit_N = 3.0;         // sensed contact force past this: FAULT force_limit
+  double master_force_limit_N = 4.0;  // force rendered to the surgeon's hand is capped here
+  double safe_stop_timeout_s = 1.0;   // the safe stop waits this long for the devices' holds
+  // Master–slave registration: the master base's rotation into the slave's task frame, as
+  // roll, pitch, yaw about x, y, z (degrees, applied z·y·x), as the dVRK console's.
+  std::array<double, 3> registration_rpy_deg{0, 0, 0};
   OperatorConfig op;
   std::string log_level = "info";
   // Hardware (--backend dvrk | cartesian).

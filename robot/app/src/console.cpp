@@ -44,6 +44,9 @@ bool console_command(RobotProcess& robot, const std::string& line, std::ostream&
     if (cmd != name) continue;
     if (b == Behavior::scan && !robot.can_scan()) {
       out << "scan: no scan plan in this scenario (use --scenario explore)\n";
+    } else if (const char* why = robot.supervisor().refusal(b)) {
+      (void)robot.send({Command::Kind::behavior, b, Vec3::Zero()});  // counted as refused
+      out << cmd << ": refused: " << why << '\n';
     } else if (!robot.send({Command::Kind::behavior, b, Vec3::Zero()})) {
       out << cmd << ": command queue full, try again\n";
     } else {
@@ -51,7 +54,17 @@ bool console_command(RobotProcess& robot, const std::string& line, std::ostream&
     }
     return true;
   }
-  if (cmd == "clear") {
+  if (cmd == "clutch" || cmd == "present") {  // the footpedals' inputs, by hand
+    std::string v;
+    words >> v;
+    if (v != "on" && v != "off") {
+      out << cmd << ": on | off\n";
+    } else {
+      if (cmd == "clutch") robot.set_clutch(v == "on");
+      if (cmd == "present") robot.set_operator_present(v == "on");
+      out << cmd << ' ' << v << '\n';
+    }
+  } else if (cmd == "clear") {
     const bool was = robot.fault().tripped();
     robot.fault().clear();
     out << (was ? "fault cleared; holding\n" : "no fault\n");
@@ -64,7 +77,7 @@ bool console_command(RobotProcess& robot, const std::string& line, std::ostream&
   } else if (cmd == "quit" || cmd == "exit") {
     return false;
   } else if (!cmd.empty()) {
-    out << "commands: hold follow vf scan safe clear status quit\n";
+    out << "commands: hold follow vf scan safe clutch on|off present on|off clear status quit\n";
   }
   out.flush();
   return true;

@@ -1,7 +1,8 @@
 // vfreg-robot: the robot-side process. Runs the master/slave loops on simulated devices or on
 // hardware (a dVRK console over sawSocketStreamer, a Cartesian stage over vfreg's stage protocol,
 // an ATI Net F/T), renders the current fixture, explores the tissue under force control, and
-// swaps new fixture versions from vfreg-server in while it runs. Exit: 0 done, 2 bad config,
+// swaps new fixture versions from vfreg-server in while it runs. Every way out (the end, SIGINT or
+// SIGTERM, a FAULT, an exception) goes through the supervisor's safe stop. Exit: 0 done, 2 bad config,
 // 3 bad input file, 4 devices not ready in time, 5 server unreachable, 6 ended in FAULT (stats
 // and report still written).
 
@@ -54,9 +55,14 @@ int main(int argc, char** argv) {
   cli.add_option("--force", c.force_N, "contact force the slave holds on the tissue, N");
   cli.add_option("--operator-seed", c.op.seed, "the simulated operator's seed");
   cli.add_option("--operator-speed", c.op.speed_mm_s, "mm/s along the curve");
+  cli.add_option("--force-limit", c.force_limit_N, "sensed contact force that trips FAULT, N");
+  cli.add_option("--master-force-limit", c.master_force_limit_N, "cap on the force rendered to the hand, N");
+  std::string registration;
+  cli.add_option("--registration-rpy", registration,
+                 "master base to slave task frame: roll,pitch,yaw in degrees (TOML registration_rpy)");
   bool no_rt = false;
   cli.add_flag("--no-realtime", no_rt, "do not ask for SCHED_FIFO / mlockall / affinity");
-  cli.add_flag("--console", c.console, "hold: take commands on stdin (hold follow vf safe clear status quit)");
+  cli.add_flag("--console", c.console, "hold: take commands on stdin (hold follow vf safe clutch present clear status quit)");
   cli.add_option("--log-level", c.log_level, "trace | debug | info | warn | error");
   try {
     // The file first, so that flags on the command line override it (CLI11 writes only the
@@ -81,6 +87,12 @@ int main(int argc, char** argv) {
       if (std::sscanf(region.c_str(), "%lf,%lf,%lf,%lf", &r[0], &r[1], &r[2], &r[3]) != 4)
         throw ConfigError("--scan-region: expected x0,y0,x1,y1");
       c.scan_region_mm = {r[0], r[1], r[2], r[3]};
+    }
+    if (!registration.empty()) {
+      double r[3];
+      if (std::sscanf(registration.c_str(), "%lf,%lf,%lf", &r[0], &r[1], &r[2]) != 3)
+        throw ConfigError("--registration-rpy: expected roll,pitch,yaw (degrees)");
+      c.registration_rpy_deg = {r[0], r[1], r[2]};
     }
     apply_defaults(c);
     validate(c);

@@ -81,6 +81,8 @@ struct RobotProcess::MasterMlc final : rt::CycleTask {
               : p.fault_.tripped()  ? Vec3::Zero()
                                     : vf_force(cmd.spec, s.p, s.v);
     s.time = c.time_s;
+    s.clutch = p.clutch_.load(std::memory_order_relaxed);
+    s.operator_present = p.present_.load(std::memory_order_relaxed);
     p.master_state_.write(s);
     p.loop_time_.store(c.time_s, std::memory_order_relaxed);
     if (p.fault_.tripped() || !cmd.spec.enabled) {
@@ -133,6 +135,7 @@ struct RobotProcess::ContactTask final : rt::CycleTask {
   void cycle(const rt::CycleContext& c) override {
     const StampedWrench w = p.force_->measured_cf();
     fresh.check(w.time, p.o_.stale_cycles, p.fault_);
+    p.supervisor_.check_force(w.wrench.force, rt::monotonic_ns());  // where it enters
     SlaveState& s = p.slave_state_;
     p.mlc_->measure(*p.slave_, &s.p, &s.v);
     s.sensor_force = w.wrench.force;
@@ -165,8 +168,9 @@ struct RobotProcess::TeleOpTask final : rt::CycleTask {
     in.slave = p.slave_state_;
     in.fault = p.fault_.tripped();
     in.fixture = p.fixtures_.acquire(0);
-    const TeleOpOutput out = p.teleop_.update(in);
+    TeleOpOutput out = p.teleop_.update(in);
     p.fixtures_.release(0);
+    p.supervisor_.gate(out.master, in.master, out.slave, in.slave, rt::monotonic_ns());
     p.master_cmd_.write(out.master);
     p.slave_cmd_ = out.slave;
     if (out.contact_recorded) p.contacts_.try_push(out.contact);
@@ -205,8 +209,11 @@ struct RobotProcess::SlaveMlcTask final : rt::CycleTask {
   Freshness fresh{rt::FaultReason::stale_slave, 5};
   void cycle(const rt::CycleContext& c) override {
     fresh.check(p.slave_->measured_time(), p.o_.stale_cycles, p.fault_);
-    if (p.slave_->operating_state() != OperatingState::enabled)
+    if (p.slave_->operating_state() != OperatingState::enabled) {
       p.fault_.trip(rt::FaultReason::device_fault, rt::monotonic_ns(), 5);
+      p.mlc_->reset();  // the first command after re-enable starts from the measured state
+      return;
+    }
     p.mlc_->update(p.slave_cmd_, p.slave_state_, c.dt_s);
   }
 };
@@ -221,6 +228,11 @@ RobotProcess::RobotProcess(ProcessOptions options)
         e.probe_radius_m = o_.contact.probe_radius_m;
         return e;
       }()),
+      supervisor_([&] {
+        SafetyOptions so = o_.safety;
+        so.has_force_sensor = !o_.slave || o_.sensor;  // the simulators always have one
+        return so;
+      }(), fault_),
       master_thread_(thread_options("vfreg-master", 1500, o_.realtime, 80)),
       slave_thread_(thread_options("vfreg-slave", 1000, o_.realtime, 80)),
       baseline_thread_(thread_options("vfreg-baseline", 1000, o_.realtime, 80)) {
@@ -299,6 +311,21 @@ void RobotProcess::stop() {
   master_thread_.stop();
   slave_thread_.stop();
   baseline_thread_.stop();
+}
+
+bool RobotProcess::send(const Command& c) {
+  if (c.kind == Command::Kind::behavior && !supervisor_.allows(c.behavior)) {
+    refused_.fetch_add(1);
+    return false;
+  }
+  return commands_.try_push(c);
+}
+
+SafeStopReport RobotProcess::safe_stop(StopReason why) {
+  if (stopped_) return *stopped_;
+  stop();  // the devices are this thread's from here
+  stopped_ = robot::safe_stop(why, *master_, *slave_, o_.safe_stop);
+  return *stopped_;
 }
 
 void RobotProcess::start_operator(geometry::Points path_master, const OperatorOptions& o) {

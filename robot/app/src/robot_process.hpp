@@ -18,6 +18,8 @@
 #include "vfreg/robot/rt/rt_thread.hpp"
 #include "vfreg/robot/rt/spsc_queue.hpp"
 #include "vfreg/robot/rt/watchdog.hpp"
+#include "vfreg/robot/safety/safe_stop.hpp"
+#include "vfreg/robot/safety/supervisor.hpp"
 #include "vfreg/robot/sim/contact.hpp"
 #include "vfreg/robot/sim/ft_sensor_sim.hpp"
 #include "vfreg/robot/sim/mtm_sim.hpp"
@@ -47,6 +49,8 @@ struct ProcessOptions {
   bool realtime = true;
   int stale_cycles = 20;
   rt::WatchdogOptions watchdog;
+  SafetyOptions safety;        // has_force_sensor is set from the devices
+  SafeStopOptions safe_stop;
 };
 
 // What TeleOp tells the rest of the process each cycle.
@@ -78,7 +82,20 @@ class RobotProcess {
   void stop();
 
   // --- from the non-real-time side
-  bool send(const Command& c) { return commands_.try_push(c); }
+  // False when the queue is full or the supervisor refuses the behaviour (allows()).
+  bool send(const Command& c);
+  const Supervisor& supervisor() const { return supervisor_; }
+  std::uint64_t behaviours_refused() const { return refused_.load(); }
+  // Every way out: stops the loops, then the supervisor commands the devices into their hold
+  // and waits for them to confirm (safe_stop.hpp). Once; later calls return the first report.
+  SafeStopReport safe_stop(StopReason why);
+  // Operator inputs (the console's footpedals, keys, the simulated operator): read by the
+  // master's MLC each cycle. Any thread.
+  void set_clutch(bool pressed) { clutch_.store(pressed, std::memory_order_relaxed); }
+  void set_operator_present(bool present) { present_.store(present, std::memory_order_relaxed); }
+  bool operator_present() const { return present_.load(std::memory_order_relaxed); }
+  // When the loops' first deadline was (CLOCK_MONOTONIC ns): fault times are relative to it.
+  std::int64_t started_ns() const { return started_ns_.load(); }
   TeleOpStatus status() { return status_.read(); }
   // The operator starts tracing `path_master` (m, master frame) now. Once per run.
   void start_operator(geometry::Points path_master, const OperatorOptions& o);
@@ -156,6 +173,10 @@ class RobotProcess {
   SlaveCommand slave_cmd_;   // slave thread only
   FixtureSlot fixtures_;
   rt::FaultLatch fault_;
+  Supervisor supervisor_;
+  std::optional<SafeStopReport> stopped_;
+  std::atomic<bool> clutch_{false}, present_{true};
+  std::atomic<std::uint64_t> refused_{0};
   // Loops.
   rt::LoopStats master_llc_stats_{"master_llc", 1500}, master_mlc_stats_{"master_mlc", 500},
       slave_llc_stats_{"slave_llc", 1000}, contact_stats_{"contact", 1000},

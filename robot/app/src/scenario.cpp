@@ -20,6 +20,7 @@
 #include "vfreg/phantom/phantom.hpp"
 #include "vfreg/robot/rt/cycle_guard.hpp"
 #include "vfreg/robot/rt/process_setup.hpp"
+#include "vfreg/robot/safety/stop_signals.hpp"
 
 namespace vfreg::robot::app {
 
@@ -87,19 +88,45 @@ json loop_json(const rt::LoopStats& s) {
           {"lateness_histogram", histogram_json(s.lateness)}};
 }
 
+// `fault` of --stats: the latched reason, when (s of loop time) and which loop or device saw it.
+json fault_json(RobotProcess& robot) {
+  const rt::FaultLatch& f = robot.fault();
+  if (!f.tripped()) return {{"reason", "none"}, {"at_s", nullptr}};
+  return {{"reason", rt::to_string(f.reason())},
+          {"at_s", static_cast<double>(f.time_ns() - robot.started_ns()) * 1e-9},
+          {"source", f.source()}};
+}
+
+json safe_stop_json(const SafeStopReport& r) {
+  return {{"reason", to_string(r.reason)},
+          {"seconds_to_safe", r.seconds_to_safe},
+          {"confirmed", r.confirmed},
+          {"master_holding", r.master_holding},
+          {"slave_holding", r.slave_holding}};
+}
+
+Mat3 registration(const RobotConfig& c) {  // roll, pitch, yaw (deg) about x, y, z: z·y·x
+  const double d = M_PI / 180.0;
+  return (Eigen::AngleAxisd(c.registration_rpy_deg[2] * d, Vec3::UnitZ()) *
+          Eigen::AngleAxisd(c.registration_rpy_deg[1] * d, Vec3::UnitY()) *
+          Eigen::AngleAxisd(c.registration_rpy_deg[0] * d, Vec3::UnitX()))
+      .toRotationMatrix();
+}
+
 void write_json(const std::string& path, const json& j) {
   std::ofstream out(path);
   out << j.dump(2) << '\n';
   if (!out) throw std::runtime_error(path + ": cannot write");
 }
 
-// Sleeps in small steps while draining the loops' output, until `done` or the time cap.
+// Sleeps in small steps while draining the loops' output, until `done`, the time cap or a
+// signal's request to stop.
 template <class Done>
 void run_until(RobotProcess& robot, double cap_s, std::vector<ContactSample>& contacts,
                std::vector<RecordSample>& records, Done&& done) {
   while (true) {
     robot.drain(&contacts, &records);
-    if (done() || (cap_s > 0.0 && robot.loop_time() >= cap_s)) return;
+    if (stop_signal() != 0 || done() || (cap_s > 0.0 && robot.loop_time() >= cap_s)) return;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 }
@@ -153,6 +180,10 @@ int run(const RobotConfig& c) {
   po.tissue_task_m.vertices = placement.to_task(tissue.mesh_mm.vertices);
   po.tissue_top_z_m = po.tissue_task_m.vertices.col(2).maxCoeff();
   po.teleop.scale = c.scale;
+  po.teleop.R_task_master = registration(c);
+  po.safety.force_limit_N = c.force_limit_N;
+  po.safety.master_force_limit_N = c.master_force_limit_N;
+  po.safe_stop.timeout_s = c.safe_stop_timeout_s;
   po.teleop.force_N = c.force_N;
   po.teleop.render_vf = c.vf;
   po.teleop.fixture.probe_radius_m = po.contact.probe_radius_m;
@@ -169,6 +200,7 @@ int run(const RobotConfig& c) {
     return 2;
   }
   const geometry::MeshClosestPoint truth(po.tissue_task_m);
+  const Mat3 po_R = po.teleop.R_task_master;
   const geometry::Points curve_task =
       tissue.curve_mm.rows() ? placement.to_task(tissue.curve_mm) : geometry::Points();
 
@@ -218,6 +250,8 @@ int run(const RobotConfig& c) {
   }
   const std::uint64_t hooks_before = rt::cycle_counts().allocations;
   const std::uint64_t locks_before = rt::cycle_counts().locks;
+  install_stop_signals();
+  install_terminate_handler(&robot->fault());
   robot->start();
   if (link) link->start();
   std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -281,7 +315,8 @@ int run(const RobotConfig& c) {
     geometry::Points master_path = path;
     const Vec3 m0 = Vec3::Zero(), s0 = st.slave_p;
     for (Eigen::Index i = 0; i < path.rows(); ++i)
-      master_path.row(i) = (m0 + (path.row(i).transpose() - s0) / c.scale).transpose();
+      master_path.row(i) =
+          (m0 + po_R.transpose() * (path.row(i).transpose() - s0) / c.scale).transpose();
     const double t0 = robot->loop_time();
     if (!backend->master()) {
       robot->start_operator(master_path, operator_options(c));
@@ -308,6 +343,8 @@ int run(const RobotConfig& c) {
     robot->send({Command::Kind::behavior, Behavior::hold, Vec3::Zero()});
   };
 
+  std::string failure;  // an exception that ended the scenario
+  try {
   if (c.scenario == "explore") {
     explore();
   } else if (c.scenario == "trace") {
@@ -316,6 +353,7 @@ int run(const RobotConfig& c) {
   } else if (c.scenario == "full") {
     explore();
     const int before = link->latest_version();
+    std::string update;
     if (!faulted() && !contacts.empty()) {
       link->upload(scan_set());
       // Keep the loops running (holding) while the server updates the fixture.
@@ -325,15 +363,28 @@ int run(const RobotConfig& c) {
                (link->latest_version() > before && robot->status().fixture_version > before) ||
                robot->loop_time() > give_up;
       });
-      if (link->upload_state() == ServerLink::Upload::failed) {
+      const ServerLink::Upload u = link->upload_state();
+      if (u == ServerLink::Upload::done || link->latest_version() > before) {
+        update = "done";
+      } else if (faulted() || stop_signal() != 0) {
+        update = faulted() ? "interrupted (fault)" : "interrupted (signal)";
+        ok = false;
+      } else if (u == ServerLink::Upload::running || link->upload_timed_out()) {
+        update = "timed out";  // the old fixture is not traced as if it were the new one
+        spdlog::error("UpdateFixture: no new version within update_timeout ({} s)", c.update_timeout_s);
+        ok = false;
+      } else {
+        update = "failed: " + link->upload_error();
         spdlog::error("UpdateFixture: {}", link->upload_error());
         ok = false;
       }
     } else {
+      update = faulted() ? "not sent (fault)" : "not sent (no contacts)";
       ok = false;
     }
     if (ok && !faulted()) trace();
-    report["full"] = {{"fixture_versions_seen", link->versions_seen()},
+    report["full"] = {{"update", update},
+                      {"fixture_versions_seen", link->versions_seen()},
                       {"update_seconds", link->update_seconds()},
                       {"uploaded_version", link->uploaded_version()},
                       {"watch_disconnects", link->disconnects()}};
@@ -342,15 +393,15 @@ int run(const RobotConfig& c) {
     const Vec3 p0 = robot->status().slave_p;
     if (c.console) {  // until `quit`, the end of stdin, or the cap
       LineReader stdin_lines(0);
-      std::printf("vfreg-robot console: hold follow vf safe clear status quit\n");
+      std::printf("vfreg-robot console: hold follow vf safe clutch present clear status quit\n");
       std::fflush(stdout);
       run_until(*robot, cap, contacts, records, [&] {
         while (const auto line = stdin_lines.next())
           if (!console_command(*robot, *line, std::cout)) return true;
         return stdin_lines.ended();
       });
-    } else {
-      run_until(*robot, cap > 0.0 ? cap : 5.0, contacts, records, [] { return false; });
+    } else {  // until the cap, or a fault
+      run_until(*robot, cap > 0.0 ? cap : 5.0, contacts, records, faulted);
     }
     std::vector<double> fx, fy, fz;  // as the sensor gives it, in its frame
     for (const RecordSample& r : records)
@@ -360,10 +411,23 @@ int run(const RobotConfig& c) {
                       {"force_mean_N", {x.mean, y.mean, z.mean}},
                       {"force_sd_N", {x.sd, y.sd, z.sd}}};
   }
+  } catch (const std::exception& e) {
+    failure = e.what();
+    robot->fault().trip(rt::FaultReason::exception, rt::monotonic_ns());
+    spdlog::error("scenario {}: {}", c.scenario, failure);
+  }
+  // Every way out from here: the supervisor's safe stop, then the outputs.
+  const StopReason why = !failure.empty()       ? StopReason::exception
+                         : stop_signal() != 0   ? StopReason::signal
+                         : faulted()            ? StopReason::fault
+                                                : StopReason::end;
   if (link) link->stop();
-  robot->stop();
+  const SafeStopReport stopped = robot->safe_stop(why);
   backend->stop();
   robot->drain(&contacts, &records);
+  spdlog::info("safe stop ({}): {} in {:.3f} s", to_string(why),
+               stopped.confirmed ? "devices holding" : "NOT confirmed by every device",
+               stopped.seconds_to_safe);
 
   // Outputs, then the figures.
   const rt::CycleCounts counts = rt::cycle_counts();
@@ -380,7 +444,10 @@ int run(const RobotConfig& c) {
       json st = {{"loops", loops},
                  {"baseline", loop_json(robot->baseline())},
                  {"watchdog_trips", robot->fault().trips()},
-                 {"fault", robot->fault().tripped() ? rt::to_string(robot->fault().reason()) : "none"},
+                 {"fault", fault_json(*robot)},
+                 {"safe_stop", safe_stop_json(stopped)},
+                 {"behaviours_refused", robot->behaviours_refused()},
+                 {"fixtures_refused", link ? link->fixtures_refused() : 0},
                  {"allocations_in_cycles", rt::hooks_installed() ? json(counts.allocations - hooks_before) : json(nullptr)},
                  {"locks_in_cycles", rt::hooks_installed() ? json(counts.locks - locks_before) : json(nullptr)},
                  {"fixture_swaps", robot->fixtures().swaps()},
@@ -394,6 +461,8 @@ int run(const RobotConfig& c) {
     report["backend"] = c.backend;
     report["loop_time_s"] = robot->loop_time();
     report["fault"] = robot->fault().tripped() ? rt::to_string(robot->fault().reason()) : "none";
+    report["safe_stop"] = safe_stop_json(stopped);
+    if (!failure.empty()) report["error"] = failure;
     if (!c.report.empty()) write_json(c.report, report);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "vfreg-robot: %s\n", e.what());

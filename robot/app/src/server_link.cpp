@@ -15,6 +15,7 @@ client::ClientOptions link_options(const RobotConfig& c) {
   o.target = c.server;
   o.tls_ca = c.tls_ca;
   o.call_timeout_s = 10.0;
+  o.job_timeout_s = c.update_timeout_s;  // UpdateFixture's deadline: the server stops the job
   if (!c.token_file.empty()) {
     std::ifstream in(c.token_file);
     if (!in) throw ConfigError("--token-file " + c.token_file + ": cannot read");
@@ -43,8 +44,26 @@ void ServerLink::publish(client::FixtureData&& f) {
   std::lock_guard<std::mutex> lock(publish_mutex_);
   const int version = f.version;
   if (version <= latest_.load() && version != 0) return;  // seen already (watch and upload both)
-  slot_.publish(FixtureGeometry::build(version, std::move(f.mesh), f.curve,
-                                       f.curve_confidence_mm, placement_));
+  // Every version is checked before the loops see it; a bad one changes nothing.
+  std::string why = FixtureGeometry::check(f.mesh, f.curve, f.curve_confidence_mm);
+  std::shared_ptr<const FixtureGeometry> g;
+  if (why.empty()) {
+    try {
+      g = FixtureGeometry::build(version, std::move(f.mesh), f.curve, f.curve_confidence_mm,
+                                 placement_);
+    } catch (const std::exception& e) {
+      why = e.what();
+    }
+  }
+  if (!g) {
+    refused_.fetch_add(1);
+    if (version != last_refused_)
+      spdlog::error("fixture version {} of '{}' refused: {}; version {} stays in force", version,
+                    c_.model, why, latest_.load());
+    last_refused_ = version;
+    return;
+  }
+  slot_.publish(std::move(g));
   latest_.store(version);
   lost_.store(false);
   if (version > 0) versions_seen_.fetch_add(1);
@@ -52,7 +71,15 @@ void ServerLink::publish(client::FixtureData&& f) {
 }
 
 void ServerLink::start() {
-  watcher_ = std::thread([this] { run(); });
+  watcher_ = std::thread([this] {
+    try {  // no exception from this thread ends the process
+      run();
+    } catch (const std::exception& e) {
+      spdlog::error("server link: {}; running on version {}", e.what(), latest_.load());
+    } catch (...) {
+      spdlog::error("server link: unknown exception; running on version {}", latest_.load());
+    }
+  });
 }
 
 void ServerLink::run() {
@@ -115,6 +142,12 @@ void ServerLink::upload(geometry::PointSet scan_mm) {
     } catch (const std::exception& e) {
       std::lock_guard<std::mutex> lock(error_mutex_);
       upload_error_ = e.what();
+      const auto* ce = dynamic_cast<const client::ClientError*>(&e);
+      timed_out_.store(ce && ce->code() == grpc::StatusCode::DEADLINE_EXCEEDED);
+      upload_.store(Upload::failed);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(error_mutex_);
+      upload_error_ = "unknown exception";
       upload_.store(Upload::failed);
     }
   });

@@ -31,10 +31,13 @@ class ServerLink {
   double update_seconds() const { return update_seconds_.load(); }
   int uploaded_version() const { return uploaded_version_.load(); }
   std::string upload_error() const;
+  bool upload_timed_out() const { return timed_out_.load(); }  // its deadline (update_timeout) passed
 
   int versions_seen() const { return versions_seen_.load(); }  // published from the server
   int latest_version() const { return latest_.load(); }
   int disconnects() const { return disconnects_.load(); }  // failed (re)connection attempts
+  // Versions refused before use (FixtureGeometry::check): the previous one stayed in force.
+  int fixtures_refused() const { return refused_.load(); }
 
  private:
   void publish(client::FixtureData&& f);
@@ -44,11 +47,13 @@ class ServerLink {
   FixtureSlot& slot_;
   Placement placement_;
   client::FixtureLink link_;
-  std::atomic<bool> stop_{false}, lost_{false};
+  std::atomic<bool> stop_{false}, lost_{false}, timed_out_{false};
   std::thread watcher_, uploader_;
   std::atomic<Upload> upload_{Upload::none};
   std::atomic<double> update_seconds_{0.0};
-  std::atomic<int> uploaded_version_{0}, versions_seen_{0}, latest_{-1}, disconnects_{0};
+  std::atomic<int> uploaded_version_{0}, versions_seen_{0}, latest_{-1}, disconnects_{0},
+      refused_{0};
+  int last_refused_ = -1;  // under publish_mutex_: each refused version is logged once
   std::mutex publish_mutex_;  // the watch and the upload both publish
   mutable std::mutex error_mutex_;
   std::string upload_error_;

@@ -11,8 +11,11 @@ Vec3 vf_force(const ImpedanceSpec& s, const Vec3& p, const Vec3& p_dot) {
     g[i] = e[i] > 0.0 ? s.a_pos[i] + s.k_pos[i] * e[i] + s.b_pos[i] * v[i]
                       : s.a_neg[i] + s.k_neg[i] * e[i] + s.b_neg[i] * v[i];
   }
-  const Vec3 tau = s.R_c * g;  // line 10: back to the base frame
-  return tau.allFinite() ? tau : Vec3::Zero();
+  Vec3 tau = s.R_c * g;  // line 10: back to the base frame
+  if (!tau.allFinite()) return Vec3::Zero();
+  const double n = tau.norm();
+  if (n > s.max_force_N) tau *= s.max_force_N / n;  // the supervisor's cap on the hand
+  return tau;
 }
 
 }  // namespace vfreg::robot

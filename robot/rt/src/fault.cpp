@@ -20,6 +20,10 @@ const char* to_string(FaultReason r) {
       return "device_fault";
     case FaultReason::force_limit:
       return "force_limit";
+    case FaultReason::non_finite:
+      return "non_finite";
+    case FaultReason::exception:
+      return "exception";
   }
   return "unknown";
 }

@@ -29,11 +29,20 @@ void SimMtm::disable() {
   impedance_mode_ = false;
 }
 
+Status SimMtm::hold() {
+  wrench_ = {};
+  spec_ = {};
+  impedance_mode_ = false;
+  holding_ = true;
+  return Status::ok;
+}
+
 Status SimMtm::servo_cf(const Wrench& w) {
   if (state_ != OperatingState::enabled) return Status::not_ready;
   if (!w.force.allFinite() || !w.torque.allFinite()) return Status::invalid;
   wrench_ = w;
   impedance_mode_ = false;
+  holding_ = false;
   return Status::ok;
 }
 
@@ -44,6 +53,7 @@ Status SimMtm::servo_ci(const ImpedanceSpec& s) {
     return Status::invalid;
   spec_ = s;
   impedance_mode_ = true;
+  holding_ = false;
   return Status::ok;
 }
 

@@ -46,6 +46,13 @@ void SimPsm::disable() {
   goal_velocity_.setZero();
 }
 
+Status SimPsm::hold() {
+  goal_ = setpoint_ = q_;
+  goal_velocity_.setZero();
+  holding_ = true;
+  return Status::ok;
+}
+
 Status SimPsm::servo_jp(const JointVector& goal) {
   if (state_ != OperatingState::enabled) return Status::not_ready;
   const Vec6 g = goal.head<6>();
@@ -54,6 +61,7 @@ Status SimPsm::servo_jp(const JointVector& goal) {
   goal_velocity_ = (next - goal_) * (o_.rate_hz / steps_since_goal_);
   goal_ = next;
   steps_since_goal_ = 0;
+  holding_ = false;
   return Status::ok;
 }
 

@@ -39,11 +39,20 @@ void SimStage::disable() {
   position_mode_ = false;
 }
 
+Status SimStage::hold() {
+  v_cmd_.setZero();
+  f_cmd_.setZero();
+  position_mode_ = false;
+  holding_ = true;
+  return Status::ok;
+}
+
 Status SimStage::servo_cp(const Pose& goal) {
   if (state_ != OperatingState::enabled) return Status::not_ready;
   if (!goal.translation().allFinite()) return Status::invalid;
   x_goal_ = goal.translation();
   position_mode_ = true;
+  holding_ = false;
   return Status::ok;
 }
 
@@ -52,6 +61,7 @@ Status SimStage::servo_cv(const Twist& t) {
   if (!t.linear.allFinite()) return Status::invalid;
   v_cmd_ = t.linear;
   position_mode_ = false;
+  holding_ = false;
   return Status::ok;
 }
 
@@ -59,6 +69,7 @@ Status SimStage::servo_cf(const Wrench& w) {
   if (state_ != OperatingState::enabled) return Status::not_ready;
   if (!w.force.allFinite()) return Status::invalid;
   f_cmd_ = w.force;
+  holding_ = false;
   return Status::ok;
 }
 

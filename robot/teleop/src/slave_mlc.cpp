@@ -16,6 +16,11 @@ PsmSlaveMlc::PsmSlaveMlc(SlaveArm& arm, const PsmKinematics& kinematics, const P
       mlc_(kinematics, arm.measured_js().position.head<6>(), o.mlc),
       R_des_(arm.measured_cp().linear()) {}
 
+void PsmSlaveMlc::reset() {
+  mlc_.reset(arm_.measured_js().position.head<6>());
+  R_des_ = arm_.measured_cp().linear();
+}
+
 void PsmSlaveMlc::update(const SlaveCommand& c, const SlaveState& s, double dt) {
   const Mat3& R = T_base_task_.linear();
   PsmAdmittanceInput in;

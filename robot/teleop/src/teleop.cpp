@@ -39,7 +39,8 @@ ImpedanceSpec TeleOp::master_spec(const TeleOpInput& in, Vec3* normal) {
   *normal = fs.normal;
   ImpedanceSpec s = fs.spec;
   if (!s.enabled) return s;
-  s.p_c = to_master(s.p_c);  // the frames are aligned; the scale maps the origin
+  s.p_c = to_master(s.p_c);  // the registration and the scale map the origin
+  s.R_c = o_.R_task_master.transpose() * s.R_c;  // {C}'s axes in the master base
   // A new snapshot under the tool: start the origin where the old one was and move it over.
   if (f.version != version_ && have_origin_) {
     swap_offset_ = last_origin_ - s.p_c;
@@ -71,8 +72,10 @@ TeleOpOutput TeleOp::update(const TeleOpInput& in) {
     hold_pending_ = false;
   }
   // The clutch re-anchors: while pressed the slave stays; on release, motion resumes from here.
-  if (in.master.clutch != clutched_) {
-    clutched_ = in.master.clutch;
+  // An operator who is not there is a clutch that stays pressed: the slave holds, no VF force.
+  const bool disengaged = in.master.clutch || !in.master.operator_present;
+  if (disengaged != clutched_) {
+    clutched_ = disengaged;
     m0_ = in.master.p;
     s0_ = in.slave.p;
   }
@@ -85,12 +88,12 @@ TeleOpOutput TeleOp::update(const TeleOpInput& in) {
       c.x_des = hold_;
       break;
     case Behavior::follow:
-      c.x_des = clutched_ ? s0_ : Vec3(s0_ + o_.scale * (in.master.p - m0_));
-      c.x_dot_ff = clutched_ ? Vec3::Zero() : Vec3(o_.scale * in.master.v);
+      c.x_des = clutched_ ? s0_ : to_task(in.master.p);
+      c.x_dot_ff = clutched_ ? Vec3::Zero() : Vec3(o_.scale * (o_.R_task_master * in.master.v));
       break;
     case Behavior::vf: {
-      c.x_des = clutched_ ? s0_ : Vec3(s0_ + o_.scale * (in.master.p - m0_));
-      c.x_dot_ff = clutched_ ? Vec3::Zero() : Vec3(o_.scale * in.master.v);
+      c.x_des = clutched_ ? s0_ : to_task(in.master.p);
+      c.x_dot_ff = clutched_ ? Vec3::Zero() : Vec3(o_.scale * (o_.R_task_master * in.master.v));
       c.motion_dir = c.x_dot_ff;
       Vec3 n = Vec3::Zero();
       if (in.fixture) out.master.spec = master_spec(in, &n);

@@ -58,7 +58,7 @@ void StageClient::send_loop() {
   const auto keepalive_ns = static_cast<std::int64_t>(o_.keepalive_s * 1e9);
   auto next = clock::now();
   LoopCommand lc;
-  std::int64_t last_written = 0, last_sent_ns = 0;
+  std::int64_t last_written = 0, last_sent_ns = 0, last_hold_ns = 0;
   std::uint32_t sequence = 0;
   while (running_.load()) {
     next += period;
@@ -71,11 +71,17 @@ void StageClient::send_loop() {
     }
     command_.read(lc);
     Command c;
+    const std::int64_t hold_at = hold_requested_ns_.load(std::memory_order_acquire);
+    if (hold_at != 0 && lc.written_ns > hold_at) hold_requested_ns_.store(0);  // control resumed
+    const bool holding = hold_at != 0 && lc.written_ns <= hold_at;
     const bool loops = lc.written_ns != 0 && now - lc.written_ns <= hold_ns;
-    if (loops && lc.written_ns != last_written) {
+    if (loops && lc.written_ns != last_written) {  // the safe stop's zero velocity goes first
       c = lc.c;
       last_written = lc.written_ns;
-    } else if (!loops && now - last_sent_ns >= keepalive_ns) {
+    } else if (holding && now - last_hold_ns >= keepalive_ns) {
+      c.mode = CommandMode::hold;  // the safe stop: hold, repeated
+      last_hold_ns = now;
+    } else if (!holding && !loops && now - last_sent_ns >= keepalive_ns) {
       c.mode = CommandMode::hold;  // keep-alive: the stage streams here and holds
     } else {
       continue;
@@ -85,6 +91,9 @@ void StageClient::send_loop() {
     const auto b = encode(c);
     if (socket_.send(b.data(), b.size())) {
       sent_.fetch_add(1, std::memory_order_relaxed);
+      std::int64_t expected = 0;
+      if (holding && c.mode == CommandMode::hold)
+        hold_sent_ns_.compare_exchange_strong(expected, now, std::memory_order_acq_rel);
     } else {
       send_failures_.fetch_add(1, std::memory_order_relaxed);
     }
@@ -154,9 +163,15 @@ OperatingState StageClient::operating_state() const {
   return st == OperatingState::enabled && !last_.fb.homed ? OperatingState::disabled : st;
 }
 
+Status StageClient::refuse(Status s) {
+  have_command_ = false;  // nothing stale goes out: the next command starts afresh
+  pending_ = Command{};
+  return s;
+}
+
 Status StageClient::servo_cp(const Pose& goal) {
-  if (!goal.translation().allFinite()) return Status::invalid;
-  if (operating_state() != OperatingState::enabled) return Status::not_ready;
+  if (!goal.translation().allFinite()) return refuse(Status::invalid);
+  if (operating_state() != OperatingState::enabled) return refuse(Status::not_ready);
   pending_.mode = CommandMode::position;
   pending_.position = goal.translation();
   have_command_ = true;
@@ -164,8 +179,8 @@ Status StageClient::servo_cp(const Pose& goal) {
 }
 
 Status StageClient::servo_cv(const Twist& v) {
-  if (!v.linear.allFinite()) return Status::invalid;
-  if (operating_state() != OperatingState::enabled) return Status::not_ready;
+  if (!v.linear.allFinite()) return refuse(Status::invalid);
+  if (operating_state() != OperatingState::enabled) return refuse(Status::not_ready);
   pending_.mode = CommandMode::velocity_force;
   pending_.velocity = v.linear;
   have_command_ = true;
@@ -173,8 +188,8 @@ Status StageClient::servo_cv(const Twist& v) {
 }
 
 Status StageClient::servo_cf(const Wrench& w) {
-  if (!w.force.allFinite()) return Status::invalid;
-  if (operating_state() != OperatingState::enabled) return Status::not_ready;
+  if (!w.force.allFinite()) return refuse(Status::invalid);
+  if (operating_state() != OperatingState::enabled) return refuse(Status::not_ready);
   pending_.mode = CommandMode::velocity_force;
   pending_.force = w.force;
   have_command_ = true;
@@ -184,7 +199,25 @@ Status StageClient::servo_cf(const Wrench& w) {
 void StageClient::write(double time) {
   (void)time;
   if (!have_command_) return;
+  have_command_ = false;
   command_.write({pending_, rt::monotonic_ns()});
+}
+
+Status StageClient::hold() {
+  Command zero;  // zero velocity and force first, then the hold mode
+  zero.mode = CommandMode::velocity_force;
+  pending_ = Command{};
+  have_command_ = false;
+  const std::int64_t now = rt::monotonic_ns();
+  hold_sent_ns_.store(0, std::memory_order_release);
+  command_.write({zero, now});
+  hold_requested_ns_.store(now, std::memory_order_release);
+  return Status::ok;
+}
+
+bool StageClient::holding() const {
+  const std::int64_t sent = hold_sent_ns_.load(std::memory_order_acquire);
+  return sent > 0 && last_.received_ns > sent && fresh_ && fb_.velocity.norm() < 1e-3;
 }
 
 StampedWrench StageClient::Force::measured_cf() const {

@@ -60,26 +60,56 @@ void DvrkMtm::read(double time) {
 }
 
 Status DvrkMtm::servo_cf(const Wrench& w) {
-  if (!w.force.allFinite() || !w.torque.allFinite()) return Status::invalid;
-  if (!w.torque.isZero(0.0) || (effort_ == MtmEffort::impedance && !w.force.isZero(0.0)))
-    return Status::not_supported;
-  if (arm_.state() != OperatingState::enabled) return Status::not_ready;
+  Status st = Status::ok;
+  if (!w.force.allFinite() || !w.torque.allFinite()) {
+    st = Status::invalid;
+  } else if (!w.torque.isZero(0.0) || (effort_ == MtmEffort::impedance && !w.force.isZero(0.0))) {
+    st = Status::not_supported;
+  } else if (arm_.state() != OperatingState::enabled) {
+    st = Status::not_ready;
+  }
+  pending_ = st == Status::ok;  // a refused command clears what was pending
+  if (st != Status::ok) return st;
   spec_ = ImpedanceSpec{};  // disabled: zero gains
   wrench_ = w;
   wrench_mode_ = true;
-  have_command_ = true;
   return Status::ok;
 }
 
 Status DvrkMtm::servo_ci(const ImpedanceSpec& s) {
+  Status st = Status::ok;
   if (!s.R_c.allFinite() || !s.p_c.allFinite() || !s.k_pos.allFinite() || !s.k_neg.allFinite() ||
-      !s.b_pos.allFinite() || !s.b_neg.allFinite() || !s.a_pos.allFinite() || !s.a_neg.allFinite())
-    return Status::invalid;
-  if (arm_.state() != OperatingState::enabled) return Status::not_ready;
+      !s.b_pos.allFinite() || !s.b_neg.allFinite() || !s.a_pos.allFinite() || !s.a_neg.allFinite()) {
+    st = Status::invalid;
+  } else if (arm_.state() != OperatingState::enabled) {
+    st = Status::not_ready;
+  }
+  pending_ = st == Status::ok;
+  if (st != Status::ok) return st;
   spec_ = s;
   wrench_mode_ = false;
-  have_command_ = true;
   return Status::ok;
+}
+
+Status DvrkMtm::hold() {
+  ArmCommand c;  // zero force on the hand first
+  if (effort_ == MtmEffort::joint) {
+    c.kind = ArmCommand::Kind::servo_jf;
+    c.joints = 7;
+  } else {
+    c.kind = ArmCommand::Kind::servo_ci;  // a disabled spec: all-zero gains
+  }
+  c.written_ns = rt::monotonic_ns();
+  spec_ = ImpedanceSpec{};
+  wrench_ = Wrench{};
+  pending_ = false;
+  arm_.link().hold(c);
+  return Status::ok;
+}
+
+bool DvrkMtm::holding() const {
+  const std::int64_t sent = arm_.link().hold_sent_ns();
+  return sent > 0 && arm_.stamped().received_ns > sent && arm_.arm().state_known;
 }
 
 void DvrkMtm::write_joint_effort() {
@@ -97,7 +127,8 @@ void DvrkMtm::write_joint_effort() {
 
 void DvrkMtm::write(double time) {
   (void)time;
-  if (!have_command_ || !commanding_) return;
+  if (!pending_ || !commanding_) return;
+  pending_ = false;
   if (effort_ == MtmEffort::joint) return write_joint_effort();
   ArmCommand c;
   c.kind = ArmCommand::Kind::servo_ci;

@@ -51,8 +51,13 @@ void DvrkPsm::read(double time) {
 }
 
 Status DvrkPsm::servo_jp(const JointVector& goal) {
-  if (!goal.head<6>().allFinite()) return Status::invalid;
-  if (arm_.state() != OperatingState::enabled) return Status::not_ready;
+  const Status s = !goal.head<6>().allFinite()                 ? Status::invalid
+                   : arm_.state() != OperatingState::enabled ? Status::not_ready
+                                                              : Status::ok;
+  if (s != Status::ok) {
+    have_goal_ = pending_ = false;
+    return s;
+  }
   const std::int64_t t = rt::monotonic_ns();
   if (have_goal_ && t > goal_ns_) {
     goal_velocity_.head<6>() = (goal.head<6>() - goal_.head<6>()) / (static_cast<double>(t - goal_ns_) * 1e-9);
@@ -61,23 +66,48 @@ Status DvrkPsm::servo_jp(const JointVector& goal) {
   }
   goal_ = goal;
   goal_ns_ = t;
-  have_goal_ = true;
+  have_goal_ = pending_ = true;
   cartesian_ = false;
   return Status::ok;
 }
 
 Status DvrkPsm::servo_cp(const Pose& goal) {
-  if (!goal.matrix().allFinite()) return Status::invalid;
-  if (arm_.state() != OperatingState::enabled) return Status::not_ready;
+  const Status s = !goal.matrix().allFinite()                  ? Status::invalid
+                   : arm_.state() != OperatingState::enabled ? Status::not_ready
+                                                              : Status::ok;
+  if (s != Status::ok) {
+    have_goal_ = pending_ = false;
+    return s;
+  }
   goal_cp_ = goal;
-  have_goal_ = true;
+  have_goal_ = pending_ = true;
   cartesian_ = true;
   return Status::ok;
 }
 
+Status DvrkPsm::hold() {
+  ArmCommand c;  // stay at the measured joints (nothing when they are not known)
+  if (time_ > 0.0) {
+    c.kind = ArmCommand::Kind::servo_jp;
+    c.joints = 6;
+    c.a.head<6>() = js_.position.head<6>();
+  }
+  c.written_ns = rt::monotonic_ns();
+  have_goal_ = pending_ = false;
+  arm_.link().hold(c);
+  return Status::ok;
+}
+
+bool DvrkPsm::holding() const {
+  const std::int64_t sent = arm_.link().hold_sent_ns();
+  return sent > 0 && arm_.stamped().measured_js_ns > sent && time_ > 0.0 &&
+         js_.velocity.head<6>().norm() < 1e-3;
+}
+
 void DvrkPsm::write(double time) {
   (void)time;
-  if (!have_goal_ || !commanding_) return;
+  if (!pending_ || !commanding_) return;
+  pending_ = false;
   ArmCommand c;
   if (cartesian_) {
     c.kind = ArmCommand::Kind::servo_cp;

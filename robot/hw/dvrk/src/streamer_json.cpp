@@ -247,4 +247,8 @@ std::string encode_servo_ci(const ImpedanceSpec& c) {
   return finish(std::move(out), finite);
 }
 
+std::string encode_void(std::string_view name) {
+  return json{{std::string(name), ""}}.dump();
+}
+
 }  // namespace vfreg::robot::dvrk

@@ -1,5 +1,6 @@
 #include "vfreg/robot/hw/dvrk/streamer_link.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "vfreg/robot/rt/rt_thread.hpp"
@@ -98,32 +99,55 @@ void StreamerLink::receive_loop() {
   }
 }
 
+void StreamerLink::hold(const ArmCommand& last) {
+  hold_sent_ns_.store(0, std::memory_order_release);
+  if (last.kind != ArmCommand::Kind::none) command_.write(last);
+  hold_requested_ns_.store(std::max<std::int64_t>(last.written_ns, 1), std::memory_order_release);
+}
+
 void StreamerLink::send_loop() {
   using clock = std::chrono::steady_clock;
   const auto period = std::chrono::nanoseconds(static_cast<std::int64_t>(1e9 / o_.command_rate_hz));
   const auto hold_ns = static_cast<std::int64_t>(o_.command_hold_s * 1e9);
+  const auto repeat_ns = static_cast<std::int64_t>(o_.hold_repeat_s * 1e9);
+  const std::string hold_datagram = encode_void("hold");
   auto next = clock::now();
   ArmCommand c;
   net::Endpoint to;
-  std::int64_t last_sent = 0;
+  std::int64_t last_sent = 0, last_hold = 0;
+  auto send = [&](const std::string& d) {
+    if (d.empty()) {
+      encode_failures_.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+    streamer_.read(to);
+    const bool ok = socket_.send_to(d.data(), d.size(), to);
+    (ok ? sent_ : send_failures_).fetch_add(1, std::memory_order_relaxed);
+    return ok;
+  };
   while (running_.load()) {
     next += period;
     std::this_thread::sleep_until(next);
     if (clock::now() - next > 10 * period) next = clock::now();  // after a stall, no burst
     command_.read(c);
-    if (c.kind == ArmCommand::Kind::none || c.written_ns == last_sent ||
-        rt::monotonic_ns() - c.written_ns > hold_ns || !streamer_known_.load(std::memory_order_acquire))
-      continue;
-    streamer_.read(to);
-    const std::string d = encode(c);
-    if (d.empty()) {
-      encode_failures_.fetch_add(1, std::memory_order_relaxed);
-    } else if (socket_.send_to(d.data(), d.size(), to)) {
-      sent_.fetch_add(1, std::memory_order_relaxed);
-    } else {
-      send_failures_.fetch_add(1, std::memory_order_relaxed);
+    const std::int64_t now = rt::monotonic_ns();
+    const std::int64_t hold_at = hold_requested_ns_.load(std::memory_order_acquire);
+    if (hold_at != 0 && c.written_ns > hold_at) hold_requested_ns_.store(0);  // control resumed
+    const bool holding = hold_at != 0 && c.written_ns <= hold_at;
+    if (!streamer_known_.load(std::memory_order_acquire)) continue;
+    const bool fresh = c.kind != ArmCommand::Kind::none && c.written_ns != last_sent &&
+                       now - c.written_ns <= hold_ns;
+    if (fresh) {  // the hold's own last command goes out before the hold
+      send(encode(c));
+      last_sent = c.written_ns;
+    } else if (holding && now - last_hold >= repeat_ns) {
+      if (send(hold_datagram)) {
+        holds_sent_.fetch_add(1, std::memory_order_relaxed);
+        std::int64_t expected = 0;
+        hold_sent_ns_.compare_exchange_strong(expected, now, std::memory_order_acq_rel);
+      }
+      last_hold = now;
     }
-    last_sent = c.written_ns;
   }
 }
 
@@ -139,6 +163,7 @@ LinkStats StreamerLink::stats() const {
   s.sent = sent_.load();
   s.send_failures = send_failures_.load();
   s.encode_failures = encode_failures_.load();
+  s.holds_sent = holds_sent_.load();
   s.rate_hz = meter_.rate_hz();
   return s;
 }

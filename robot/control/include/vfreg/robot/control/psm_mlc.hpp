@@ -23,6 +23,10 @@ class PsmMlc {
   // One MLC period of length dt: the next joint goal.
   Vec6 update(const PsmAdmittanceInput& input, const Vec6& q_measured, double dt);
   const ResolvedRateResult& last_rates() const { return rates_; }
+  // The goal starts again from these joints (after a fault, a re-enable).
+  void reset(const Vec6& q) {
+    if (q.allFinite()) goal_ = q;
+  }
 
  private:
   PsmKinematics k_;

@@ -4,6 +4,8 @@
 // store a command, write() sends it. All of these are real-time safe in every backend: no
 // allocation, lock, blocking call or throw.
 
+#include <limits>
+
 #include "vfreg/robot/hw/types.hpp"
 
 namespace vfreg::robot {
@@ -17,6 +19,8 @@ struct ImpedanceSpec {
   Vec3 k_pos = Vec3::Zero(), k_neg = Vec3::Zero();  // stiffness, N/m
   Vec3 b_pos = Vec3::Zero(), b_neg = Vec3::Zero();  // damping, N·s/m
   Vec3 a_pos = Vec3::Zero(), a_neg = Vec3::Zero();  // force bias, N
+  // The rendered force's norm is capped here (the supervisor's master force limit), N.
+  double max_force_N = std::numeric_limits<double>::infinity();
 };
 
 class MasterArm {
@@ -40,6 +44,12 @@ class MasterArm {
   // An impedance to render at the device's own (faster) rate: Algorithm 1 each low-level cycle.
   virtual Status servo_ci(const ImpedanceSpec& spec) = 0;
   virtual void write(double time) = 0;  // RT-safe
+
+  // The safe stop's command: zero force on the hand (zero gains), then the device's own hold
+  // (the next write()s send them; a servo_* accepted afterwards ends it). RT-safe.
+  virtual Status hold() = 0;
+  // The device confirms it: what it reported since the hold was sent shows it. RT-safe.
+  virtual bool holding() const = 0;
 };
 
 }  // namespace vfreg::robot

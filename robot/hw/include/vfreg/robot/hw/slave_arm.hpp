@@ -42,6 +42,12 @@ class SlaveArm {
     return Status::not_supported;
   }
   virtual void write(double time) = 0;
+
+  // CRTK hold, the safe stop's command: stop at the measured pose and stay there (the next
+  // write()s send it; a servo_* accepted afterwards ends it). RT-safe.
+  virtual Status hold() = 0;
+  // The device confirms the hold: what it reported since it was sent shows it holding. RT-safe.
+  virtual bool holding() const = 0;
 };
 
 }  // namespace vfreg::robot

@@ -5,6 +5,7 @@
 // any number of cycles may query it at once.
 
 #include <memory>
+#include <string>
 
 #include "vfreg/geometry/mesh_closest_point.hpp"
 #include "vfreg/geometry/transform.hpp"
@@ -32,12 +33,18 @@ struct FixtureGeometry {
   geometry::Points curve;              // m, task frame, in order
   Eigen::VectorXd curve_error_m;       // empty, or the estimated error of each curve sample
 
-  // From file units (mm) through a placement. Throws std::invalid_argument for an invalid mesh,
-  // a curve of fewer than 2 points, or a confidence of the wrong length.
+  // From file units (mm) through a placement. Throws std::invalid_argument with check()'s
+  // message for a version the robot must not render.
   static std::shared_ptr<const FixtureGeometry> build(int version, geometry::TriangleMesh mesh_mm,
                                                       const geometry::Points& curve_mm,
                                                       const Eigen::VectorXd& curve_error_mm,
                                                       const Placement& placement);
+  // Why a version must not be rendered, or empty: a curve of fewer than 2 samples, a mesh
+  // without faces, a NaN or Inf anywhere, an index past the vertices, a confidence of the
+  // wrong length or sign, or a curve far outside the tissue (past its mesh's bounding box by
+  // more than max(10 mm, a quarter of its diagonal)). All in mm.
+  static std::string check(const geometry::TriangleMesh& mesh_mm, const geometry::Points& curve_mm,
+                           const Eigen::VectorXd& curve_error_mm);
 };
 
 }  // namespace vfreg::robot

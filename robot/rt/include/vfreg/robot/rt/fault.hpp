@@ -17,6 +17,8 @@ enum class FaultReason : std::uint8_t {
   loop_stopped,   // a loop stopped running (seen by the watchdog)
   device_fault,   // a device reported a fault or left ENABLED
   force_limit,    // the sensed contact force passed the safety limit
+  non_finite,     // a NaN or Inf in a command or a measurement the loops act on
+  exception,      // a thread of the process ended in an exception
 };
 
 const char* to_string(FaultReason reason);

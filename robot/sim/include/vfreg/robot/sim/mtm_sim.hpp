@@ -35,6 +35,8 @@ class SimMtm final : public MasterArm {
   Status servo_cf(const Wrench& wrench) override;
   Status servo_ci(const ImpedanceSpec& spec) override;
   void write(double time) override { (void)time; }
+  Status hold() override;  // zero force on the hand
+  bool holding() const override { return holding_; }
 
   // --- simulation
   void step(const Vec3& hand_force_N);               // one LLC period
@@ -46,7 +48,7 @@ class SimMtm final : public MasterArm {
  private:
   MtmSimOptions o_;
   Vec3 p_, v_ = Vec3::Zero(), rendered_ = Vec3::Zero();
-  bool impedance_mode_ = false;
+  bool impedance_mode_ = false, holding_ = false;
   std::atomic<bool> stalled_{false};  // set from another thread (tests, a dead link)
   double time_ = 0.0;
   OperatingState state_ = OperatingState::enabled;

@@ -39,6 +39,8 @@ class SimPsm final : public SlaveArm {
   void disable() override;
   Status servo_jp(const JointVector& goal) override;
   void write(double time) override { (void)time; }
+  Status hold() override;  // the LLC holds the joints where they are
+  bool holding() const override { return holding_; }
 
   // --- simulation
   void step();                                             // one LLC period
@@ -62,6 +64,7 @@ class SimPsm final : public SlaveArm {
   double time_ = 0.0;
   Vec3 tip_force_ = Vec3::Zero();
   OperatingState state_ = OperatingState::enabled;
+  bool holding_ = false;
   Pose pose_ = Pose::Identity();  // FK(q_), kept with q_ (one kinematics pass per step)
   Twist velocity_;                // J(q_)·q̇
   Pose measured_cp_ = Pose::Identity();

@@ -44,6 +44,8 @@ class SimStage final : public SlaveArm {
   Status servo_cv(const Twist& velocity) override;
   Status servo_cf(const Wrench& wrench) override;
   void write(double time) override { (void)time; }
+  Status hold() override;  // zero velocity and force: the velocity loop brakes to a stop
+  bool holding() const override { return holding_; }
 
   // --- simulation
   void step();
@@ -59,7 +61,7 @@ class SimStage final : public SlaveArm {
   Vec3 x_, v_ = Vec3::Zero(), v_cmd_ = Vec3::Zero(), f_cmd_ = Vec3::Zero(),
            external_ = Vec3::Zero();
   Vec3 x_goal_ = Vec3::Zero();
-  bool position_mode_ = false;
+  bool position_mode_ = false, holding_ = false;
   std::atomic<bool> stalled_{false};  // set from another thread (tests, a dead link)
   double time_ = 0.0;
   OperatingState state_ = OperatingState::enabled;

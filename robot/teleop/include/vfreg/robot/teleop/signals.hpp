@@ -17,6 +17,7 @@ struct MasterState {
   Vec3 p = Vec3::Zero(), v = Vec3::Zero();  // m, m/s
   Vec3 force = Vec3::Zero();                 // what the master renders on the hand, N
   bool clutch = false;                       // pressed: the slave stays, the master moves freely
+  bool operator_present = true;              // the presence pedal/sensor: false holds the slave
   double time = 0.0;
 };
 

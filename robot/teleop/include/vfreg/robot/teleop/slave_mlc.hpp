@@ -19,6 +19,9 @@ class SlaveMlc {
   virtual ~SlaveMlc() = default;
   // One MLC cycle: the arm's servo_* for the command. RT-safe.
   virtual void update(const SlaveCommand& command, const SlaveState& state, double dt) = 0;
+  // Forgets what earlier cycles left (goals, integrals): the next update starts from the arm's
+  // measured state. RT-safe.
+  virtual void reset() = 0;
   // The probe centre and its velocity in the task frame, from the arm's measurements. RT-safe.
   void measure(const SlaveArm& arm, Vec3* p, Vec3* v) const;
   Vec3 to_task_vector(const Vec3& v_base) const { return T_base_task_.linear().transpose() * v_base; }
@@ -39,6 +42,7 @@ class PsmSlaveMlc final : public SlaveMlc {
   PsmSlaveMlc(SlaveArm& arm, const PsmKinematics& kinematics, const Pose& T_base_task,
               const PsmSlaveOptions& options = {});
   void update(const SlaveCommand& command, const SlaveState& state, double dt) override;
+  void reset() override;
 
  private:
   SlaveArm& arm_;
@@ -52,6 +56,7 @@ class StageSlaveMlc final : public SlaveMlc {
  public:
   StageSlaveMlc(SlaveArm& arm, const CartesianMlcOptions& options = {});
   void update(const SlaveCommand& command, const SlaveState& state, double dt) override;
+  void reset() override { mlc_.reset(); }
 
  private:
   SlaveArm& arm_;

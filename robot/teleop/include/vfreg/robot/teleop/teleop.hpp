@@ -17,6 +17,9 @@ namespace vfreg::robot {
 
 struct TeleOpOptions {
   double scale = 0.2;          // slave motion per master motion (dVRK's default)
+  // Master–slave registration (the dVRK console's): the master base's axes in the slave's task
+  // frame. Displacements, velocities and the rendered VF go through it.
+  Mat3 R_task_master = Mat3::Identity();
   double force_N = 0.7;        // contact force along the model normal in VF teleoperation
   FixtureSpecOptions fixture;  // master VFs, gains in master units
   double switch_ramp_s = 0.05;          // gains ramp in over this after a behaviour change
@@ -64,7 +67,13 @@ class TeleOp {
   // Where the master and slave were tied together (task frame / master frame).
   const Vec3& master_anchor() const { return m0_; }
   const Vec3& slave_anchor() const { return s0_; }
-  Vec3 to_master(const Vec3& p_task) const { return m0_ + (p_task - s0_) / o_.scale; }
+  Vec3 to_master(const Vec3& p_task) const {
+    return m0_ + o_.R_task_master.transpose() * (p_task - s0_) / o_.scale;
+  }
+  // The slave's target for a master position (and its velocity) while following.
+  Vec3 to_task(const Vec3& p_master) const {
+    return s0_ + o_.scale * (o_.R_task_master * (p_master - m0_));
+  }
   const TeleOpOptions& options() const { return o_; }
 
  private:
@@ -74,7 +83,7 @@ class TeleOp {
   TeleOpOptions o_;
   ScanController* scan_ = nullptr;
   Behavior behavior_ = Behavior::hold, requested_ = Behavior::hold;
-  bool first_ = true, clutched_ = false;
+  bool first_ = true, clutched_ = false;  // clutched_: the clutch pressed or the operator away
   Vec3 m0_ = Vec3::Zero(), s0_ = Vec3::Zero(), hold_ = Vec3::Zero(), hold_target_ = Vec3::Zero();
   bool hold_pending_ = false;
   double switched_t_ = 0.0, force_cmd_ = 0.0;

@@ -62,7 +62,11 @@ class StageClient final : public SlaveArm {
   Status servo_cp(const Pose& goal) override;
   Status servo_cv(const Twist& velocity) override;
   Status servo_cf(const Wrench& wrench) override;
-  void write(double time) override;
+  void write(double time) override;  // sends what a servo_* accepted since the last write
+  // Zero velocity and force, then the stage's hold mode; confirmed once feedback that arrived
+  // after the hold shows it still.
+  Status hold() override;
+  bool holding() const override;
 
  private:
   struct Stamped {
@@ -83,6 +87,7 @@ class StageClient final : public SlaveArm {
   };
   void receive_loop();
   void send_loop();
+  Status refuse(Status s);
 
   StageClientOptions o_;
   net::UdpSocket socket_;
@@ -96,7 +101,8 @@ class StageClient final : public SlaveArm {
   double time_ = 0.0;
   bool fresh_ = false;
   Command pending_;
-  bool have_command_ = false;
+  bool have_command_ = false;  // a servo_* accepted since the last write; a refusal clears it
+  std::atomic<std::int64_t> hold_requested_ns_{0}, hold_sent_ns_{0};
   std::atomic<StateCommand> send_state_{StateCommand{}};
   Force force_{this};
   net::SequenceTracker sequence_;  // receive thread

@@ -38,7 +38,11 @@ class DvrkMtm final : public MasterArm {
   void disable() override { commanding_ = false; }
   Status servo_cf(const Wrench& wrench) override;
   Status servo_ci(const ImpedanceSpec& spec) override;
-  void write(double time) override;
+  void write(double time) override;  // sends what a servo_* accepted since the last write
+  // Zero gains (servo_ci, or zero efforts with servo_jf), then the console's `hold`. Confirmed
+  // once the arm's state arrived after the hold.
+  Status hold() override;
+  bool holding() const override;
 
  private:
   void write_joint_effort();
@@ -52,7 +56,7 @@ class DvrkMtm final : public MasterArm {
   Pose measured_cp_ = Pose::Identity();
   Twist measured_cv_;
   double time_ = 0.0;
-  bool commanding_ = true, have_command_ = false;
+  bool commanding_ = true, pending_ = false;  // pending_: accepted since the last write
   ImpedanceSpec spec_;
 };
 

@@ -40,7 +40,11 @@ class DvrkPsm final : public SlaveArm {
   // A Cartesian goal in the console's frame for the arm (console_measured_cp's), which the
   // console's own IK follows; the loops use servo_jp.
   Status servo_cp(const Pose& goal) override;
-  void write(double time) override;
+  void write(double time) override;  // sends what a servo_* accepted since the last write
+  // servo_jp at the measured joints, then the console's `hold`. Confirmed once a measured_js
+  // that arrived after the hold shows the joints still.
+  Status hold() override;
+  bool holding() const override;
 
  private:
   StreamedArm arm_;
@@ -50,7 +54,9 @@ class DvrkPsm final : public SlaveArm {
   Twist measured_cv_;
   double time_ = 0.0;
   std::int64_t kinematics_ns_ = 0;  // the measured_js the pose was computed from
-  bool commanding_ = true, have_goal_ = false, cartesian_ = false;
+  // pending_: a servo_* accepted since the last write; a refused one clears it and the goal, so
+  // nothing stale goes out and the next goal's feed-forward starts from zero.
+  bool commanding_ = true, have_goal_ = false, pending_ = false, cartesian_ = false;
   Pose goal_cp_ = Pose::Identity();
   JointVector goal_ = JointVector::Zero(), goal_velocity_ = JointVector::Zero();
   std::int64_t goal_ns_ = 0;

@@ -56,5 +56,7 @@ std::string encode_servo_jf(const JointVector& effort, int n);
 // gains — ForceOrientation = R_c, ForcePosition = p_c, P/D/Bias = k/b/a per side; no orientation
 // gains. A disabled spec is all-zero gains: zero force.
 std::string encode_servo_ci(const ImpedanceSpec& spec);
+// A void command (the streamer's "void-commands", e.g. hold): {"<name>":""}.
+std::string encode_void(std::string_view name);
 
 }  // namespace vfreg::robot::dvrk

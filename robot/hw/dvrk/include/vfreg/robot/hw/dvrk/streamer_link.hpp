@@ -31,6 +31,7 @@ struct StreamerLinkOptions {
   double command_rate_hz = 500.0;            // at most this many command datagrams a second
   double expected_period_s = 0.002;          // the streamer's Period: gaps past 1.5× are losses
   double command_hold_s = 0.1;               // stop sending when no command came for this long
+  double hold_repeat_s = 0.05;               // the safe stop's `hold` goes out this often
 };
 
 // What a link sends: the arm's latest command of one kind.
@@ -53,6 +54,7 @@ struct LinkStats {
   std::uint64_t reordered = 0;  // a measured_js older than the one before it
   std::uint64_t stale_trips = 0;
   std::uint64_t sent = 0, send_failures = 0, encode_failures = 0;
+  std::uint64_t holds_sent = 0;  // the safe stop's void `hold` datagrams
   double rate_hz = 0.0;         // well-formed datagrams a second, over the last second
 };
 
@@ -77,6 +79,11 @@ class StreamerLink {
   // The control side (one reader, one writer). RT-safe.
   StampedFeedback feedback() { return feedback_.read(); }
   void command(const ArmCommand& c) { command_.write(c); }
+  // The safe stop: `last` (written_ns set; kind none for nothing) goes out first, then the arm's
+  // void `hold` every hold_repeat_s, until a command written after it ends the hold. RT-safe.
+  void hold(const ArmCommand& last);
+  // When the first `hold` of the current request went out (monotonic ns); 0: not yet. RT-safe.
+  std::int64_t hold_sent_ns() const { return hold_sent_ns_.load(std::memory_order_acquire); }
   // The same feedback for one non-RT reader (readiness checks), beside the loops' own.
   StampedFeedback monitor() { return monitor_.read(); }
 
@@ -96,9 +103,10 @@ class StreamerLink {
   rt::LatestValue<ArmCommand> command_;
   rt::LatestValue<net::Endpoint> streamer_;  // receive thread → send thread
   std::atomic<bool> streamer_known_{false};
+  std::atomic<std::int64_t> hold_requested_ns_{0}, hold_sent_ns_{0};
   net::StreamMeter meter_;
   std::atomic<std::uint64_t> received_{0}, malformed_{0}, unknown_{0}, oversized_{0}, lost_{0},
-      reordered_{0}, sent_{0}, send_failures_{0}, encode_failures_{0};
+      reordered_{0}, sent_{0}, send_failures_{0}, encode_failures_{0}, holds_sent_{0};
 };
 
 }  // namespace vfreg::robot::dvrk
