@@ -12,6 +12,9 @@ vfreg_add_test(robot_rt_test SOURCES rt_test.cpp
                LIBS vfreg::robot_rt vfreg::robot_model vfreg::geometry LABELS robot)
 vfreg_add_test(robot_teleop_test SOURCES teleop_test.cpp
                LIBS vfreg::robot_teleop vfreg::geometry LABELS robot)
+vfreg_add_test(robot_safety_test SOURCES safety_test.cpp fixture_check_test.cpp
+               LIBS vfreg::robot_safety vfreg::robot_sim vfreg::geometry vfreg_test_support
+               LABELS robot)
 vfreg_add_test(robot_process_test SOURCES robot_process_test.cpp
                LIBS vfreg_robot_app vfreg::client nlohmann_json::nlohmann_json vfreg_test_support
                LABELS robot)

@@ -16,6 +16,7 @@
 #include "support/command.hpp"
 #include "support/files.hpp"
 #include "support/cycle_stats.hpp"
+#include "support/child_process.hpp"
 
 namespace vfreg::robot {
 namespace {
@@ -30,12 +31,20 @@ struct Console {
   int psm_port = testing::free_udp_port(), mtm_port = testing::free_udp_port();
   FakeStreamer psm{FakeStreamer::Arm::psm, psm_port}, mtm{FakeStreamer::Arm::mtm, mtm_port};
   testing::FakeNetFt ft{ati::Calibration{}};
-  std::string flags() const {
+  std::string arms() const {  // the console's arms alone: no force sensor
     return std::string(" --backend dvrk --dvrk-psm-listen 127.0.0.1:") + std::to_string(psm_port) +
-           " --dvrk-mtm-listen 127.0.0.1:" + std::to_string(mtm_port) + " --ati 127.0.0.1:" +
-           std::to_string(ft.port()) + " --ati-counts-per-force 1000000 --ati-counts-per-torque 1000000";
+           " --dvrk-mtm-listen 127.0.0.1:" + std::to_string(mtm_port);
+  }
+  std::string flags() const {
+    return arms() + " --ati 127.0.0.1:" + std::to_string(ft.port()) +
+           " --ati-counts-per-force 1000000 --ati-counts-per-torque 1000000";
   }
 };
+
+// The tool tip the fake PSM's joints put, m.
+Vec3 tip(FakeStreamer& psm) {
+  return psm.measured_cp().translation();
+}
 
 const nlohmann::json* device(const nlohmann::json& stats, const std::string& name) {
   for (const auto& d : stats["devices"])
@@ -207,6 +216,118 @@ TEST(DvrkHold, FlagsThatDoNotFitAreConfigErrors) {
     EXPECT_EQ(code, 2) << args << "\n" << out;
     EXPECT_NE(out.find("vfreg-robot: "), std::string::npos) << out;
   }
+}
+
+// Issue 31's closed loops: the supervisor's force limit and safe stop against the fake console.
+TEST(DvrkSafety, ASixNewtonContactEndsInForceLimitAndTheArmsHold) {
+  Console c;
+  const fs::path d = temp_dir("dvrk", "force_limit");
+  int code = 0;
+  std::string out;
+  std::thread robot([&] {
+    out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
+                                   " --scenario hold --duration-s 20 --no-realtime --stats " +
+                                   (d / "stats.json").string(),
+                               &code);
+  });
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  while (c.psm.accepted.load() < 100 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+  Wrench w;
+  w.force = Vec3(0.0, 0.0, 6.0);  // a 6 N contact
+  c.ft.set_wrench(w);
+  const auto pressed = std::chrono::steady_clock::now();
+  robot.join();
+  const double to_exit = std::chrono::duration<double>(std::chrono::steady_clock::now() - pressed).count();
+  ASSERT_EQ(code, 6) << out;
+  const nlohmann::json s = read_json(d / "stats.json");
+  EXPECT_EQ(s["fault"]["reason"], "force_limit");
+  EXPECT_GT(s["fault"]["at_s"].get<double>(), 0.0);
+  EXPECT_EQ(s["safe_stop"]["reason"], "fault");
+  EXPECT_TRUE(s["safe_stop"]["confirmed"].get<bool>()) << s["safe_stop"].dump();
+  EXPECT_LT(to_exit, 10.0) << "the run ends at the fault, not at its 20 s";
+  // The slave's last commands: a goal at its measured joints, then the console's hold.
+  const std::vector<std::string> psm = c.psm.recent_commands(), mtm = c.mtm.recent_commands();
+  ASSERT_FALSE(psm.empty());
+  EXPECT_EQ(psm.back(), "hold");
+  EXPECT_EQ(c.mtm.last_command_name(), "hold");
+  EXPECT_EQ(c.mtm.last_command("servo_ci")["PositionPositive"]["P"], nlohmann::json::parse("[0,0,0]"));
+}
+
+TEST(DvrkSafety, SigtermInTheMiddleOfVfLeavesTheConsoleHoldingWithZeroMasterGains) {
+  Console c;
+  const fs::path d = temp_dir("dvrk", "sigterm");
+  testing::ChildProcess robot(std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
+                                  " --scenario hold --console --no-realtime --stats " +
+                                  (d / "stats.json").string(),
+                              d / "out.log");
+  ASSERT_TRUE(robot.wait_for_output("vfreg-robot console:", 20.0)) << robot.output();
+  robot.write_line("vf");
+  ASSERT_TRUE(robot.wait_for_output("requested vf", 5.0)) << robot.output();
+  std::this_thread::sleep_for(300ms);
+  const int before = c.mtm.accepted.load();
+  robot.signal(SIGTERM);
+  const int code = robot.wait(15.0);
+  ASSERT_EQ(code, 0) << robot.output();  // a clean signal
+  EXPECT_GT(before, 50);
+  const nlohmann::json s = read_json(d / "stats.json");
+  EXPECT_EQ(s["fault"]["reason"], "none");
+  EXPECT_EQ(s["safe_stop"]["reason"], "signal");
+  EXPECT_TRUE(s["safe_stop"]["confirmed"].get<bool>()) << s["safe_stop"].dump();
+  // The master: zero gains, then held; nothing after the hold.
+  const std::vector<std::string> m = c.mtm.recent_commands();
+  ASSERT_GE(m.size(), 2u);
+  EXPECT_EQ(m.back(), "hold");
+  EXPECT_EQ(c.mtm.last_command("servo_ci")["PositionPositive"]["P"], nlohmann::json::parse("[0,0,0]"));
+  EXPECT_EQ(c.mtm.last_command("servo_ci")["PositionNegative"]["P"], nlohmann::json::parse("[0,0,0]"));
+  EXPECT_EQ(c.psm.last_command_name(), "hold");
+  EXPECT_GE(c.psm.voids.load(), 1);
+}
+
+TEST(DvrkSafety, WithoutAForceSensorNothingClosesALoopOnForce) {
+  Console c;
+  int code = 0;
+  for (const char* scenario : {"trace", "explore"}) {
+    const std::string out = testing::run_command(std::string(VFREG_ROBOT) + c.arms() + " --scenario " +
+                                                     scenario + " --no-realtime --ready-timeout 1",
+                                                 &code);
+    EXPECT_EQ(code, 2) << out;
+    EXPECT_NE(out.find("--ati"), std::string::npos) << out;
+  }
+  const fs::path d = temp_dir("dvrk", "no_sensor");
+  testing::ChildProcess robot(std::string(VFREG_ROBOT) + c.arms() + testing::tolerant_config(d) +
+                                  " --scenario hold --console --no-realtime --stats " +
+                                  (d / "stats.json").string(),
+                              d / "out.log");
+  ASSERT_TRUE(robot.wait_for_output("vfreg-robot console:", 20.0)) << robot.output();
+  robot.write_line("vf");
+  ASSERT_TRUE(robot.wait_for_output("vf: refused", 5.0)) << robot.output();
+  EXPECT_NE(robot.output().find("force sensor"), std::string::npos) << robot.output();
+  robot.write_line("status");
+  ASSERT_TRUE(robot.wait_for_output("behavior hold", 5.0)) << robot.output();
+  robot.write_line("quit");
+  ASSERT_EQ(robot.wait(15.0), 0) << robot.output();
+  const nlohmann::json s = read_json(d / "stats.json");
+  EXPECT_EQ(s["behaviours_refused"].get<int>(), 1);
+  EXPECT_EQ(s["safe_stop"]["reason"], "end");
+}
+
+// `hold` holds the measured pose stiffly whatever the sensor reads below the force limit.
+TEST(DvrkSafety, HoldDoesNotYieldToASensedWrench) {
+  Console c;
+  Wrench w;
+  w.force = Vec3(0.2, -0.1, -0.7);
+  c.ft.set_wrench(w);
+  const Vec3 p0 = tip(c.psm);
+  const fs::path d = temp_dir("dvrk", "stiff_hold");
+  int code = 0;
+  const std::string out = testing::run_command(
+      std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
+          " --scenario hold --duration-s 4 --no-realtime --report " + (d / "report.json").string(),
+      &code);
+  ASSERT_EQ(code, 0) << out;
+  std::printf("hold drift under the wrench: %.4f mm\n", (tip(c.psm) - p0).norm() * 1e3);
+  EXPECT_LT((tip(c.psm) - p0).norm() * 1e3, 0.5);
+  EXPECT_LT(read_json(d / "report.json")["hold"]["slave_drift_mm"].get<double>(), 0.5);
 }
 
 }  // namespace

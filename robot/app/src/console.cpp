@@ -52,6 +52,7 @@ bool console_command(RobotProcess& robot, const std::string& line, std::ostream&
     } else {
       out << "requested " << name << '\n';
     }
+    out.flush();  // a script on a pipe reads each answer as it comes
     return true;
   }
   if (cmd == "clutch" || cmd == "present") {  // the footpedals' inputs, by hand
