@@ -51,3 +51,8 @@ endforeach()
 vfreg_add_test(robot_shipped_configs_test SOURCES shipped_configs_test.cpp
                LIBS vfreg_robot_app nlohmann_json::nlohmann_json LABELS robot PREFIX dvrk.)
 target_compile_definitions(robot_shipped_configs_test PRIVATE VFREG_SHARE_DIR="${PROJECT_SOURCE_DIR}/share")
+# A bad fixture version from a (fake, in-test) gRPC Fixtures service changes nothing.
+vfreg_add_test(robot_fixture_refusal_test SOURCES fixture_refusal_test.cpp
+               LIBS vfreg::proto vfreg::wire_geometry vfreg::geometry vfreg_test_support LABELS robot)
+target_compile_definitions(robot_fixture_refusal_test PRIVATE VFREG_ROBOT="$<TARGET_FILE:vfreg-robot>")
+add_dependencies(robot_fixture_refusal_test vfreg-robot)

@@ -93,6 +93,14 @@ TEST(AtiRdt, SequenceTrackerCountsLossAndReordering) {
   EXPECT_EQ(s.lost(), 1u);
   EXPECT_EQ(s.reordered(), 1u);
   EXPECT_FALSE(s.accept(14));  // a repeat
+  // A jump back past the window is a peer that started again: taken, and counted as a restart.
+  SequenceTracker peer(100);
+  for (std::uint32_t i = 5000; i < 5010; ++i) EXPECT_TRUE(peer.accept(i));
+  EXPECT_FALSE(peer.accept(4950));  // late, within the window
+  EXPECT_TRUE(peer.accept(1));
+  EXPECT_EQ(peer.restarts(), 1u);
+  EXPECT_TRUE(peer.accept(2));
+  EXPECT_FALSE(peer.accept(2));
   SequenceTracker wrap;  // numbering wraps modulo 2³²
   EXPECT_TRUE(wrap.accept(0xFFFFFFFFu));
   EXPECT_TRUE(wrap.accept(0));
@@ -186,7 +194,32 @@ TEST(AtiNetFt, CountsLossReorderingAndGarbageAndKeepsGoing) {
   EXPECT_GT(st.reordered, 10u);
   EXPECT_GT(st.malformed, 2u);
   EXPECT_FALSE(s.faulted());
-  EXPECT_GE(rig.peer.starts.load(), 3);  // the stream was re-requested to keep it alive
+  // A flowing stream is not re-requested: each start would number the records from 1 again.
+  EXPECT_EQ(rig.peer.starts.load(), 1);
+}
+
+// A sensor that follows the manual numbers its records from 1 on every start request: a stream
+// that went quiet is requested again, and the records of the new stream are taken, not dropped
+// as late ones.
+TEST(AtiNetFt, AStreamRequestedAgainIsTrackedFromItsNewStart) {
+  Rig rig;
+  NetFtOptions o = rig.options();
+  o.keepalive_s = 0.2;
+  NetFtSensor s(o);
+  s.start();
+  read_for(s, 1500ms);  // about 1500 records: past any window of late ones
+  ASSERT_FALSE(s.faulted());
+  rig.peer.silent = true;
+  read_for(s, 400ms);
+  EXPECT_TRUE(s.faulted());
+  rig.peer.silent = false;
+  const std::uint64_t before = s.stats().received;
+  read_for(s, 600ms);
+  EXPECT_GE(rig.peer.starts.load(), 2);  // requested again after the silence
+  EXPECT_FALSE(s.faulted()) << s.not_ready_reason();
+  const NetFtStats st = s.stats();
+  EXPECT_GT(st.received, before + 200);
+  EXPECT_LT(st.reordered, 5u) << "the new stream's records were taken for late ones";
 }
 
 TEST(AtiNetFt, StatusWordOrSilenceIsAFault) {

@@ -1,7 +1,7 @@
 #pragma once
 // A fake ATI Net F/T on loopback that speaks RDT as the manual describes it: it answers a start
 // request by streaming 36-byte big-endian records at its rate to the request's source address,
-// biases on 0x42, stops on 0. Faults to order: drop records, swap neighbours, send garbage, set
+// numbering records from 1 again on each start, biases on 0x42, stops on 0. Faults to order: drop records, swap neighbours, send garbage, set
 // the status word, go silent.
 
 #include <netinet/in.h>
@@ -66,6 +66,7 @@ class FakeNetFt {
         } else if (req->command == 2) {
           ++starts;
           peer_ = from;
+          sequence = 0;  // the manual: rdt_sequence starts at 1 again on every start request
           if (!streaming) next = clock::now();
           streaming = true;
         } else if (req->command == 0x42) {

@@ -1,5 +1,6 @@
 #include "vfreg/robot/hw/ati/net_ft.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include "vfreg/robot/rt/rt_thread.hpp"
@@ -41,8 +42,14 @@ void NetFtSensor::receive_loop() {
   while (running_.load()) {
     const long n = socket_.receive(buf, sizeof buf);
     const std::int64_t t = rt::monotonic_ns();
-    if (t - last_request > static_cast<std::int64_t>(o_.keepalive_s * 1e9)) {
-      send(RdtCommand::start_realtime, 0);  // the stream stays alive even if a request was lost
+    // A stream that went quiet gets its start request again (the first may have been lost).
+    // Each start makes the sensor count rdt_sequence from 1 again (the manual, section 10), so
+    // the tracking starts again with it.
+    const std::int64_t heard = meter_.last_ns();
+    const auto keepalive = static_cast<std::int64_t>(o_.keepalive_s * 1e9);
+    if (t - std::max(heard, last_request) > keepalive) {
+      send(RdtCommand::start_realtime, 0);
+      sequence_.restart();
       last_request = t;
     }
     meter_.tick(t);

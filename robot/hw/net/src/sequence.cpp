@@ -14,6 +14,11 @@ bool SequenceTracker::accept(std::uint32_t sequence) {
     last_ = sequence;
     return true;
   }
+  if (ahead < 0 && static_cast<std::uint32_t>(-static_cast<std::int64_t>(ahead)) > window_) {
+    ++restarts_;  // the peer started again: its numbers count afresh from here
+    last_ = sequence;
+    return true;
+  }
   ++reordered_;  // late or repeated: counted as lost when its successor came, so not lost after all
   if (ahead < 0 && lost_ > 0) --lost_;
   return false;

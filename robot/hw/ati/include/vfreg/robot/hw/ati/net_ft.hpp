@@ -2,7 +2,8 @@
 // An ATI Net F/T as vfreg's ForceSensor, over RDT/UDP. Lifecycle: the constructor opens the
 // socket (may throw), start() sends the streaming request and starts the receive thread, stop()
 // ends both. The receive thread parses each datagram into a latest-value buffer and keeps the
-// stream alive (re-requests every keepalive_s); read() and measured_cf() are RT-safe and never
+// stream alive (a stream quiet for keepalive_s is requested again, and its numbering tracked
+// afresh: the sensor counts from 1 on every start); read() and measured_cf() are RT-safe and never
 // touch the socket. A record with a non-zero status word, or no record for stale_s, makes
 // measured_cf() invalid (time 0, CRTK) and is counted.
 
@@ -26,7 +27,7 @@ struct NetFtOptions {
   Pose T_sensor_tip = Pose::Identity();  // the probe tip in the sensor's frame (m)
   bool bias_at_start = false;            // send the sensor's bias command on start()
   double stale_s = 0.05;                 // no record for this long: invalid, a stale trip
-  double keepalive_s = 1.0;              // re-send the streaming request this often
+  double keepalive_s = 1.0;              // a stream quiet this long is requested again
   double expected_rate_hz = 1000.0;      // what rate_hz() says before a rate is measured
 };
 
