@@ -28,8 +28,10 @@ using namespace std::chrono_literals;
 using testing::FakeStreamer;
 
 struct Console {
+  explicit Console(double period_s = 0.002) : period(period_s) {}
+  double period;
   int psm_port = testing::free_udp_port(), mtm_port = testing::free_udp_port();
-  FakeStreamer psm{FakeStreamer::Arm::psm, psm_port}, mtm{FakeStreamer::Arm::mtm, mtm_port};
+  FakeStreamer psm{FakeStreamer::Arm::psm, psm_port, period}, mtm{FakeStreamer::Arm::mtm, mtm_port, period};
   testing::FakeNetFt ft{ati::Calibration{}};
   std::string arms() const {  // the console's arms alone: no force sensor
     return std::string(" --backend dvrk --dvrk-psm-listen 127.0.0.1:") + std::to_string(psm_port) +
@@ -328,6 +330,54 @@ TEST(DvrkSafety, HoldDoesNotYieldToASensedWrench) {
   std::printf("hold drift under the wrench: %.4f mm\n", (tip(c.psm) - p0).norm() * 1e3);
   EXPECT_LT((tip(c.psm) - p0).norm() * 1e3, 0.5);
   EXPECT_LT(read_json(d / "report.json")["hold"]["slave_drift_mm"].get<double>(), 0.5);
+}
+
+// A second sender on the console's port (another streamer, a stray script) is not the console:
+// its datagrams are counted and dropped, nothing is sent to it, and the arm stays where it is.
+TEST(DvrkSafety, AForeignSenderCannotMoveTheArm) {
+  Console c;
+  const Vec3 p0 = tip(c.psm);
+  const fs::path d = temp_dir("dvrk", "foreign");
+  int code = 0;
+  std::string out;
+  std::thread robot([&] {
+    out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
+                                   " --dvrk-peer 127.0.0.1 --scenario hold --duration-s 3 --no-realtime --stats " +
+                                   (d / "stats.json").string(),
+                               &code);
+  });
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  while (c.psm.accepted.load() < 100 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+  {
+    FakeStreamer intruder(FakeStreamer::Arm::psm, c.psm_port);  // its joints elsewhere
+    intruder.set_joints((Vec6() << 0.3, -0.2, 0.15, 0.5, 0.2, -0.1).finished());
+    std::this_thread::sleep_for(1s);
+    EXPECT_EQ(intruder.accepted.load(), 0) << "a command went to the foreign sender";
+  }
+  robot.join();
+  ASSERT_EQ(code, 0) << out;
+  const nlohmann::json s = read_json(d / "stats.json");
+  EXPECT_EQ(s["fault"]["reason"], "none");
+  EXPECT_GT((*device(s, "PSM1"))["foreign"].get<long>(), 100);
+  EXPECT_LT((tip(c.psm) - p0).norm() * 1e3, 0.05);
+}
+
+// The console's period is measured from its own timestamps: a streamer at the dVRK examples'
+// 0.01 s loses nothing, and the stats say 0.01 s.
+TEST(DvrkHold, TheConsolesPeriodIsMeasuredNotAssumed) {
+  Console c(0.01);
+  const fs::path d = temp_dir("dvrk", "period");
+  int code = 0;
+  const std::string out = testing::run_command(
+      std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
+          " --dvrk-command-rate 100 --scenario hold --duration-s 3 --no-realtime --stats " +
+          (d / "stats.json").string(),
+      &code);
+  ASSERT_EQ(code, 0) << out;
+  const nlohmann::json s = read_json(d / "stats.json");
+  const nlohmann::json& psm = *device(s, "PSM1");
+  EXPECT_NEAR(psm["period_s"].get<double>(), 0.01, 0.001) << psm.dump();
+  EXPECT_LT(psm["lost"].get<long>(), 0.05 * psm["received"].get<double>() / 5) << psm.dump();
 }
 
 }  // namespace

@@ -294,7 +294,10 @@ TEST(DvrkPsm, SilenceAndInvalidDataAreStaleNotOld) {
   EXPECT_NE(psm.not_ready_reason().find("quiet"), std::string::npos);
   console.silent = false;
   ASSERT_TRUE(wait_for([&] { psm.read(0.0); return psm.measured_time() > 0.0; }));
-  EXPECT_GE(psm.link().stats().lost, 10u);  // the silent periods, from the console's timestamps
+  // The silent periods, from the console's timestamps (counted once its period is measured,
+  // after its first 50 steps).
+  EXPECT_TRUE(wait_for([&] { return psm.link().stats().lost >= 10u; })) << psm.link().stats().lost;
+  EXPECT_NEAR(psm.link().stats().period_s, 0.002, 0.0005);
   console.invalid = true;
   ASSERT_TRUE(wait_for([&] { psm.read(0.0); return psm.measured_time() == 0.0; }));
 }

@@ -82,6 +82,10 @@ class FakeStreamer {
     std::lock_guard<std::mutex> l(m_);
     return q_;
   }
+  void set_joints(const robot::Vec6& q) {  // where the arm is, and stays
+    std::lock_guard<std::mutex> l(m_);
+    q_ = goal_ = q;
+  }
   robot::Pose measured_cp() {
     std::lock_guard<std::mutex> l(m_);
     return kin_.forward(q_);

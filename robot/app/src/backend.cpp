@@ -22,6 +22,7 @@ dvrk::StreamerLinkOptions link_options(const RobotConfig& c, const char* name, c
   o.stale_s = c.stale_s;
   o.command_rate_hz = c.dvrk_command_rate_hz;
   o.expected_period_s = c.dvrk_period_s;
+  o.peer_ip = c.dvrk_peer;
   return o;
 }
 
@@ -96,6 +97,11 @@ void Backend::start() {
   if (d_->ft) d_->ft->start();
 }
 
+void Backend::relatch() {
+  if (d_->psm) d_->psm->link().relatch();
+  if (d_->mtm) d_->mtm->link().relatch();
+}
+
 void Backend::stop() {
   if (d_->psm) d_->psm->stop();
   if (d_->mtm) d_->mtm->stop();
@@ -153,6 +159,9 @@ nlohmann::json Backend::devices_json() const {
     e["commands_sent"] = s.sent;
     e["send_failures"] = s.send_failures;
     e["encode_failures"] = s.encode_failures;
+    e["foreign"] = s.foreign;
+    e["holds_sent"] = s.holds_sent;
+    e["period_s"] = s.period_s;
     out.push_back(e);
   }
   if (d_->stage) {

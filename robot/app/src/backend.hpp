@@ -29,6 +29,9 @@ class Backend {
   bool hardware() const;
   void start();  // the devices' I/O threads; the sensor's bias when asked
   void stop();
+  // The dVRK links take the next source that makes their arm ready as the console (after a
+  // fault is cleared). Any thread.
+  void relatch();
   // Waits until every device is ready (an arm ENABLED and homed, data flowing), saying which one
   // it waits for and why every couple of seconds. False after timeout_s, `why` the last reason.
   bool wait_ready(double timeout_s, std::string* why);

@@ -76,7 +76,8 @@ void validate_hardware(const RobotConfig& c) {
     if (!std::isfinite(v)) throw ConfigError("ati_tool: not finite");
   positive(c.dvrk_command_rate_hz, "dvrk_command_rate");
   if (c.dvrk_command_rate_hz > 2000.0) throw ConfigError("dvrk_command_rate: at most 2000 Hz");
-  positive(c.dvrk_period_s, "dvrk_period");
+  non_negative(c.dvrk_period_s, "dvrk_period");
+  if (!c.dvrk_peer.empty() && c.backend != "dvrk") throw ConfigError("--dvrk-peer: only with --backend dvrk");
   positive(c.stale_s, "stale");
   positive(c.ready_timeout_s, "ready_timeout");
   // Force control needs a force sensor: the dVRK streams none of its own.
@@ -101,7 +102,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
       "server", "model", "token_file", "tls_ca", "vf", "force", "scale", "tissue_stiffness",
       "stiffness", "placement", "placement_yaw", "realtime", "console", "trace_trim", "watch_backoff",
       "update_timeout", "stale_cycles", "log_level", "operator", "dvrk_psm_listen",
-      "dvrk_mtm_listen", "dvrk_command_rate", "dvrk_period", "dvrk_mtm_effort", "ati", "ati_counts_per_force",
+      "dvrk_mtm_listen", "dvrk_command_rate", "dvrk_period", "dvrk_peer", "dvrk_mtm_effort", "ati", "ati_counts_per_force",
       "ati_counts_per_torque", "ati_calibration", "ati_bias", "ati_tool", "ati_mount", "stage", "stale",
       "ready_timeout", "force_limit", "master_force_limit", "safe_stop_timeout", "registration_rpy"};
   for (const auto& [k, v] : t) {
@@ -146,6 +147,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
   take(t, "dvrk_mtm_listen", c.dvrk_mtm_listen);
   take(t, "dvrk_command_rate", c.dvrk_command_rate_hz);
   take(t, "dvrk_period", c.dvrk_period_s);
+  take(t, "dvrk_peer", c.dvrk_peer);
   take(t, "dvrk_mtm_effort", c.dvrk_mtm_effort);
   take(t, "ati", c.ati);
   take(t, "ati_counts_per_force", c.ati_counts_per_force);

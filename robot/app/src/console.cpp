@@ -34,7 +34,8 @@ std::optional<std::string> LineReader::next() {
   }
 }
 
-bool console_command(RobotProcess& robot, const std::string& line, std::ostream& out) {
+bool console_command(RobotProcess& robot, const std::string& line, std::ostream& out,
+                     const std::function<void()>& on_clear) {
   std::istringstream words(line);
   std::string cmd;
   words >> cmd;
@@ -68,6 +69,7 @@ bool console_command(RobotProcess& robot, const std::string& line, std::ostream&
   } else if (cmd == "clear") {
     const bool was = robot.fault().tripped();
     robot.fault().clear();
+    if (was && on_clear) on_clear();
     out << (was ? "fault cleared; holding\n" : "no fault\n");
   } else if (cmd == "status") {
     const TeleOpStatus s = robot.status();

@@ -7,6 +7,7 @@
 //   quit                               end the run
 // Unknown commands are answered with the list.
 
+#include <functional>
 #include <optional>
 #include <ostream>
 #include <string>
@@ -29,6 +30,8 @@ class LineReader {
 };
 
 // Runs one command line; false at `quit`.
-bool console_command(RobotProcess& robot, const std::string& line, std::ostream& out);
+// `on_clear` runs after a fault was cleared (the dVRK links latch onto their console again).
+bool console_command(RobotProcess& robot, const std::string& line, std::ostream& out,
+                     const std::function<void()>& on_clear = {});
 
 }  // namespace vfreg::robot::app

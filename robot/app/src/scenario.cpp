@@ -397,7 +397,7 @@ int run(const RobotConfig& c) {
       std::fflush(stdout);
       run_until(*robot, cap, contacts, records, [&] {
         while (const auto line = stdin_lines.next())
-          if (!console_command(*robot, *line, std::cout)) return true;
+          if (!console_command(*robot, *line, std::cout, [&] { backend->relatch(); })) return true;
         return stdin_lines.ended();
       });
     } else {  // until the cap, or a fault

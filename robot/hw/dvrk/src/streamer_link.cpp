@@ -9,6 +9,10 @@
 namespace vfreg::robot::dvrk {
 namespace {
 
+bool same_endpoint(const net::Endpoint& a, const net::Endpoint& b) {
+  return a.addr.sin_addr.s_addr == b.addr.sin_addr.s_addr && a.addr.sin_port == b.addr.sin_port;
+}
+
 std::string encode(const ArmCommand& c) {
   switch (c.kind) {
     case ArmCommand::Kind::servo_jp: return encode_servo_jp(c.a, c.b, c.joints);
@@ -50,6 +54,10 @@ void StreamerLink::receive_loop() {
   std::string buf(kBuffer, '\0');
   StampedFeedback state;
   double last_js = 0.0;
+  net::Endpoint console;  // the latched source
+  in_addr_t peer_ip = 0;
+  if (!o_.peer_ip.empty()) peer_ip = net::resolve(o_.peer_ip, 0, o_.flag + " peer").addr.sin_addr.s_addr;
+  net::PeriodEstimate period(o_.expected_period_s);
   while (running_.load()) {
     net::Endpoint from;
     bool truncated = false;
@@ -57,6 +65,13 @@ void StreamerLink::receive_loop() {
     const std::int64_t t = rt::monotonic_ns();
     meter_.tick(t);
     if (n < 0) continue;
+    if (relatch_.exchange(false, std::memory_order_acq_rel)) latched_.store(false);
+    const bool latched = latched_.load(std::memory_order_relaxed);
+    if ((latched && !same_endpoint(from, console)) ||
+        (peer_ip != 0 && from.addr.sin_addr.s_addr != peer_ip)) {
+      foreign_.fetch_add(1, std::memory_order_relaxed);
+      continue;
+    }
     if (truncated) {
       oversized_.fetch_add(1, std::memory_order_relaxed);
       continue;
@@ -72,9 +87,15 @@ void StreamerLink::receive_loop() {
       unknown_.fetch_add(1, std::memory_order_relaxed);
       continue;
     }
-    // The stream's source is where commands go (it changes when the console restarts).
+    // The stream's source is where commands go; the first that makes the arm ready is the
+    // console from then on.
     streamer_.write(from);
     streamer_known_.store(true, std::memory_order_release);
+    if (!latched && state.arm.state_known && state.arm.state == OperatingState::enabled &&
+        state.arm.homed) {
+      console = from;
+      latched_.store(true, std::memory_order_release);
+    }
     const double js = state.arm.measured_js_time;
     if (js != js_before && js > 0.0) {
       if (last_js > 0.0 && js < last_js) {
@@ -82,10 +103,10 @@ void StreamerLink::receive_loop() {
         state.arm.measured_js = js_state_before;  // keep the newer one
         state.arm.measured_js_time = js_before;
       } else {
-        const double gap = last_js > 0.0 ? js - last_js : 0.0;
-        if (gap > 1.5 * o_.expected_period_s)
-          lost_.fetch_add(static_cast<std::uint64_t>(std::lround(gap / o_.expected_period_s)) - 1,
-                          std::memory_order_relaxed);
+        if (last_js > 0.0) {
+          lost_.fetch_add(period.step(js - last_js), std::memory_order_relaxed);
+          period_s_.store(period.period(), std::memory_order_relaxed);
+        }
         last_js = js;
       }
     }
@@ -164,6 +185,8 @@ LinkStats StreamerLink::stats() const {
   s.send_failures = send_failures_.load();
   s.encode_failures = encode_failures_.load();
   s.holds_sent = holds_sent_.load();
+  s.foreign = foreign_.load();
+  s.period_s = period_s_.load();
   s.rate_hz = meter_.rate_hz();
   return s;
 }

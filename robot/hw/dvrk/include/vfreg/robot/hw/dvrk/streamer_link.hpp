@@ -17,6 +17,7 @@
 #include <thread>
 
 #include "vfreg/robot/hw/dvrk/streamer_json.hpp"
+#include "vfreg/robot/hw/net/period_estimate.hpp"
 #include "vfreg/robot/hw/net/stream_meter.hpp"
 #include "vfreg/robot/hw/net/udp.hpp"
 #include "vfreg/robot/rt/latest_value.hpp"
@@ -29,7 +30,13 @@ struct StreamerLinkOptions {
   std::string flag = "--dvrk-psm-listen";    // for error messages
   double stale_s = 0.05;                     // no datagram this long: a stale trip
   double command_rate_hz = 500.0;            // at most this many command datagrams a second
-  double expected_period_s = 0.002;          // the streamer's Period: gaps past 1.5× are losses
+  // The streamer's Period, from which gaps past 1.5× are losses. 0: measured from the
+  // console's own measured_js timestamps (the median of the first 50 steps, then followed).
+  double expected_period_s = 0.0;
+  // The console's IP (empty: any). The link latches onto the first source whose stream makes
+  // the arm ready (ENABLED and homed) and from then on takes only that address and port, until
+  // relatch(); datagrams from anyone else are counted as foreign and dropped.
+  std::string peer_ip;
   double command_hold_s = 0.1;               // stop sending when no command came for this long
   double hold_repeat_s = 0.05;               // the safe stop's `hold` goes out this often
 };
@@ -55,6 +62,8 @@ struct LinkStats {
   std::uint64_t stale_trips = 0;
   std::uint64_t sent = 0, send_failures = 0, encode_failures = 0;
   std::uint64_t holds_sent = 0;  // the safe stop's void `hold` datagrams
+  std::uint64_t foreign = 0;     // datagrams from another address than the console's, dropped
+  double period_s = 0.0;         // the console's period as measured (0: not yet)
   double rate_hz = 0.0;         // well-formed datagrams a second, over the last second
 };
 
@@ -89,6 +98,10 @@ class StreamerLink {
 
   // Any thread.
   LinkStats stats() const;
+  // Takes the next source that makes the arm ready as the console again (after a fault is
+  // cleared, or a console restarted elsewhere). Any thread.
+  void relatch() { relatch_.store(true, std::memory_order_release); }
+  bool latched() const { return latched_.load(std::memory_order_acquire); }
   const StreamerLinkOptions& options() const { return o_; }
 
  private:
@@ -104,9 +117,11 @@ class StreamerLink {
   rt::LatestValue<net::Endpoint> streamer_;  // receive thread → send thread
   std::atomic<bool> streamer_known_{false};
   std::atomic<std::int64_t> hold_requested_ns_{0}, hold_sent_ns_{0};
+  std::atomic<bool> latched_{false}, relatch_{false};
+  std::atomic<double> period_s_{0.0};
   net::StreamMeter meter_;
   std::atomic<std::uint64_t> received_{0}, malformed_{0}, unknown_{0}, oversized_{0}, lost_{0},
-      reordered_{0}, sent_{0}, send_failures_{0}, encode_failures_{0}, holds_sent_{0};
+      reordered_{0}, sent_{0}, send_failures_{0}, encode_failures_{0}, holds_sent_{0}, foreign_{0};
 };
 
 }  // namespace vfreg::robot::dvrk
