@@ -380,5 +380,29 @@ TEST(DvrkHold, TheConsolesPeriodIsMeasuredNotAssumed) {
   EXPECT_LT(psm["lost"].get<long>(), 0.05 * psm["received"].get<double>() / 5) << psm.dump();
 }
 
+// At ready, vfreg's PSM kinematics (--psm-tool) must put the tip where the console's own tool
+// definition does: 5 mm apart is another instrument, exit 4 naming it; the right one runs.
+TEST(DvrkHold, AnInstrumentThatIsNotTheOneConfiguredIsExitFour) {
+  Console c;
+  c.psm.tool_offset_m = 0.005;
+  int code = 0;
+  std::string out = testing::run_command(
+      std::string(VFREG_ROBOT) + c.flags() + " --scenario hold --duration-s 1 --no-realtime", &code);
+  EXPECT_EQ(code, 4) << out;
+  EXPECT_NE(out.find("LARGE_NEEDLE_DRIVER_400006"), std::string::npos) << out;
+  EXPECT_NE(out.find("5.0 mm"), std::string::npos) << out;
+  EXPECT_NE(out.find("--psm-tool"), std::string::npos) << out;
+  EXPECT_EQ(c.psm.accepted.load(), 0) << "nothing is commanded before the check";
+  c.psm.tool_offset_m = 0.0;
+  out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() +
+                                 " --psm-tool LARGE_NEEDLE_DRIVER --scenario hold --duration-s 1 --no-realtime",
+                             &code);
+  EXPECT_EQ(code, 0) << out;
+  out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() + " --psm-tool SCALPEL --scenario hold",
+                             &code);
+  EXPECT_EQ(code, 2) << out;
+  EXPECT_NE(out.find("PROGRASP_FORCEPS_400093"), std::string::npos) << out;
+}
+
 }  // namespace
 }  // namespace vfreg::robot

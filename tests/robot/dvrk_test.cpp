@@ -219,10 +219,10 @@ TEST(DvrkPsm, StateRoundTripAndGoalsReachTheArm) {
   const LinkStats st = psm.link().stats();
   EXPECT_GE(st.sent, static_cast<std::uint64_t>(console.accepted.load()));  // each one it ran was sent
   EXPECT_EQ(st.malformed + st.unknown + st.oversized + st.encode_failures, 0u);
-  // Five datagrams a period (measured_cp, measured_cv, measured_js, operating_state,
-  // setpoint_cp) every 2 ms: at most 2500 a second (fewer when the machine is loaded).
+  // Six datagrams a period (measured_cp, measured_cv, measured_js, operating_state,
+  // setpoint_cp, local/measured_cp) every 2 ms: at most 3000 a second (fewer when loaded).
   ASSERT_TRUE(wait_for([&] { return psm.link().stats().rate_hz > 0.0; }, 2500ms));
-  EXPECT_LE(psm.link().stats().rate_hz, 2500.0 * 1.1);
+  EXPECT_LE(psm.link().stats().rate_hz, 3000.0 * 1.1);
   JointVector bad = goal;
   bad[0] = std::nan("");
   EXPECT_EQ(psm.servo_jp(bad), Status::invalid);

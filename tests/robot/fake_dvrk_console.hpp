@@ -92,6 +92,9 @@ class FakeStreamer {
   }
   int port() const { return socket_.local().port(); }
   double max_joint_rate = 0.5;  // rad/s (m/s for insertion) toward the goal
+  // Where the console's tool definition puts the tip beyond the large needle driver's (x, m):
+  // another instrument mounted than vfreg was told.
+  std::atomic<double> tool_offset_m{0.0};
 
  private:
   using json = nlohmann::json;
@@ -144,7 +147,12 @@ class FakeStreamer {
     put({{"operating_state",
           {{"AutomaticTimestamp", true}, {"IsBusy", false}, {"IsHomed", homed.load()},
            {"State", state_}, {"SubState", ""}, {"Timestamp", t}, {"Valid", true}}}});
-    if (arm_ == Arm::psm) put({{"setpoint_cp", pose_json(kin_.forward(goal_), t, valid, name, "PSM1_base")}});
+    if (arm_ == Arm::psm) {
+      put({{"setpoint_cp", pose_json(kin_.forward(goal_), t, valid, name, "PSM1_base")}});
+      robot::Pose local = kin_.forward(q_);  // the console's own tool: the large needle driver
+      local.translation() += robot::Vec3(tool_offset_m.load(), 0.0, 0.0);
+      put({{"local/measured_cp", pose_json(local, t, valid, name, "PSM1_base")}});
+    }
   }
   void send_queued() {  // what the test asked to send, even while the arm's stream is silent
     std::lock_guard<std::mutex> l(m_);

@@ -33,6 +33,9 @@ TEST(ShippedDvrkConfig, StreamersCarryWhatTheBackendReadsAndSends) {
   const auto psm_read = commands(psm["read-commands"]), mtm_read = commands(mtm["read-commands"]);
   EXPECT_EQ(psm_read.at("measured_js"), "prmStateJoint");
   EXPECT_EQ(psm_read.at("measured_cp"), "prmPositionCartesianGet");
+  EXPECT_EQ(psm_read.at("local/measured_cp"), "prmPositionCartesianGet");  // the instrument check
+  EXPECT_EQ(psm["void-commands"], nlohmann::json::parse(R"(["hold"])"));  // the safe stop
+  EXPECT_EQ(mtm["void-commands"][0], "hold");
   EXPECT_EQ(psm_read.at("setpoint_cp"), "prmPositionCartesianGet");
   EXPECT_EQ(psm_read.at("measured_cv"), "prmVelocityCartesianGet");
   EXPECT_EQ(psm_read.at("operating_state"), "prmOperatingState");

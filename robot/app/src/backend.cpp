@@ -63,6 +63,10 @@ nlohmann::json entry(const std::string& name, const Stats& s) {
 
 }  // namespace
 
+PsmKinematics psm_tool(const RobotConfig& c) {
+  return PsmKinematics::for_tool(c.psm_tool);  // validate() checked the name
+}
+
 struct Backend::Devices {
   std::unique_ptr<dvrk::DvrkPsm> psm;
   std::unique_ptr<dvrk::DvrkMtm> mtm;
@@ -72,7 +76,8 @@ struct Backend::Devices {
 
 Backend::Backend(const RobotConfig& c) : d_(std::make_unique<Devices>()) {
   if (c.backend == "dvrk")
-    d_->psm = std::make_unique<dvrk::DvrkPsm>(link_options(c, "PSM1", "--dvrk-psm-listen", c.dvrk_psm_listen));
+    d_->psm = std::make_unique<dvrk::DvrkPsm>(link_options(c, "PSM1", "--dvrk-psm-listen", c.dvrk_psm_listen),
+                                              psm_tool(c));
   if (!c.dvrk_mtm_listen.empty())
     d_->mtm = std::make_unique<dvrk::DvrkMtm>(
         link_options(c, "MTMR", "--dvrk-mtm-listen", c.dvrk_mtm_listen),
@@ -107,6 +112,16 @@ void Backend::stop() {
   if (d_->mtm) d_->mtm->stop();
   if (d_->stage) d_->stage->stop();
   if (d_->ft) d_->ft->stop();
+}
+
+std::string Backend::instrument_mismatch() {
+  if (!d_->psm) return {};
+  bool checked = false;
+  std::string why = d_->psm->instrument_mismatch(0.002, &checked);
+  if (!checked)
+    spdlog::warn("PSM1: the stream carries no local/measured_cp; the instrument ({}) is not checked",
+                 d_->psm->kinematics().tool);
+  return why;
 }
 
 bool Backend::wait_ready(double timeout_s, std::string* why) {

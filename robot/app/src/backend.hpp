@@ -36,6 +36,10 @@ class Backend {
   // it waits for and why every couple of seconds. False after timeout_s, `why` the last reason.
   bool wait_ready(double timeout_s, std::string* why);
 
+  // Once ready: empty when vfreg's PSM kinematics agree with the console's own pose of the tip
+  // within 2 mm (or there is nothing to check against); else why not, naming the instrument.
+  std::string instrument_mismatch();
+
   MasterArm* master();  // null: simulate the master
   SlaveArm* slave();    // null: simulate the slave (and the tissue, and the sensor)
   ForceSensor* sensor();
@@ -49,5 +53,8 @@ class Backend {
   struct Devices;
   std::unique_ptr<Devices> d_;
 };
+
+// The PSM kinematics of --psm-tool (a name validate() accepted).
+PsmKinematics psm_tool(const RobotConfig& c);
 
 }  // namespace vfreg::robot::app

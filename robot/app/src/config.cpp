@@ -1,5 +1,7 @@
 #include "config.hpp"
 
+#include "vfreg/robot/control/psm_kinematics.hpp"
+
 #include <cmath>
 #include <toml++/toml.h>
 
@@ -102,7 +104,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
       "server", "model", "token_file", "tls_ca", "vf", "force", "scale", "tissue_stiffness",
       "stiffness", "placement", "placement_yaw", "realtime", "console", "trace_trim", "watch_backoff",
       "update_timeout", "stale_cycles", "log_level", "operator", "dvrk_psm_listen",
-      "dvrk_mtm_listen", "dvrk_command_rate", "dvrk_period", "dvrk_peer", "dvrk_mtm_effort", "ati", "ati_counts_per_force",
+      "dvrk_mtm_listen", "dvrk_command_rate", "dvrk_period", "dvrk_peer", "psm_tool", "dvrk_mtm_effort", "ati", "ati_counts_per_force",
       "ati_counts_per_torque", "ati_calibration", "ati_bias", "ati_tool", "ati_mount", "stage", "stale",
       "ready_timeout", "force_limit", "master_force_limit", "safe_stop_timeout", "registration_rpy"};
   for (const auto& [k, v] : t) {
@@ -148,6 +150,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
   take(t, "dvrk_command_rate", c.dvrk_command_rate_hz);
   take(t, "dvrk_period", c.dvrk_period_s);
   take(t, "dvrk_peer", c.dvrk_peer);
+  take(t, "psm_tool", c.psm_tool);
   take(t, "dvrk_mtm_effort", c.dvrk_mtm_effort);
   take(t, "ati", c.ati);
   take(t, "ati_counts_per_force", c.ati_counts_per_force);
@@ -233,6 +236,11 @@ void validate(const RobotConfig& c) {
   if ((c.scenario == "full") && (c.server.empty() || c.model.empty()))
     throw ConfigError("--scenario full: needs --server and --model");
   if (!c.model.empty() && c.server.empty()) throw ConfigError("--model: needs --server");
+  try {
+    (void)PsmKinematics::for_tool(c.psm_tool);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(std::string("--psm-tool: ") + e.what());
+  }
   validate_hardware(c);
 }
 

@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
   cli.add_option("--dvrk-psm-listen", c.dvrk_psm_listen, "HOST:PORT the PSM's streamer sends to");
   cli.add_option("--dvrk-mtm-listen", c.dvrk_mtm_listen, "HOST:PORT the MTM's streamer sends to");
   cli.add_option("--dvrk-mtm-effort", c.dvrk_mtm_effort, "ci (servo_ci) | jf (servo_jf = Jᵀ·f)");
+  cli.add_option("--psm-tool", c.psm_tool, "the PSM's instrument: LARGE_NEEDLE_DRIVER_400006 | PROGRASP_FORCEPS_400093");
   cli.add_option("--dvrk-peer", c.dvrk_peer, "the console's IP; others' datagrams are dropped");
   cli.add_option("--dvrk-command-rate", c.dvrk_command_rate_hz, "dVRK commands a second at most");
   cli.add_option("--ati", c.ati, "the Net F/T's HOST[:PORT] (RDT, default port 49152)");

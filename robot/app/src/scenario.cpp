@@ -181,6 +181,7 @@ int run(const RobotConfig& c) {
   po.tissue_top_z_m = po.tissue_task_m.vertices.col(2).maxCoeff();
   po.teleop.scale = c.scale;
   po.teleop.R_task_master = registration(c);
+  po.psm_kinematics = psm_tool(c);
   po.safety.force_limit_N = c.force_limit_N;
   po.safety.master_force_limit_N = c.master_force_limit_N;
   po.safe_stop.timeout_s = c.safe_stop_timeout_s;
@@ -216,6 +217,10 @@ int run(const RobotConfig& c) {
     std::string why;
     if (!backend->wait_ready(c.ready_timeout_s, &why)) {
       std::fprintf(stderr, "vfreg-robot: not ready after %.0f s: %s\n", c.ready_timeout_s, why.c_str());
+      return 4;
+    }
+    if (const std::string wrong = backend->instrument_mismatch(); !wrong.empty()) {
+      std::fprintf(stderr, "vfreg-robot: %s\n", wrong.c_str());
       return 4;
     }
     spdlog::info("devices ready");

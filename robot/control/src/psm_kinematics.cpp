@@ -1,5 +1,7 @@
 #include "vfreg/robot/control/psm_kinematics.hpp"
 
+#include <stdexcept>
+
 #include <cmath>
 
 namespace vfreg::robot {
@@ -33,6 +35,23 @@ PsmKinematics PsmKinematics::large_needle_driver() {
   tip << 0, -1, 0, 0, 0, 0, 1, 0, -1, 0, 0, 0, 0, 0, 0, 1;
   k.tool_tip.matrix() = tip;
   return k;
+}
+
+// sawIntuitiveResearchKit share/tool/PROGRASP_FORCEPS_400093.json: the large needle driver's
+// joints but for the wrist yaw's link length (a = 0.0107 m), the same tool tip offset.
+PsmKinematics PsmKinematics::for_tool(const std::string& name) {
+  PsmKinematics k = large_needle_driver();
+  if (name == "LARGE_NEEDLE_DRIVER_400006" || name == "LARGE_NEEDLE_DRIVER") return k;
+  if (name == "PROGRASP_FORCEPS_400093" || name == "PROGRASP_FORCEPS") {
+    k.joints[5].a = 0.0107;
+    k.tool = "PROGRASP_FORCEPS_400093";
+    return k;
+  }
+  throw std::invalid_argument("unknown PSM tool '" + name + "' (known: " + known_tools() + ")");
+}
+
+const char* PsmKinematics::known_tools() {
+  return "LARGE_NEEDLE_DRIVER_400006, PROGRASP_FORCEPS_400093";
 }
 
 Pose PsmKinematics::forward(const Vec6& q) const {

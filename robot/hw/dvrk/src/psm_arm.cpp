@@ -1,5 +1,7 @@
 #include "vfreg/robot/hw/dvrk/psm_arm.hpp"
 
+#include <cstdio>
+
 #include "vfreg/robot/rt/rt_thread.hpp"
 
 namespace vfreg::robot::dvrk {
@@ -19,6 +21,21 @@ std::string DvrkPsm::not_ready_reason() {
   if (a.measured_js.count != 6)
     return who + ": measured_js has " + std::to_string(a.measured_js.count) + " joints, a PSM 6";
   return {};
+}
+
+std::string DvrkPsm::instrument_mismatch(double tolerance_m, bool* checked) {
+  const StampedFeedback seen = arm_.link().monitor();
+  const ArmFeedback& a = seen.arm;
+  *checked = a.local_measured_cp_time > 0.0 && a.measured_js_time > 0.0 && a.measured_js.count == 6;
+  if (!*checked) return {};
+  const Vec3 ours = k_.forward(a.measured_js.position.head<6>()).translation();
+  const double off = (ours - a.local_measured_cp.translation()).norm();
+  if (off <= tolerance_m) return {};
+  char mm[32];
+  std::snprintf(mm, sizeof mm, "%.1f mm", off * 1e3);
+  return arm_.link().options().name + ": the " + k_.tool + "'s kinematics put the tip " + mm +
+         " from the console's local/measured_cp: is --psm-tool the instrument mounted? (known: " +
+         PsmKinematics::known_tools() + ")";
 }
 
 Capabilities DvrkPsm::capabilities() const {

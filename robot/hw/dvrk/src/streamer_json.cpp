@@ -184,6 +184,8 @@ Parsed parse_datagram(std::string_view datagram, ArmFeedback& fb) {
       ok = read_joint_state(payload, next);
     } else if (name == "measured_cp") {
       ok = read_pose(payload, next.measured_cp, next.measured_cp_time);
+    } else if (name == "local/measured_cp") {
+      ok = read_pose(payload, next.local_measured_cp, next.local_measured_cp_time);
     } else if (name == "setpoint_cp") {
       ok = read_pose(payload, next.setpoint_cp, next.setpoint_cp_time);
     } else if (name == "measured_cv") {

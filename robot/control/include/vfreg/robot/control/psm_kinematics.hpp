@@ -4,6 +4,7 @@
 // geometric Jacobian, joint limits. Fixed sizes: real-time safe.
 
 #include <array>
+#include <string>
 
 #include "vfreg/robot/hw/types.hpp"
 
@@ -24,7 +25,13 @@ struct PsmKinematics {
   Pose tool_tip;                 // from the last DH frame to the tip (the table's tooltip offset)
   Pose base = Pose::Identity();  // T_base_rcm
 
+  std::string tool = "LARGE_NEEDLE_DRIVER_400006";  // the dVRK's name of the instrument
+
   static PsmKinematics large_needle_driver();
+  // The dVRK's share/tool definitions: LARGE_NEEDLE_DRIVER_400006, PROGRASP_FORCEPS_400093
+  // (also by their names without the part number). Throws std::invalid_argument for another.
+  static PsmKinematics for_tool(const std::string& name);
+  static const char* known_tools();  // for messages and --help
 
   // T_base_tip for q (6 joints).
   Pose forward(const Vec6& q) const;

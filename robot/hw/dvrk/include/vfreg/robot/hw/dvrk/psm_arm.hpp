@@ -21,6 +21,11 @@ class DvrkPsm final : public SlaveArm {
   void start() { arm_.link().start(); }
   void stop() { arm_.link().stop(); }
   std::string not_ready_reason();  // not RT, one thread beside the loops; empty when ready
+  // Once ready (not RT): vfreg's forward kinematics of measured_js against the console's own
+  // local/measured_cp, which its tool definition gives. Empty when they agree within
+  // tolerance_m; else what is wrong, naming the instrument. `checked` false when the stream
+  // carries no local/measured_cp (nothing to check against).
+  std::string instrument_mismatch(double tolerance_m, bool* checked);
   StreamerLink& link() { return arm_.link(); }
   const PsmKinematics& kinematics() const { return k_; }
 

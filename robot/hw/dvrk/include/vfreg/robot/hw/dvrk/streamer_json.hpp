@@ -26,6 +26,10 @@ struct ArmFeedback {
   double measured_js_time = 0.0;
   Pose measured_cp = Pose::Identity(), setpoint_cp = Pose::Identity();
   double measured_cp_time = 0.0, setpoint_cp_time = 0.0;
+  // local/measured_cp: the tip in the arm's own frame, without the console's base frame (the
+  // forward kinematics of measured_js with the console's tool), to check vfreg's against.
+  Pose local_measured_cp = Pose::Identity();
+  double local_measured_cp_time = 0.0;
   Twist measured_cv;
   double measured_cv_time = 0.0;
   bool state_known = false;
