@@ -1,5 +1,7 @@
 // vfreg-server: the registration server. Runs until SIGINT or SIGTERM, then stops cleanly.
 
+#include <sched.h>
+
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <filesystem>
@@ -35,6 +37,7 @@ int main(int argc, char** argv) {
   app.add_option("--store", c.store,
                  "Shared model store: postgresql://USER@HOST:PORT/DB (replicas); default: the data dir");
   app.add_option("--threads", c.threads, "Threads for registrations (default: cores - 1)");
+  app.add_option("--rt-cpu", c.rt_cpu, "Leave this core to vfreg-robot's loops (-1: none)");
   app.add_option("--max-jobs", c.max_jobs, "Registrations running at once");
   app.add_option("--queue-length", c.queue_length, "Jobs waiting beyond those");
   app.add_option("--max-message-mb", c.max_message_mb, "Largest request or response, MiB");
@@ -67,6 +70,14 @@ int main(int argc, char** argv) {
   }
   const sigset_t signals = stop_signals();
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread starts
+  if (c.rt_cpu >= 0) {  // every thread started from here inherits it
+    cpu_set_t cpus;
+    CPU_ZERO(&cpus);
+    for (int i = 0; i < static_cast<int>(std::thread::hardware_concurrency()); ++i)
+      if (i != c.rt_cpu) CPU_SET(i, &cpus);
+    if (pthread_setaffinity_np(pthread_self(), sizeof cpus, &cpus) != 0)
+      std::cerr << "vfreg-server: --rt-cpu " << c.rt_cpu << ": affinity refused; threads on any core\n";
+  }
   try {
     vfreg::service::Server server(c);
     if (!c.port_file.empty()) {

@@ -47,9 +47,13 @@ class Pipeline:
         port_file = self.s.work("server.port")
         if os.path.exists(port_file):
             os.remove(port_file)
+        # The server's threads leave the robot's loops their core (vfreg-robot's default: the
+        # last one), and its arena takes the others.
+        cores = os.cpu_count() or 1
+        rt_cpu = ["--rt-cpu", str(cores - 1)] if cores > 1 else []
         p = self.r.start("vfreg-server", [self.s.program("vfreg-server"), "--listen", "127.0.0.1:0",
                                           "--port-file", port_file, "--data-dir", self.s.work("data"),
-                                          "--log-level", "info"])
+                                          "--log-level", "info"] + rt_cpu)
         def port():
             try:
                 with open(port_file) as f:

@@ -9,6 +9,7 @@
 #include "vfreg/robot/hw/cartesian/stage_client.hpp"
 #include "vfreg/robot/hw/dvrk/mtm_arm.hpp"
 #include "vfreg/robot/hw/dvrk/psm_arm.hpp"
+#include "vfreg/robot/rt/rt_thread.hpp"
 
 namespace vfreg::robot::app {
 namespace {
@@ -23,6 +24,7 @@ dvrk::StreamerLinkOptions link_options(const RobotConfig& c, const char* name, c
   o.command_rate_hz = c.dvrk_command_rate_hz;
   o.expected_period_s = c.dvrk_period_s;
   o.peer_ip = c.dvrk_peer;
+  o.io_priority = c.realtime ? rt::priority::device_io : 0;
   return o;
 }
 
@@ -49,6 +51,7 @@ ati::NetFtOptions ati_options(const RobotConfig& c) {
                                 .toRotationMatrix();
   o.T_sensor_tip.translation() = Vec3(t[0], t[1], t[2]) * 1e-3;
   o.bias_at_start = c.ati_bias;
+  o.io_priority = c.realtime ? rt::priority::device_io : 0;
   o.stale_s = c.stale_s;
   return o;
 }
@@ -86,6 +89,7 @@ Backend::Backend(const RobotConfig& c) : d_(std::make_unique<Devices>()) {
     cartesian::StageClientOptions o;
     o.address = c.stage;
     o.stale_s = c.stale_s;
+    o.io_priority = c.realtime ? rt::priority::device_io : 0;
     d_->stage = std::make_unique<cartesian::StageClient>(o);
   }
   if (!c.ati.empty()) d_->ft = std::make_unique<ati::NetFtSensor>(ati_options(c));

@@ -106,7 +106,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
       "update_timeout", "stale_cycles", "log_level", "operator", "dvrk_psm_listen",
       "dvrk_mtm_listen", "dvrk_command_rate", "dvrk_period", "dvrk_peer", "psm_tool", "dvrk_mtm_effort", "ati", "ati_counts_per_force",
       "ati_counts_per_torque", "ati_calibration", "ati_bias", "ati_tool", "ati_mount", "stage", "stale",
-      "ready_timeout", "force_limit", "master_force_limit", "safe_stop_timeout", "registration_rpy"};
+      "ready_timeout", "force_limit", "master_force_limit", "safe_stop_timeout", "registration_rpy", "rt_cpu"};
   for (const auto& [k, v] : t) {
     bool ok = false;
     for (const char* name : known) ok |= k.str() == name;
@@ -166,6 +166,7 @@ void load_toml(const std::string& path, RobotConfig& c) {
   take(t, "master_force_limit", c.master_force_limit_N);
   take(t, "safe_stop_timeout", c.safe_stop_timeout_s);
   take(t, "registration_rpy", c.registration_rpy_deg);
+  take(t, "rt_cpu", c.rt_cpu);
   if (const toml::node* n = t.get("operator")) {
     const toml::table* o = n->as_table();
     if (!o) throw ConfigError("operator: expected a table");
@@ -225,6 +226,7 @@ void validate(const RobotConfig& c) {
     throw ConfigError("--force: must be below --force-limit (" + std::to_string(c.force_limit_N) + " N)");
   positive(c.master_force_limit_N, "--master-force-limit");
   positive(c.safe_stop_timeout_s, "safe_stop_timeout");
+  if (c.rt_cpu < -1) throw ConfigError("--rt-cpu: -1 (the last core) or a core number");
   for (double v : c.registration_rpy_deg)
     if (!std::isfinite(v)) throw ConfigError("--registration-rpy: not finite");
   positive(c.op.speed_mm_s, "operator.speed");

@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   std::string registration;
   cli.add_option("--registration-rpy", registration,
                  "master base to slave task frame: roll,pitch,yaw in degrees (TOML registration_rpy)");
+  cli.add_option("--rt-cpu", c.rt_cpu, "the loops' core (-1: the last); give vfreg-server the same --rt-cpu");
   bool no_rt = false;
   cli.add_flag("--no-realtime", no_rt, "do not ask for SCHED_FIFO / mlockall / affinity");
   cli.add_flag("--console", c.console, "hold: take commands on stdin (hold follow vf safe clutch present clear status quit)");

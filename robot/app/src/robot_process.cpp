@@ -10,18 +10,14 @@
 namespace vfreg::robot::app {
 namespace {
 
-int rt_cpu() {  // the last core for the loops; the server's arena keeps the others
-  const long n = ::sysconf(_SC_NPROCESSORS_ONLN);
-  return n > 1 ? static_cast<int>(n - 1) : -1;
-}
-
-rt::RtThreadOptions thread_options(const char* name, double rate, bool realtime, int priority) {
+rt::RtThreadOptions thread_options(const char* name, double rate, const ProcessOptions& o,
+                                   int priority) {
   rt::RtThreadOptions t;
   t.name = name;
   t.rate_hz = rate;
-  t.realtime = realtime;
+  t.realtime = o.realtime;
   t.priority = priority;
-  t.cpu = realtime ? rt_cpu() : -1;
+  t.cpu = o.realtime ? (o.rt_cpu >= 0 ? o.rt_cpu : default_rt_cpu()) : -1;
   return t;
 }
 
@@ -39,6 +35,11 @@ struct Freshness {
 };
 
 }  // namespace
+
+int default_rt_cpu() {  // the last core for the loops; the server's arena keeps the others
+  const long n = ::sysconf(_SC_NPROCESSORS_ONLN);
+  return n > 1 ? static_cast<int>(n - 1) : -1;
+}
 
 // The master's LLC at 1.5 kHz (sim): the operator's hand and the MTM's dynamics, which render
 // the last servo_ci with Algorithm 1 at this rate.
@@ -233,9 +234,9 @@ RobotProcess::RobotProcess(ProcessOptions options)
         so.has_force_sensor = !o_.slave || o_.sensor;  // the simulators always have one
         return so;
       }(), fault_),
-      master_thread_(thread_options("vfreg-master", 1500, o_.realtime, 80)),
-      slave_thread_(thread_options("vfreg-slave", 1000, o_.realtime, 80)),
-      baseline_thread_(thread_options("vfreg-baseline", 1000, o_.realtime, 80)) {
+      master_thread_(thread_options("vfreg-master", 1500, o_, rt::priority::master)),
+      slave_thread_(thread_options("vfreg-slave", 1000, o_, rt::priority::slave)),
+      baseline_thread_(thread_options("vfreg-baseline", 1000, o_, rt::priority::baseline)) {
   master_ = o_.master ? o_.master : &mtm_;
   Pose T_base_task = Pose::Identity();
   if (o_.slave) {

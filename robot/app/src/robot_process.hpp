@@ -47,11 +47,14 @@ struct ProcessOptions {
   std::optional<RasterPlan> plan;           // the scan to run on Behavior::scan
   double tissue_top_z_m = 0.0;
   bool realtime = true;
+  int rt_cpu = -1;  // the loops' core; -1: the last one (default_rt_cpu)
   int stale_cycles = 20;
   rt::WatchdogOptions watchdog;
   SafetyOptions safety;        // has_force_sensor is set from the devices
   SafeStopOptions safe_stop;
 };
+
+int default_rt_cpu();  // the last core, or -1 on a one-core machine
 
 // What TeleOp tells the rest of the process each cycle.
 struct TeleOpStatus {

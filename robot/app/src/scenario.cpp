@@ -173,6 +173,7 @@ int run(const RobotConfig& c) {
   ProcessOptions po;
   po.psm = c.slave == "psm";
   po.realtime = c.realtime;
+  po.rt_cpu = c.rt_cpu;
   po.stale_cycles = c.stale_cycles;
   po.contact.stiffness_N_m = c.tissue_stiffness_N_m;
   const Placement placement = place(tissue, c.placement_mm, c.placement_yaw_deg, po.contact.probe_radius_m);

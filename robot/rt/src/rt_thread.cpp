@@ -54,6 +54,12 @@ void RtThread::stop() {
   running_.store(false);
 }
 
+bool make_current_thread_fifo(int priority) {
+  sched_param sp{};
+  sp.sched_priority = priority;
+  return pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+}
+
 ThreadGrants RtThread::granted() const {
   return {fifo_.load(), affinity_.load()};
 }

@@ -60,7 +60,7 @@ void load_toml(const std::string& path, ServerConfig& c) {
   static const char* known[] = {"listen",       "data_dir",       "threads",    "max_jobs",
                                 "queue_length", "max_message_mb", "log_level",  "tls_cert",
                                 "tls_key",      "client_ca",      "token_file", "insecure",
-                                "port_file",    "wide_field_mm", "store"};
+                                "port_file",    "wide_field_mm", "store",      "rt_cpu"};
   for (const auto& [key, value] : t) {
     bool ok = false;
     for (const char* k : known) ok = ok || key.str() == k;
@@ -82,6 +82,7 @@ void load_toml(const std::string& path, ServerConfig& c) {
   take(t, "port_file", c.port_file);
   take(t, "wide_field_mm", c.wide_field_mm);
   take(t, "store", c.store);
+  take(t, "rt_cpu", c.rt_cpu);
 }
 
 bool is_loopback(const std::string& host_port) {
@@ -95,6 +96,11 @@ void finalize(ServerConfig& c) {
   if (c.threads < 0) throw ConfigError("--threads: must be >= 0");
   if (c.threads == 0)
     c.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) - 1);
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  if (c.rt_cpu < -1 || c.rt_cpu >= cores)
+    throw ConfigError("--rt-cpu: " + std::to_string(c.rt_cpu) + " is not -1 or a core 0-" +
+                      std::to_string(cores - 1));
+  if (c.rt_cpu >= 0 && cores < 2) throw ConfigError("--rt-cpu: one core only, none to leave free");
   if (c.max_jobs < 1) throw ConfigError("--max-jobs: must be >= 1");
   if (c.queue_length < 0) throw ConfigError("--queue-length: must be >= 0");
   if (!(c.wide_field_mm >= 0.0) || !std::isfinite(c.wide_field_mm))

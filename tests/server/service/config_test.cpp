@@ -7,6 +7,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 #include "vfreg/service/config.hpp"
 
@@ -101,6 +102,8 @@ TEST(Config, FinalizeFillsDefaultsAndChecksRanges) {
   bad([](ServerConfig& c) { c.tls_cert = "/nonexistent.pem"; });  // without a key
   bad([](ServerConfig& c) { c.client_ca = "/nonexistent.pem"; });
   bad([](ServerConfig& c) { c.token_file = "/nonexistent"; });
+  bad([](ServerConfig& c) { c.rt_cpu = -2; });
+  bad([](ServerConfig& c) { c.rt_cpu = static_cast<int>(std::thread::hardware_concurrency()); });
 }
 
 TEST(Config, NonLoopbackNeedsTlsOrInsecure) {

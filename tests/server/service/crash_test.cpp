@@ -3,6 +3,7 @@
 // set aside at restart, never fatal. Also SIGTERM ends it cleanly.
 
 #include <gtest/gtest.h>
+#include <sched.h>
 
 #include <sstream>
 #include <thread>
@@ -132,6 +133,26 @@ TEST(ServerMain, RefusesBadConfigurationWithExitCode2) {
   EXPECT_NE(said.find("--store: the database: cannot connect"), std::string::npos) << said;
   EXPECT_EQ(run("--help").first, 0);
   fs::remove_all(dir);
+}
+
+// --rt-cpu leaves the robot's loops their core: no thread of the running server may run there.
+TEST(Crash, RtCpuKeepsEveryServerThreadOffTheRobotsCore) {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  if (cores < 2) GTEST_SKIP() << "one core: nothing to leave free";
+  const int rt = cores - 1;
+  const fs::path root = testing::fresh_dir("rt_cpu");
+  ServerProcess server(root / "data", {"--rt-cpu", std::to_string(rt)});
+  ASSERT_GT(server.port(), 0);
+  int threads = 0;
+  for (const auto& task : fs::directory_iterator("/proc/" + std::to_string(server.pid()) + "/task")) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    ASSERT_EQ(sched_getaffinity(std::stoi(task.path().filename().string()), sizeof set, &set), 0);
+    EXPECT_FALSE(CPU_ISSET(rt, &set)) << "thread " << task.path().filename() << " may run on core " << rt;
+    EXPECT_GT(CPU_COUNT(&set), 0);
+    ++threads;
+  }
+  EXPECT_GT(threads, 3);  // gRPC's, the scheduler's, TBB's
 }
 
 }  // namespace

@@ -37,8 +37,14 @@ StreamerLink::~StreamerLink() { stop(); }
 
 void StreamerLink::start() {
   if (running_.exchange(true)) return;
-  rx_ = std::thread([this] { receive_loop(); });
-  tx_ = std::thread([this] { send_loop(); });
+  rx_ = std::thread([this] {
+    if (o_.io_priority > 0) (void)rt::make_current_thread_fifo(o_.io_priority);
+    receive_loop();
+  });
+  tx_ = std::thread([this] {
+    if (o_.io_priority > 0) (void)rt::make_current_thread_fifo(o_.io_priority);
+    send_loop();
+  });
 }
 
 void StreamerLink::stop() {

@@ -14,6 +14,9 @@ struct ServerConfig {
   // models and fixture versions. Empty: the data dir.
   std::string store;
   int threads = 0;                         // TBB arena for registrations; 0: cores − 1 (≥ 1)
+  // The robot's real-time core (vfreg-robot --rt-cpu; its default is the last core): no thread
+  // of the server runs there. -1: any core.
+  int rt_cpu = -1;
   int max_jobs = 1;                        // registrations running at once
   int queue_length = 8;                    // jobs waiting beyond those; more: RESOURCE_EXHAUSTED
   int max_message_mb = 256;                // largest request or response

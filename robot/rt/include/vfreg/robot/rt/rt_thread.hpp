@@ -83,4 +83,15 @@ class RtThread {
 
 std::int64_t monotonic_ns();  // CLOCK_MONOTONIC, ns
 
+// vfreg-robot's SCHED_FIFO priorities, rate-monotonic: the bare baseline loop highest on the
+// loops' core (so its misses are the machine's, never the loops'), then the master (1.5 kHz),
+// the slave (1 kHz), and the device I/O threads just below the loops.
+namespace priority {
+constexpr int baseline = 90, master = 85, slave = 80, device_io = 75;
+}
+
+// The calling thread (a device's I/O thread) to SCHED_FIFO at `priority`; false where the system
+// refuses (then it runs on as it was). Not real-time code.
+bool make_current_thread_fifo(int priority);
+
 }  // namespace vfreg::robot::rt

@@ -28,6 +28,7 @@ struct NetFtOptions {
   bool bias_at_start = false;            // send the sensor's bias command on start()
   double stale_s = 0.05;                 // no record for this long: invalid, a stale trip
   double keepalive_s = 1.0;              // a stream quiet this long is requested again
+  int io_priority = 0;  // SCHED_FIFO priority of its receive thread; 0: normal scheduling
   double expected_rate_hz = 1000.0;      // what rate_hz() says before a rate is measured
 };
 

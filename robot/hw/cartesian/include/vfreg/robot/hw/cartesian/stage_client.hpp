@@ -27,6 +27,7 @@ struct StageClientOptions {
   double keepalive_s = 0.02;
   double command_hold_s = 0.1;  // a loop command older than this is not sent
   double rate_hz = 1000.0;      // the stage's LLC
+  int io_priority = 0;  // SCHED_FIFO priority of its I/O threads; 0: normal scheduling
 };
 
 struct StageStats {

@@ -39,6 +39,7 @@ struct StreamerLinkOptions {
   std::string peer_ip;
   double command_hold_s = 0.1;               // stop sending when no command came for this long
   double hold_repeat_s = 0.05;               // the safe stop's `hold` goes out this often
+  int io_priority = 0;  // SCHED_FIFO priority of its I/O threads; 0: normal scheduling
 };
 
 // What a link sends: the arm's latest command of one kind.
