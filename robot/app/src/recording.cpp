@@ -18,23 +18,40 @@ Behavior behavior_of(const std::string& s) {
 }
 }  // namespace
 
+RecordingWriter::RecordingWriter(const std::string& path) : path_(path) {
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) throw std::runtime_error("--record " + path + ": cannot write");
+  failed_ = std::fprintf(f_, "%s\n", kHeader) < 0;
+}
+
+RecordingWriter::~RecordingWriter() {
+  if (f_) std::fclose(f_);
+}
+
+void RecordingWriter::add(const RecordSample& r) {
+  if (!f_) return;
+  const int n = std::fprintf(
+      f_,
+      "%.4f,%s,%d,%d,%d,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.5g,%.5g,%.5g,%.5g,%.5g,%.5g\n",
+      r.time, to_string(r.behavior), r.fixture_version, r.in_contact ? 1 : 0, r.fault ? 1 : 0,
+      r.master_p.x(), r.master_p.y(), r.master_p.z(), r.slave_p.x(), r.slave_p.y(), r.slave_p.z(),
+      r.slave_cmd.x(), r.slave_cmd.y(), r.slave_cmd.z(), r.master_force.x(), r.master_force.y(),
+      r.master_force.z(), r.slave_force.x(), r.slave_force.y(), r.slave_force.z());
+  failed_ |= n < 0;
+}
+
+void RecordingWriter::close() {
+  if (!f_) return;
+  failed_ |= std::fflush(f_) != 0;
+  failed_ |= std::fclose(f_) != 0;
+  f_ = nullptr;
+  if (failed_) throw std::runtime_error("--record " + path_ + ": write failed");
+}
+
 void write_recording(const std::string& path, const std::vector<RecordSample>& rows) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error("--record " + path + ": cannot write");
-  out << kHeader << '\n';
-  char line[512];
-  for (const RecordSample& r : rows) {
-    std::snprintf(line, sizeof line,
-                  "%.4f,%s,%d,%d,%d,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.7g,%.5g,%.5g,%.5g,"
-                  "%.5g,%.5g,%.5g\n",
-                  r.time, to_string(r.behavior), r.fixture_version, r.in_contact ? 1 : 0,
-                  r.fault ? 1 : 0, r.master_p.x(), r.master_p.y(), r.master_p.z(), r.slave_p.x(),
-                  r.slave_p.y(), r.slave_p.z(), r.slave_cmd.x(), r.slave_cmd.y(), r.slave_cmd.z(),
-                  r.master_force.x(), r.master_force.y(), r.master_force.z(), r.slave_force.x(),
-                  r.slave_force.y(), r.slave_force.z());
-    out << line;
-  }
-  if (!out.flush()) throw std::runtime_error("--record " + path + ": write failed");
+  RecordingWriter w(path);
+  for (const RecordSample& r : rows) w.add(r);
+  w.close();
 }
 
 std::vector<RecordSample> read_recording(const std::string& path) {

@@ -88,6 +88,7 @@ class RobotProcess {
   // False when the queue is full or the supervisor refuses the behaviour (allows()).
   bool send(const Command& c);
   const Supervisor& supervisor() const { return supervisor_; }
+  const ProcessOptions& options() const { return o_; }
   std::uint64_t behaviours_refused() const { return refused_.load(); }
   // Every way out: stops the loops, then the supervisor commands the devices into their hold
   // and waits for them to confirm (safe_stop.hpp). Once; later calls return the first report.

@@ -1,0 +1,190 @@
+#include "scenario_steps.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <chrono>
+#include <iostream>
+#include <thread>
+
+#include "console.hpp"
+#include "metrics.hpp"
+#include "vfreg/robot/safety/stop_signals.hpp"
+
+namespace vfreg::robot::app {
+namespace {
+
+// The probe centre's path over the true curve: lifted one probe radius along the tissue normal.
+geometry::Points probe_path(const geometry::Points& curve_task, const geometry::MeshClosestPoint& s,
+                            double r) {
+  geometry::Points p = curve_task;
+  for (Eigen::Index i = 0; i < p.rows(); ++i) {
+    const geometry::MeshPoint m = s.closest(curve_task.row(i).transpose());
+    p.row(i) += (m.normal * r).transpose();
+  }
+  return p;
+}
+
+OperatorOptions operator_options(const RobotConfig& c) {
+  OperatorOptions o;
+  // The operator's lengths are the master's, in mm; the speed is the slave's (mapped by the scale).
+  o.speed_m_s = c.op.speed_mm_s * 1e-3 / c.scale;
+  o.lag_s = c.op.lag_s;
+  o.tremor_m = c.op.tremor_mm * 1e-3;
+  o.wander_m = c.op.wander_mm * 1e-3;
+  o.wander_tau_s = c.op.wander_tau_s;
+  o.slowdown_m = c.op.slowdown_mm * 1e-3;
+  o.seed = c.op.seed;
+  return o;
+}
+
+}  // namespace
+
+geometry::PointSet Scene::scan_set() const {
+  const std::vector<ContactSample>& contacts = out.contacts();
+  geometry::PointSet s;
+  s.points.resize(static_cast<Eigen::Index>(contacts.size()), 3);
+  s.normals.resize(s.points.rows(), 3);
+  for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
+    const ContactSample& k = contacts[static_cast<std::size_t>(i)];
+    s.points.row(i) = placement.to_file(k.point).transpose();
+    s.normals.row(i) = (placement.R.transpose() * k.normal).transpose();
+  }
+  return s;
+}
+
+void explore(Scene& s) {
+  s.robot.send({Command::Kind::behavior, Behavior::scan, Vec3::Zero()});
+  s.run_until(s.c.duration_s, [&] { return s.faulted() || s.robot.status().scan_phase == ScanPhase::done; });
+  const TeleOpStatus st = s.robot.status();
+  if (st.scan_missed_tissue)
+    spdlog::error("explore: no tissue under the scan's start (the approach reached the floor); "
+                  "check --scan-region and the placement");
+  std::vector<double> forces;
+  double sq = 0.0;
+  for (const ContactSample& k : s.out.contacts()) {
+    forces.push_back(k.force_N);
+    const double d = s.truth.closest(k.point).distance;
+    sq += d * d;
+  }
+  const std::size_t n = s.out.contacts().size();
+  const MeanSd f = mean_sd(forces);
+  s.report["explore"] = {{"contacts", n},
+                         {"contact_force_mean_N", f.mean},
+                         {"contact_force_sd_N", f.sd},
+                         {"surface_rms_mm", n == 0 ? 0.0 : std::sqrt(sq / static_cast<double>(n)) * 1e3},
+                         {"stiffness_N_m", st.stiffness_N_m},
+                         {"stiffness_estimated", st.stiffness_estimated},
+                         {"stiffness_fit_r2", st.stiffness_fit_r2},
+                         {"completed", st.scan_phase == ScanPhase::done && !st.scan_missed_tissue},
+                         {"missed_tissue", st.scan_missed_tissue}};
+}
+
+void trace(Scene& s) {
+  const RobotConfig& c = s.c;
+  RobotProcess& robot = s.robot;
+  const double cap = c.duration_s;
+  const geometry::Points path = probe_path(s.curve_task, s.truth, 0.003);
+  // Go above the curve's start and press onto it, then hand over to the operator.
+  const Vec3 above = path.row(0).transpose() + Vec3(0, 0, 0.003);
+  robot.send({Command::Kind::hold_at, Behavior::hold, above});
+  s.run_until(cap, [&] { return s.faulted() || (robot.status().slave_p - above).norm() < 5e-4; });
+  robot.send({Command::Kind::behavior, Behavior::vf, Vec3::Zero()});
+  s.run_until(robot.loop_time() + 0.3, [] { return false; });  // settle onto the tissue
+  const TeleOpStatus st = robot.status();
+  // The operator's path in the master's frame: back through the registration and the scale.
+  const Mat3& R = robot.options().teleop.R_task_master;
+  geometry::Points master_path = path;
+  for (Eigen::Index i = 0; i < path.rows(); ++i)
+    master_path.row(i) = (R.transpose() * (path.row(i).transpose() - st.slave_p) / c.scale).transpose();
+  const double t0 = robot.loop_time();
+  s.out.keep_records(true);  // the trace's metrics need its rows
+  if (!s.backend.master()) {
+    robot.start_operator(master_path, operator_options(c));
+  } else {
+    spdlog::info("trace: the master is real; trace the curve by hand");
+  }
+  // Until the slave is into the curve's end zone, or 2 s after the operator meant to be there.
+  const CurveProjection along(path);
+  const double end_zone = along.end_zone(c.trace_trim_mm * 1e-3);
+  double finished_at = -1.0;
+  s.run_until(cap, [&] {
+    if (finished_at < 0.0 && robot.operator_finished()) finished_at = robot.loop_time();
+    return s.faulted() || along.closest(robot.status().slave_p).arc_length >= end_zone ||
+           (finished_at >= 0.0 && robot.loop_time() > finished_at + 2.0);
+  });
+  s.run_until(robot.loop_time() + 0.1, [] { return false; });
+  const TraceMetrics m = trace_metrics(s.out.kept(), t0, along, c.trace_trim_mm * 1e-3);
+  s.out.keep_records(false);
+  s.report["trace"] = {{"tracking_rms_mm", m.rms_mm},
+                       {"completion_time_s", m.completed ? m.completion_time_s : -1.0},
+                       {"completed", m.completed},
+                       {"samples", m.samples},
+                       {"vf", c.vf},
+                       {"fixture_version", robot.status().fixture_version}};
+  robot.send({Command::Kind::behavior, Behavior::hold, Vec3::Zero()});
+}
+
+bool full(Scene& s) {
+  ServerLink& link = *s.link;
+  explore(s);
+  const int before = link.latest_version();
+  std::string update;
+  bool ok = false;
+  if (!s.faulted() && !s.out.contacts().empty()) {
+    link.upload(s.scan_set());
+    // Keep the loops running (holding) while the server updates the fixture.
+    const double give_up = s.robot.loop_time() + s.c.update_timeout_s;
+    s.run_until(s.c.duration_s, [&] {
+      return s.faulted() || link.upload_state() == ServerLink::Upload::failed ||
+             (link.latest_version() > before && s.robot.status().fixture_version > before) ||
+             s.robot.loop_time() > give_up;
+    });
+    const ServerLink::Upload u = link.upload_state();
+    if (u == ServerLink::Upload::done || link.latest_version() > before) {
+      update = "done";
+      ok = true;
+    } else if (s.faulted() || stop_signal() != 0) {
+      update = s.faulted() ? "interrupted (fault)" : "interrupted (signal)";
+    } else if (u == ServerLink::Upload::running || link.upload_timed_out()) {
+      update = "timed out";  // the old fixture is not traced as if it were the new one
+      spdlog::error("UpdateFixture: no new version within update_timeout ({} s)", s.c.update_timeout_s);
+    } else {
+      update = "failed: " + link.upload_error();
+      spdlog::error("UpdateFixture: {}", link.upload_error());
+    }
+  } else {
+    update = s.faulted() ? "not sent (fault)" : "not sent (no contacts)";
+  }
+  if (ok && !s.faulted()) trace(s);
+  s.report["full"] = {{"update", update},
+                      {"fixture_versions_seen", link.versions_seen()},
+                      {"update_seconds", link.update_seconds()},
+                      {"uploaded_version", link.uploaded_version()},
+                      {"watch_disconnects", link.disconnects()}};
+  return ok;
+}
+
+void hold(Scene& s) {
+  RobotProcess& robot = s.robot;
+  const double cap = s.c.duration_s;
+  robot.send({Command::Kind::behavior, Behavior::hold, Vec3::Zero()});
+  const Vec3 p0 = robot.status().slave_p;
+  if (s.c.console) {  // until `quit`, the end of stdin, or the cap; a fault holds the safe state
+    LineReader stdin_lines(0);
+    std::printf("vfreg-robot console: hold follow vf safe clutch present clear status quit\n");
+    std::fflush(stdout);
+    s.run_until(cap, [&] {
+      while (const auto line = stdin_lines.next())
+        if (!console_command(robot, *line, std::cout, [&] { s.backend.relatch(); })) return true;
+      return stdin_lines.ended();
+    });
+  } else {  // until the cap, or a fault
+    s.run_until(cap > 0.0 ? cap : 5.0, [&] { return s.faulted(); });
+  }
+  const std::array<MeanSd, 3> f = s.out.sensor_force();  // as the sensor gives it, in its frame
+  s.report["hold"] = {{"slave_drift_mm", (robot.status().slave_p - p0).norm() * 1e3},
+                      {"force_mean_N", {f[0].mean, f[1].mean, f[2].mean}},
+                      {"force_sd_N", {f[0].sd, f[1].sd, f[2].sd}}};
+}
+
+}  // namespace vfreg::robot::app
