@@ -56,3 +56,8 @@ add_dependencies(store_replicas vfreg-server)
 
 add_executable(phantom_identifiability phantom_identifiability.cpp)
 target_link_libraries(phantom_identifiability PRIVATE vfreg::fixture vfreg::phantom vfreg::warnings)
+
+add_executable(robot_hold_rss robot_hold_rss.cpp)
+target_link_libraries(robot_hold_rss PRIVATE vfreg::warnings)
+target_compile_definitions(robot_hold_rss PRIVATE VFREG_ROBOT="$<TARGET_FILE:vfreg-robot>")
+add_dependencies(robot_hold_rss vfreg-robot)

@@ -34,7 +34,7 @@ vfreg_add_test(robot_dvrk_test SOURCES dvrk_test.cpp
                LIBS vfreg::robot_dvrk vfreg::robot_net nlohmann_json::nlohmann_json vfreg_test_support
                LABELS robot PREFIX dvrk.)
 vfreg_add_test(robot_stage_test SOURCES stage_test.cpp
-               LIBS vfreg_robot_app vfreg::robot_cartesian vfreg_test_support LABELS robot PREFIX stage.)
+               LIBS vfreg_stage_server vfreg::robot_cartesian vfreg_test_support LABELS robot PREFIX stage.)
 # The process against fakes (dvrk) and against vfreg-stage-sim (stage), on loopback.
 vfreg_add_test(robot_dvrk_loop_test SOURCES dvrk_loop_test.cpp
                LIBS vfreg::robot_dvrk vfreg::robot_ati vfreg::robot_net nlohmann_json::nlohmann_json
