@@ -2,6 +2,8 @@
 // /proc/PID/status while `--scenario hold` runs (simulated devices, the loops at their rates), and
 // the least-squares slope of the second half of the run in MB per hour — with nothing recorded,
 // and with --record streaming every row to a file. The target is flat: under 1 MB/h.
+// realtime=1 pre-faults and locks a 64 MB heap reserve, inside which growth would not show in
+// the resident set: measure with realtime=0 (the default).
 //
 //   robot_hold_rss [seconds=600] [realtime=0]
 
@@ -45,6 +47,7 @@ Run hold(double seconds, bool realtime, const std::string& record) {
                                    "--log-level", "warn"};
   if (!realtime) args.push_back("--no-realtime");
   if (!record.empty()) args.insert(args.end(), {"--record", record});
+  std::fflush(stdout);  // the child must not inherit unwritten output
   const pid_t pid = ::fork();
   if (pid == 0) {
     std::vector<char*> argv;

@@ -71,11 +71,11 @@ int main(int argc, char** argv) {
   const sigset_t signals = stop_signals();
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);  // before any thread starts
   if (c.rt_cpu >= 0) {  // every thread started from here inherits it
-    cpu_set_t cpus;
+    cpu_set_t cpus;  // what this process may use (its cpuset), less the robot's core
     CPU_ZERO(&cpus);
-    for (int i = 0; i < static_cast<int>(std::thread::hardware_concurrency()); ++i)
-      if (i != c.rt_cpu) CPU_SET(i, &cpus);
-    if (pthread_setaffinity_np(pthread_self(), sizeof cpus, &cpus) != 0)
+    sched_getaffinity(0, sizeof cpus, &cpus);
+    CPU_CLR(c.rt_cpu, &cpus);
+    if (CPU_COUNT(&cpus) == 0 || pthread_setaffinity_np(pthread_self(), sizeof cpus, &cpus) != 0)
       std::cerr << "vfreg-server: --rt-cpu " << c.rt_cpu << ": affinity refused; threads on any core\n";
   }
   try {

@@ -101,6 +101,10 @@ TEST(AtiRdt, SequenceTrackerCountsLossAndReordering) {
   EXPECT_EQ(peer.restarts(), 1u);
   EXPECT_TRUE(peer.accept(2));
   EXPECT_FALSE(peer.accept(2));
+  EXPECT_FALSE(peer.accept(5011));  // a straggler of the old stream: not taken, not a loss
+  EXPECT_EQ(peer.lost(), 0u);
+  EXPECT_TRUE(peer.accept(3));
+  EXPECT_EQ(peer.restarts(), 1u);
   SequenceTracker wrap;  // numbering wraps modulo 2³²
   EXPECT_TRUE(wrap.accept(0xFFFFFFFFu));
   EXPECT_TRUE(wrap.accept(0));

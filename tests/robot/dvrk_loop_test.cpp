@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -137,7 +138,8 @@ TEST_P(DvrkHoldFault, EndsInFaultWithExitSixAndTheReason) {
   int code = 0;
   std::string out;
   std::thread robot([&] {
-    out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() +
+    // Tolerant of a VM stall (stale 0.4 s): the MTM, which nothing happens to, must not trip.
+    out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
                                    " --scenario hold --duration-s 3 --no-realtime --stats " +
                                    (d / "stats.json").string() + " --report " + (d / "report.json").string(),
                                &code);
@@ -275,7 +277,9 @@ TEST(DvrkSafety, SigtermInTheMiddleOfVfLeavesTheConsoleHoldingWithZeroMasterGain
   EXPECT_EQ(s["fault"]["reason"], "none");
   EXPECT_EQ(s["safe_stop"]["reason"], "signal");
   EXPECT_TRUE(s["safe_stop"]["confirmed"].get<bool>()) << s["safe_stop"].dump();
-  // The master: zero gains, then held; nothing after the hold.
+  // VF teleoperation rendered a fixture on the hand before the signal (gains not all zero)...
+  EXPECT_GT(c.mtm.nonzero_impedance.load(), 0) << "vf rendered nothing: the check below could not fail";
+  // ...then zero gains, then held; nothing after the hold.
   const std::vector<std::string> m = c.mtm.recent_commands();
   ASSERT_GE(m.size(), 2u);
   EXPECT_EQ(m.back(), "hold");
@@ -283,6 +287,12 @@ TEST(DvrkSafety, SigtermInTheMiddleOfVfLeavesTheConsoleHoldingWithZeroMasterGain
   EXPECT_EQ(c.mtm.last_command("servo_ci")["PositionNegative"]["P"], nlohmann::json::parse("[0,0,0]"));
   EXPECT_EQ(c.psm.last_command_name(), "hold");
   EXPECT_GE(c.psm.voids.load(), 1);
+  // The PSM's: a goal at its measured joints, then the holds.
+  const std::vector<std::string> p = c.psm.recent_commands();
+  auto last_goal = std::find(p.rbegin(), p.rend(), "servo_jp");
+  ASSERT_NE(last_goal, p.rend());
+  EXPECT_TRUE(std::all_of(p.rbegin(), last_goal, [](const std::string& n) { return n == "hold"; }));
+  EXPECT_NE(last_goal, p.rbegin());
 }
 
 TEST(DvrkSafety, WithoutAForceSensorNothingClosesALoopOnForce) {
@@ -377,7 +387,11 @@ TEST(DvrkHold, TheConsolesPeriodIsMeasuredNotAssumed) {
   const nlohmann::json s = read_json(d / "stats.json");
   const nlohmann::json& psm = *device(s, "PSM1");
   EXPECT_NEAR(psm["period_s"].get<double>(), 0.01, 0.001) << psm.dump();
-  EXPECT_LT(psm["lost"].get<long>(), 0.05 * psm["received"].get<double>() / 5) << psm.dump();
+  // Six datagrams a period. Assumed at 2 ms, four of every five periods would count as lost;
+  // measured, only what the machine's stalls kept the fake from sending.
+  const double periods = psm["received"].get<double>() / 6.0;
+  EXPECT_GT(periods, 100.0);
+  EXPECT_LT(psm["lost"].get<double>(), 0.25 * periods) << psm.dump();
 }
 
 // At ready, vfreg's PSM kinematics (--psm-tool) must put the tip where the console's own tool
@@ -394,7 +408,8 @@ TEST(DvrkHold, AnInstrumentThatIsNotTheOneConfiguredIsExitFour) {
   EXPECT_NE(out.find("--psm-tool"), std::string::npos) << out;
   EXPECT_EQ(c.psm.accepted.load(), 0) << "nothing is commanded before the check";
   c.psm.tool_offset_m = 0.0;
-  out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() +
+  const fs::path d = temp_dir("dvrk", "instrument");
+  out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
                                  " --psm-tool LARGE_NEEDLE_DRIVER --scenario hold --duration-s 1 --no-realtime",
                              &code);
   EXPECT_EQ(code, 0) << out;

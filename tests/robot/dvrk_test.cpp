@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <memory>
+
 #include <chrono>
 #include <cmath>
 #include <nlohmann/json.hpp>
@@ -357,6 +359,33 @@ TEST(DvrkPsm, AnOlderStateIsCountedAsReorderedAndNotUsed) {
     EXPECT_NEAR(psm.measured_js().position[0], 0.0, 1e-9);  // never the late one
     std::this_thread::sleep_for(1ms);
   }
+}
+
+// The link latches onto the first source that makes the arm ready; another on the same port is
+// foreign (dropped, counted) and its joints never reach the loops; after relatch() (a clear) a
+// console that took over — a restarted one, from a new port — is taken, its stream afresh.
+TEST(DvrkPsm, TheLinkLatchesOntoItsConsoleUntilRelatched) {
+  const int port = testing::free_udp_port();
+  DvrkPsm psm(psm_link(port));
+  psm.start();
+  auto first = std::make_unique<FakeStreamer>(FakeStreamer::Arm::psm, port);
+  ASSERT_TRUE(wait_for([&] { return psm.not_ready_reason().empty(); }));
+  ASSERT_TRUE(psm.link().latched());
+  FakeStreamer second(FakeStreamer::Arm::psm, port);
+  second.set_joints((Vec6() << 0.4, 0.3, 0.15, 0.2, 0.1, 0.0).finished());
+  ASSERT_TRUE(wait_for([&] { return psm.link().stats().foreign > 50; }));
+  for (int i = 0; i < 20; ++i) {
+    psm.read(0.0);
+    EXPECT_NEAR(psm.measured_js().position[0], 0.0, 1e-9);  // the first console's joints only
+    std::this_thread::sleep_for(1ms);
+  }
+  first.reset();  // the first console is gone; a clear relatches
+  psm.link().relatch();
+  ASSERT_TRUE(wait_for([&] {
+    psm.read(0.0);
+    return psm.measured_time() > 0.0 && std::abs(psm.measured_js().position[0] - 0.4) < 1e-9;
+  }));
+  EXPECT_TRUE(psm.link().latched());
 }
 
 TEST(DvrkPsm, ControlCallsAllocateNothing) {

@@ -56,6 +56,7 @@ class FakeStreamer {
   }
   // What arrived.
   std::atomic<int> accepted{0}, rejected{0}, unknown_commands{0}, voids{0};
+  std::atomic<int> nonzero_impedance{0};  // servo_ci with a stiffness that is not zero
   std::string last_error() {
     std::lock_guard<std::mutex> l(m_);
     return last_error_;
@@ -193,6 +194,13 @@ class FakeStreamer {
     if (name == "hold") {
       ++voids;
       goal_ = q_;
+    } else if (name == "servo_ci") {
+      for (const char* side : {"PositionPositive", "PositionNegative"})
+        for (const auto& k : p[side]["P"])
+          if (k.get<double>() != 0.0) {
+            ++nonzero_impedance;
+            return {};
+          }
     } else if (name == "servo_jp") {
       for (int i = 0; i < 6; ++i) goal_[i] = p["Goal"][static_cast<std::size_t>(i)].get<double>();
     }

@@ -23,6 +23,7 @@
 #include "console.hpp"
 #include "recording.hpp"
 #include "robot_process.hpp"
+#include "support/child_process.hpp"
 #include "support/command.hpp"
 #include "support/files.hpp"
 #include "support/cycle_stats.hpp"
@@ -208,6 +209,37 @@ TEST(VfregRobot, FullScenarioSwapsInTheServersUpdateWhileRunningAndTracesIt) {
   for (Eigen::Index i = 0; i < scan.points.rows(); ++i)
     sq += std::pow(surface.closest(scan.points.row(i).transpose()).distance, 2);
   EXPECT_LT(std::sqrt(sq / scan.points.rows()), 0.3);
+  fs::remove_all(d);
+}
+
+// A signal in the middle of `full`'s exploration: the scan stops where it is, nothing is
+// uploaded, and the process leaves through its safe stop at once (not after the update's wait).
+TEST(VfregRobot, SigtermDuringFullsExplorationStopsAtOnceAndUploadsNothing) {
+  const fs::path d = temp_dir("robot", "full_sigterm");
+  service::testing::ServerProcess server(d / "data");
+  ASSERT_GT(server.port(), 0);
+  const phantom::Phantom ph = phantom::make_phantom();
+  client::ClientOptions co;
+  co.target = server.target();
+  client::Client cl(co);
+  cl.create_model("phantom", ph.model, ph.curve_digitized, &ph.laser_scan, fixture::ModelOptions{});
+  vfreg::testing::ChildProcess robot(std::string(VFREG_ROBOT) + " --slave stage --scenario full --server " +
+                                         server.target() + " --model phantom --no-realtime --stats " +
+                                         (d / "stats.json").string() + " --report " +
+                                         (d / "report.json").string(),
+                                     d / "out.log");
+  ASSERT_TRUE(robot.wait_for_output("scan plan", 30.0)) << robot.output();
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // scanning now
+  const auto t0 = std::chrono::steady_clock::now();
+  robot.signal(SIGTERM);
+  ASSERT_EQ(robot.wait(30.0), 0) << robot.output();
+  const double to_exit = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(to_exit, 10.0) << robot.output();
+  const nlohmann::json r = read_json(d / "report.json"), s = read_json(d / "stats.json");
+  EXPECT_EQ(r["full"]["update"], "not sent (signal)");
+  EXPECT_EQ(s["safe_stop"]["reason"], "signal");
+  EXPECT_TRUE(s["safe_stop"]["confirmed"].get<bool>());
+  EXPECT_EQ(cl.model_info("phantom").versions, 0);
   fs::remove_all(d);
 }
 

@@ -129,19 +129,25 @@ TEST(TeleOp, AnAbsentOperatorHoldsTheSlaveAndReanchorsOnReturn) {
   in.fixture = f.get();
   in.slave.p = Vec3(0.001, 0.0005, 0.0025);
   teleop.request(Behavior::vf);
-  (void)teleop.update(in);
+  for (int i = 0; i < 100; ++i) {  // engaged: the force target ramps up along the normal
+    in.t = i * 0.002;
+    ASSERT_GT(teleop.update(in).slave.n.norm(), 0.5);
+  }
+  ASSERT_GT(teleop.update(in).slave.force_N, 0.5);
   in.master.operator_present = false;
   in.master.p = Vec3(0.02, 0, 0);  // the handle drifts while nobody holds it
-  in.t = 0.002;
+  in.t = 0.202;
   TeleOpOutput out = teleop.update(in);
   EXPECT_EQ(out.slave.x_des, in.slave.p);
   EXPECT_FALSE(out.master.spec.enabled);
+  EXPECT_EQ(out.slave.n, Vec3::Zero());  // no force control: nothing pressed into the tissue
+  EXPECT_DOUBLE_EQ(out.slave.force_N, 0.0);
   in.master.operator_present = true;
-  in.t = 0.004;
+  in.t = 0.204;
   out = teleop.update(in);
   EXPECT_NEAR((out.slave.x_des - in.slave.p).norm(), 0.0, 1e-12);  // from here, not a 4 mm jump
   in.master.p = Vec3(0.03, 0, 0);
-  in.t = 0.006;
+  in.t = 0.206;
   out = teleop.update(in);
   EXPECT_NEAR(out.slave.x_des.x() - in.slave.p.x(), 0.2 * 0.01, 1e-12);
 }

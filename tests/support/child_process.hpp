@@ -20,16 +20,16 @@ class ChildProcess {
  public:
   // Runs `command` under /bin/sh; its output goes to `log`.
   ChildProcess(const std::string& command, const std::filesystem::path& log) : log_(log) {
+    const std::string line = "exec " + command, path = log.string();  // nothing allocated after fork
     int in[2];
-    if (::pipe(in) != 0) return;
+    if (::pipe2(in, O_CLOEXEC) != 0) return;
     pid_ = ::fork();
     if (pid_ == 0) {
-      ::dup2(in[0], 0);
-      const int out = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      ::dup2(in[0], 0);  // dup2 clears close-on-exec on the copy
+      const int out = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       ::dup2(out, 1);
       ::dup2(out, 2);
-      ::close(in[1]);
-      ::execl("/bin/sh", "sh", "-c", ("exec " + command).c_str(), static_cast<char*>(nullptr));
+      ::execl("/bin/sh", "sh", "-c", line.c_str(), static_cast<char*>(nullptr));
       ::_exit(127);
     }
     ::close(in[0]);
@@ -49,7 +49,9 @@ class ChildProcess {
     const std::string l = line + "\n";
     (void)!::write(stdin_, l.data(), l.size());
   }
-  void signal(int sig) { ::kill(pid_, sig); }
+  void signal(int sig) {
+    if (pid_ > 0 && !exited_) ::kill(pid_, sig);  // never kill(-1, …)
+  }
   std::string output() const {
     std::ifstream in(log_);
     std::stringstream s;
@@ -67,6 +69,7 @@ class ChildProcess {
   }
   // Its exit status (-1: killed by a signal or still running after timeout_s, then killed).
   int wait(double timeout_s) {
+    if (pid_ <= 0) return -1;
     const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
     int status = 0;
     while (std::chrono::steady_clock::now() < end) {

@@ -240,15 +240,22 @@ int Client::watch_fixture(const std::string& name, int after_version,
     }
     v1::FixtureVersion m;
     bool keep_going = true;
+    std::exception_ptr failure;  // rethrown once the stream is closed and the thread joined
     while (keep_going && reader->Read(&m)) {
-      const fixture::FixtureVersion v = wire::from_proto(m, "version");
-      last = v.version;
-      keep_going = on_version(v);
+      try {
+        const fixture::FixtureVersion v = wire::from_proto(m, "version");
+        last = v.version;
+        keep_going = on_version(v);
+      } catch (...) {
+        failure = std::current_exception();
+        keep_going = false;
+      }
     }
     if (!keep_going) c.TryCancel();
     const grpc::Status s = reader->Finish();
     done.store(true);
     if (canceller.joinable()) canceller.join();
+    if (failure) std::rethrow_exception(failure);
     if (!keep_going || stopped()) break;
     if (s.error_code() != grpc::StatusCode::UNAVAILABLE && s.error_code() != grpc::StatusCode::OK)
       fail(s, "WatchFixture");

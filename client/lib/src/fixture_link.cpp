@@ -75,7 +75,8 @@ FixtureData FixtureLink::get_fixture(const std::string& name, int version) {
 }
 
 FixtureData FixtureLink::update_fixture(const std::string& name, const geometry::PointSet& scan,
-                                        const std::function<void(const UpdateProgress&)>& progress) {
+                                        const std::function<void(const UpdateProgress&)>& progress,
+                                        const std::atomic<bool>* cancel) {
   v1::UpdateFixtureRequest req;
   req.set_name(name);
   wire::to_proto(scan, req.mutable_scan());
@@ -87,7 +88,7 @@ FixtureData FixtureLink::update_fixture(const std::string& name, const geometry:
       [&](const v1::FixtureEvent& e) {
         if (e.has_progress()) {
           if (progress) progress({e.progress().iteration(), e.progress().sigma2()});
-          return true;
+          return !(cancel && cancel->load());
         }
         out = decode(e.version());
         got = true;
@@ -123,15 +124,22 @@ int FixtureLink::watch(const std::string& name, int after_version,
     });
     v1::FixtureVersion m;
     bool keep_going = true, any = false;
-    std::string decode_error;
+    std::exception_ptr failure;  // from on_version: thrown once the stream and the thread are done
     while (keep_going && reader->Read(&m)) {
       any = true;
+      FixtureData f;
       try {
-        FixtureData f = decode(m);
-        last = f.version;
+        f = decode(m);
+      } catch (const wire::WireError& e) {  // a version that cannot be read: skipped, said so
+        last = m.version();
+        if (w.on_bad_version) w.on_bad_version(m.version(), e.what());
+        continue;
+      }
+      last = f.version;
+      try {
         keep_going = on_version(std::move(f));
-      } catch (const wire::WireError& e) {
-        decode_error = e.what();
+      } catch (...) {
+        failure = std::current_exception();
         keep_going = false;
       }
     }
@@ -139,7 +147,7 @@ int FixtureLink::watch(const std::string& name, int after_version,
     const grpc::Status s = reader->Finish();
     done.store(true);
     canceller.join();
-    if (!decode_error.empty()) throw ClientError(grpc::StatusCode::DATA_LOSS, decode_error);
+    if (failure) std::rethrow_exception(failure);
     if (!keep_going || stopped()) break;
     if (!retryable(s.error_code()) && s.error_code() != grpc::StatusCode::OK) fail(s, "WatchFixture");
     if (w.on_disconnect) w.on_disconnect(s.ok() ? "stream ended" : s.error_message());

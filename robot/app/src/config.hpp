@@ -62,8 +62,8 @@ struct RobotConfig {
   std::string dvrk_psm_listen, dvrk_mtm_listen;  // HOST:PORT the console's streamers send to
   double dvrk_command_rate_hz = 500.0;  // commands a second at most (the streamer's 1/Period)
   double dvrk_period_s = 0.0;           // the streamers' Period, for the loss count; 0: measured
-  std::string dvrk_peer;
-  std::string psm_tool = "LARGE_NEEDLE_DRIVER_400006";  // the PSM's instrument (its kinematics)                // the console's IP: datagrams from elsewhere are dropped
+  std::string dvrk_peer;                // the console's IP: datagrams from elsewhere are dropped
+  std::string psm_tool = "LARGE_NEEDLE_DRIVER_400006";  // the PSM's instrument (its kinematics)
   std::string dvrk_mtm_effort = "ci";   // ci: servo_ci (the console renders Algorithm 1);
                                         // jf: servo_jf = J_vᵀ·f from the MTM's DH table
   std::string ati;                      // HOST:PORT of a Net F/T

@@ -86,11 +86,8 @@ struct RobotProcess::MasterMlc final : rt::CycleTask {
     s.operator_present = p.present_.load(std::memory_order_relaxed);
     p.master_state_.write(s);
     p.loop_time_.store(c.time_s, std::memory_order_relaxed);
-    if (p.fault_.tripped() || !cmd.spec.enabled) {
-      m.servo_cf(Wrench{});
-    } else {
-      m.servo_ci(cmd.spec);
-    }
+    const Status st = p.fault_.tripped() || !cmd.spec.enabled ? m.servo_cf(Wrench{}) : m.servo_ci(cmd.spec);
+    if (st == Status::invalid) p.fault_.trip(rt::FaultReason::non_finite, rt::monotonic_ns(), 1);
     m.write(c.time_s);
   }
 };
@@ -215,7 +212,8 @@ struct RobotProcess::SlaveMlcTask final : rt::CycleTask {
       p.mlc_->reset();  // the first command after re-enable starts from the measured state
       return;
     }
-    p.mlc_->update(p.slave_cmd_, p.slave_state_, c.dt_s);
+    if (p.mlc_->update(p.slave_cmd_, p.slave_state_, c.dt_s) == Status::invalid)
+      p.fault_.trip(rt::FaultReason::non_finite, rt::monotonic_ns(), 5);  // never a silent hold
   }
 };
 

@@ -101,8 +101,11 @@ int run(const RobotConfig& c) {
   } catch (const std::exception& e) {
     return say(e.what(), 3);
   }
-  if (c.model.empty() && curve_task.rows() >= 2)  // no server: the true geometry is the fixture
+  if (c.model.empty() && curve_task.rows() >= 2) {  // no server: the true geometry is the fixture
+    const std::string bad = FixtureGeometry::check(tissue.mesh_mm, tissue.curve_mm, {});
+    if (!bad.empty()) return say(("--true-curve: " + bad).c_str(), 3);
     robot->fixtures().publish(FixtureGeometry::build(0, tissue.mesh_mm, tissue.curve_mm, {}, placement));
+  }
   const CycleCountsBefore before{rt::cycle_counts().allocations, rt::cycle_counts().locks};
   install_stop_signals();
   install_terminate_handler(&robot->fault());
@@ -138,15 +141,16 @@ int run(const RobotConfig& c) {
                          : stop_signal() != 0 ? StopReason::signal
                          : scene.faulted()    ? StopReason::fault
                                               : StopReason::end;
+  const SafeStopReport stopped = robot->safe_stop(why);  // the devices first, then the link
   if (link) link->stop();
-  const SafeStopReport stopped = robot->safe_stop(why);
   backend->stop();
   out->drain(*robot);
   spdlog::info("safe stop ({}): {} in {:.3f} s", to_string(why),
                stopped.confirmed ? "devices holding" : "NOT confirmed by every device",
                stopped.seconds_to_safe);
 
-  const int code = robot->fault().tripped() ? 6 : (ok ? 0 : 1);
+  // 6 on a FAULT; a clean signal is 0 whatever the scenario had left to do.
+  const int code = robot->fault().tripped() ? 6 : (ok || why == StopReason::signal ? 0 : 1);
   try {
     if (!c.out_scan.empty()) geometry::write_point_set(c.out_scan, scene.scan_set());
     out->close();

@@ -130,19 +130,30 @@ bool full(Scene& s) {
   const int before = link.latest_version();
   std::string update;
   bool ok = false;
-  if (!s.faulted() && !s.out.contacts().empty()) {
+  if (stop_signal() != 0) {
+    update = "not sent (signal)";
+  } else if (!s.faulted() && !s.out.contacts().empty()) {
     link.upload(s.scan_set());
     // Keep the loops running (holding) while the server updates the fixture.
     const double give_up = s.robot.loop_time() + s.c.update_timeout_s;
+    const int refused_before = link.fixtures_refused();
+    auto refused = [&] {
+      return link.upload_state() == ServerLink::Upload::done && link.fixtures_refused() > refused_before &&
+             link.latest_version() <= before;
+    };
     s.run_until(s.c.duration_s, [&] {
-      return s.faulted() || link.upload_state() == ServerLink::Upload::failed ||
+      return s.faulted() || link.upload_state() == ServerLink::Upload::failed || refused() ||
              (link.latest_version() > before && s.robot.status().fixture_version > before) ||
              s.robot.loop_time() > give_up;
     });
     const ServerLink::Upload u = link.upload_state();
-    if (u == ServerLink::Upload::done || link.latest_version() > before) {
-      update = "done";
+    if (link.latest_version() > before && s.robot.status().fixture_version > before) {
+      update = "done";  // the new version is the one the loops render
       ok = true;
+    } else if (refused()) {
+      update = "refused (the new version failed the fixture check)";
+      spdlog::error("UpdateFixture: version {} refused by the fixture check; not traced",
+                    link.uploaded_version());
     } else if (s.faulted() || stop_signal() != 0) {
       update = s.faulted() ? "interrupted (fault)" : "interrupted (signal)";
     } else if (u == ServerLink::Upload::running || link.upload_timed_out()) {

@@ -110,6 +110,11 @@ void ServerLink::run() {
   client::LinkWatchOptions w;
   w.stop = &stop_;
   w.first_backoff_s = c_.watch_backoff_s;
+  w.on_bad_version = [this](int version, const std::string& why) {
+    refused_.fetch_add(1);
+    spdlog::error("fixture version {} of '{}' refused: {}; version {} stays in force", version,
+                  c_.model, why, latest_.load());
+  };
   w.on_disconnect = [this](const std::string& why) {  // each failed attempt; one warning a loss
     disconnects_.fetch_add(1);
     if (lost_.exchange(true))
@@ -134,7 +139,7 @@ void ServerLink::upload(geometry::PointSet scan_mm) {
   uploader_ = std::thread([this, scan = std::move(scan_mm)] {
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      client::FixtureData f = link_.update_fixture(c_.model, scan);
+      client::FixtureData f = link_.update_fixture(c_.model, scan, {}, &stop_);  // stop() cancels
       update_seconds_.store(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       uploaded_version_.store(f.version);
       publish(std::move(f));  // if the watch has not brought it already

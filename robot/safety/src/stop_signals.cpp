@@ -19,7 +19,9 @@ std::atomic<rt::FaultLatch*> g_latch{nullptr};
 
 void on_signal(int sig) {
   int expected = 0;
-  if (!g_signal.compare_exchange_strong(expected, sig)) ::signal(sig, SIG_DFL);  // the second one
+  if (g_signal.compare_exchange_strong(expected, sig)) return;
+  ::signal(sig, SIG_DFL);  // the second one: the default action, now
+  ::raise(sig);
 }
 
 [[noreturn]] void on_terminate() {
@@ -39,8 +41,8 @@ void install_stop_signals() {
   a.sa_handler = on_signal;
   sigemptyset(&a.sa_mask);
   a.sa_flags = SA_RESTART;
-  ::sigaction(SIGINT, &a, nullptr);
-  ::sigaction(SIGTERM, &a, nullptr);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGQUIT}) ::sigaction(sig, &a, nullptr);
+  ::signal(SIGPIPE, SIG_IGN);  // a closed stdout pipe is an error to write, not a way out
 }
 
 int stop_signal() {

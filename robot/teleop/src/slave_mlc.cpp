@@ -21,7 +21,7 @@ void PsmSlaveMlc::reset() {
   R_des_ = arm_.measured_cp().linear();
 }
 
-void PsmSlaveMlc::update(const SlaveCommand& c, const SlaveState& s, double dt) {
+Status PsmSlaveMlc::update(const SlaveCommand& c, const SlaveState& s, double dt) {
   const Mat3& R = T_base_task_.linear();
   PsmAdmittanceInput in;
   in.command.x_des = T_base_task_ * c.x_des;
@@ -42,23 +42,24 @@ void PsmSlaveMlc::update(const SlaveCommand& c, const SlaveState& s, double dt) 
   in.R_des = R_des_;
   JointVector goal = JointVector::Zero();
   goal.head<6>() = mlc_.update(in, q, dt);
-  arm_.servo_jp(goal);
+  return arm_.servo_jp(goal);
 }
 
 StageSlaveMlc::StageSlaveMlc(SlaveArm& arm, const CartesianMlcOptions& o)
     : SlaveMlc(Pose::Identity()), arm_(arm), mlc_(o) {}
 
-void StageSlaveMlc::update(const SlaveCommand& c, const SlaveState& s, double dt) {
+Status StageSlaveMlc::update(const SlaveCommand& c, const SlaveState& s, double dt) {
   HybridCommand h;
   h.x_des = c.x_des;
   h.x_dot_ff = c.x_dot_ff;
   h.n = c.n;
   h.force_N = c.force_N;
   const CartesianMlcOutput out = mlc_.update(h, s.p, s.force, s.contact.in_contact, dt);
-  arm_.servo_cv(linear_twist(out.velocity));
+  const Status v = arm_.servo_cv(linear_twist(out.velocity));
   Wrench w;
   w.force = out.force;
-  arm_.servo_cf(w);
+  const Status f = arm_.servo_cf(w);
+  return v == Status::invalid || f == Status::invalid ? Status::invalid : (v != Status::ok ? v : f);
 }
 
 }  // namespace vfreg::robot

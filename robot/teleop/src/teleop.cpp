@@ -98,6 +98,7 @@ TeleOpOutput TeleOp::update(const TeleOpInput& in) {
       Vec3 n = Vec3::Zero();
       if (in.fixture) out.master.spec = master_spec(in, &n);
       if (clutched_ || !o_.render_vf) out.master.spec.enabled = false;
+      if (clutched_) n.setZero();  // disengaged: the slave holds, pressing on nothing
       c.n = n;  // the hybrid law presses along the model normal
       force = n.squaredNorm() > 0.5 ? o_.force_N : 0.0;
       break;

@@ -75,10 +75,13 @@ void StageClient::send_loop() {
       const auto b = encode(s, ++sequence);
       (void)socket_.send(b.data(), b.size());
     }
+    // The hold request before the command (a hold() between them is seen next time round).
+    std::int64_t hold_at = hold_requested_ns_.load(std::memory_order_acquire);
     command_.read(lc);
     Command c;
-    const std::int64_t hold_at = hold_requested_ns_.load(std::memory_order_acquire);
-    if (hold_at != 0 && lc.written_ns > hold_at) hold_requested_ns_.store(0);  // control resumed
+    if (hold_at != 0 && lc.written_ns > hold_at &&
+        hold_requested_ns_.compare_exchange_strong(hold_at, 0, std::memory_order_acq_rel))
+      hold_at = 0;  // control resumed
     const bool holding = hold_at != 0 && lc.written_ns <= hold_at;
     const bool loops = lc.written_ns != 0 && now - lc.written_ns <= hold_ns;
     if (loops && lc.written_ns != last_written) {  // the safe stop's zero velocity goes first
@@ -97,9 +100,9 @@ void StageClient::send_loop() {
     const auto b = encode(c);
     if (socket_.send(b.data(), b.size())) {
       sent_.fetch_add(1, std::memory_order_relaxed);
-      std::int64_t expected = 0;
+      std::int64_t expected = 0;  // when the first hold was out
       if (holding && c.mode == CommandMode::hold)
-        hold_sent_ns_.compare_exchange_strong(expected, now, std::memory_order_acq_rel);
+        hold_sent_ns_.compare_exchange_strong(expected, rt::monotonic_ns(), std::memory_order_acq_rel);
     } else {
       send_failures_.fetch_add(1, std::memory_order_relaxed);
     }
@@ -223,7 +226,8 @@ Status StageClient::hold() {
 
 bool StageClient::holding() const {
   const std::int64_t sent = hold_sent_ns_.load(std::memory_order_acquire);
-  return sent > 0 && last_.received_ns > sent && fresh_ && fb_.velocity.norm() < 1e-3;
+  const auto period = static_cast<std::int64_t>(1e9 / o_.rate_hz);  // feedback a cycle later
+  return sent > 0 && last_.received_ns > sent + period && fresh_ && fb_.velocity.norm() < 1e-3;
 }
 
 StampedWrench StageClient::Force::measured_cf() const {

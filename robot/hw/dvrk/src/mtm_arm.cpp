@@ -109,7 +109,8 @@ Status DvrkMtm::hold() {
 
 bool DvrkMtm::holding() const {
   const std::int64_t sent = arm_.link().hold_sent_ns();
-  return sent > 0 && arm_.stamped().received_ns > sent && arm_.arm().state_known;
+  return sent > 0 && arm_.stamped().received_ns > sent + arm_.link().period_ns() &&
+         arm_.arm().state_known;
 }
 
 void DvrkMtm::write_joint_effort() {

@@ -115,9 +115,9 @@ Status DvrkPsm::hold() {
   return Status::ok;
 }
 
-bool DvrkPsm::holding() const {
+bool DvrkPsm::holding() const {  // joints still in a measured_js a period after the hold went out
   const std::int64_t sent = arm_.link().hold_sent_ns();
-  return sent > 0 && arm_.stamped().measured_js_ns > sent && time_ > 0.0 &&
+  return sent > 0 && arm_.stamped().measured_js_ns > sent + arm_.link().period_ns() && time_ > 0.0 &&
          js_.velocity.head<6>().norm() < 1e-3;
 }
 

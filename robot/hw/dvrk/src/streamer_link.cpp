@@ -27,6 +27,8 @@ std::string encode(const ArmCommand& c) {
 }  // namespace
 
 StreamerLink::StreamerLink(const StreamerLinkOptions& options) : o_(options), meter_(options.stale_s) {
+  if (!o_.peer_ip.empty())
+    peer_ip_ = net::resolve(o_.peer_ip, 0, "--dvrk-peer " + o_.peer_ip).addr.sin_addr.s_addr;
   const std::string what = o_.flag + " " + o_.listen;
   socket_.bind(net::resolve(o_.listen, what), what + " (" + o_.name + ")");
   socket_.set_receive_timeout(0.01);  // the receive thread wakes at least every 10 ms
@@ -61,9 +63,8 @@ void StreamerLink::receive_loop() {
   StampedFeedback state;
   double last_js = 0.0;
   net::Endpoint console;  // the latched source
-  in_addr_t peer_ip = 0;
-  if (!o_.peer_ip.empty()) peer_ip = net::resolve(o_.peer_ip, 0, o_.flag + " peer").addr.sin_addr.s_addr;
   net::PeriodEstimate period(o_.expected_period_s);
+  bool ever_latched = false;
   while (running_.load()) {
     net::Endpoint from;
     bool truncated = false;
@@ -74,7 +75,7 @@ void StreamerLink::receive_loop() {
     if (relatch_.exchange(false, std::memory_order_acq_rel)) latched_.store(false);
     const bool latched = latched_.load(std::memory_order_relaxed);
     if ((latched && !same_endpoint(from, console)) ||
-        (peer_ip != 0 && from.addr.sin_addr.s_addr != peer_ip)) {
+        (peer_ip_ != 0 && from.addr.sin_addr.s_addr != peer_ip_)) {
       foreign_.fetch_add(1, std::memory_order_relaxed);
       continue;
     }
@@ -82,9 +83,23 @@ void StreamerLink::receive_loop() {
       oversized_.fetch_add(1, std::memory_order_relaxed);
       continue;
     }
+    const std::string_view datagram(buf.data(), static_cast<std::size_t>(n));
+    // The console is the first source whose own operating_state says the arm is ready (ENABLED
+    // and homed). Taking a new one (after a clear) starts its stream afresh.
+    bool latch_now = false;
+    if (!latched) {
+      ArmFeedback own;
+      latch_now = parse_datagram(datagram, own) == Parsed::ok && own.state_known &&
+                  own.state == OperatingState::enabled && own.homed;
+      if (latch_now && ever_latched) {
+        state = StampedFeedback{};
+        last_js = 0.0;
+        period = net::PeriodEstimate(o_.expected_period_s);
+      }
+    }
     const JointState js_state_before = state.arm.measured_js;
     const double js_before = state.arm.measured_js_time, cp_before = state.arm.measured_cp_time;
-    const Parsed p = parse_datagram(std::string_view(buf.data(), static_cast<std::size_t>(n)), state.arm);
+    const Parsed p = parse_datagram(datagram, state.arm);
     if (p == Parsed::malformed) {
       malformed_.fetch_add(1, std::memory_order_relaxed);
       continue;
@@ -93,17 +108,18 @@ void StreamerLink::receive_loop() {
       unknown_.fetch_add(1, std::memory_order_relaxed);
       continue;
     }
-    // The stream's source is where commands go; the first that makes the arm ready is the
-    // console from then on.
+    // The stream's source is where commands go.
     streamer_.write(from);
     streamer_known_.store(true, std::memory_order_release);
-    if (!latched && state.arm.state_known && state.arm.state == OperatingState::enabled &&
-        state.arm.homed) {
+    if (latch_now) {
       console = from;
+      ever_latched = true;
       latched_.store(true, std::memory_order_release);
     }
     const double js = state.arm.measured_js_time;
     if (js != js_before && js > 0.0) {
+      // (A restarted console streams from a new port: foreign until a clear relatches the link,
+      // which starts the stream's tracking afresh.)
       if (last_js > 0.0 && js < last_js) {
         reordered_.fetch_add(1, std::memory_order_relaxed);
         state.arm.measured_js = js_state_before;  // keep the newer one
@@ -121,7 +137,7 @@ void StreamerLink::receive_loop() {
     received_.fetch_add(1, std::memory_order_relaxed);
     meter_.accept(t);
     state.received_ns = t;
-    feedback_.write(state);
+    if (latched || latch_now) feedback_.write(state);  // the loops see the console's data only
     monitor_.write(state);
   }
 }
@@ -156,10 +172,14 @@ void StreamerLink::send_loop() {
     next += period;
     std::this_thread::sleep_until(next);
     if (clock::now() - next > 10 * period) next = clock::now();  // after a stall, no burst
+    // The hold request before the command: a hold() between the two reads then sees its own
+    // last command next time round, never an older command with the new hold.
+    std::int64_t hold_at = hold_requested_ns_.load(std::memory_order_acquire);
     command_.read(c);
     const std::int64_t now = rt::monotonic_ns();
-    const std::int64_t hold_at = hold_requested_ns_.load(std::memory_order_acquire);
-    if (hold_at != 0 && c.written_ns > hold_at) hold_requested_ns_.store(0);  // control resumed
+    if (hold_at != 0 && c.written_ns > hold_at &&
+        hold_requested_ns_.compare_exchange_strong(hold_at, 0, std::memory_order_acq_rel))
+      hold_at = 0;  // control resumed (a newer hold() would have changed the request)
     const bool holding = hold_at != 0 && c.written_ns <= hold_at;
     if (!streamer_known_.load(std::memory_order_acquire)) continue;
     const bool fresh = c.kind != ArmCommand::Kind::none && c.written_ns != last_sent &&
@@ -170,8 +190,8 @@ void StreamerLink::send_loop() {
     } else if (holding && now - last_hold >= repeat_ns) {
       if (send(hold_datagram)) {
         holds_sent_.fetch_add(1, std::memory_order_relaxed);
-        std::int64_t expected = 0;
-        hold_sent_ns_.compare_exchange_strong(expected, now, std::memory_order_acq_rel);
+        std::int64_t expected = 0;  // when the first of them was out
+        hold_sent_ns_.compare_exchange_strong(expected, rt::monotonic_ns(), std::memory_order_acq_rel);
       }
       last_hold = now;
     }

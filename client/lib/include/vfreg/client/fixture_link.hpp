@@ -30,6 +30,9 @@ struct LinkWatchOptions {
   const std::atomic<bool>* stop = nullptr;  // set it to end the watch (checked every ~0.1 s)
   // Told of each lost stream (for the robot's log and stats), not of the normal end.
   std::function<void(const std::string& why)> on_disconnect;
+  // Told of each version the wire cannot decode (a bad index, a confidence of the wrong
+  // length); the watch skips it and goes on.
+  std::function<void(int version, const std::string& why)> on_bad_version;
 };
 
 struct UpdateProgress {
@@ -48,11 +51,14 @@ class FixtureLink {
   // version 0: the latest. ClientError(NOT_FOUND) when there is none.
   FixtureData get_fixture(const std::string& name, int version = 0);
   // Uploads an exploration set (mm, contact normals where known) and waits for the new version.
+  // `cancel` set: the call is cancelled at the next progress event (the server stops the job).
   FixtureData update_fixture(const std::string& name, const geometry::PointSet& scan,
-                             const std::function<void(const UpdateProgress&)>& progress = {});
+                             const std::function<void(const UpdateProgress&)>& progress = {},
+                             const std::atomic<bool>* cancel = nullptr);
   // Delivers each version after `after_version` in order until on_version returns false or
   // options.stop is set; a lost stream reconnects with backoff and resumes after the last version
-  // delivered. Errors other than UNAVAILABLE / DEADLINE_EXCEEDED / INTERNAL end it (thrown).
+  // delivered. Errors other than UNAVAILABLE / DEADLINE_EXCEEDED / INTERNAL end it (thrown), as
+  // does an exception from on_version (rethrown once the stream is closed).
   // Returns the last version delivered.
   int watch(const std::string& name, int after_version,
             const std::function<bool(FixtureData&&)>& on_version,

@@ -1,10 +1,12 @@
 #pragma once
-// The ways out that arrive from outside the process's own logic. SIGINT and SIGTERM ask for a
-// stop: the first sets a flag the scenario polls, so the process leaves through its safe stop
-// (exit 0, "signal"); a second one while that runs restores the default action, so a stop that
-// hangs can still be broken. An exception that reaches std::terminate in any thread trips the
-// fault latch (the loops then render the safe state: zero master force, the slave held), gives
-// them a few cycles to send it, and aborts.
+// The ways out that arrive from outside the process's own logic. SIGINT, SIGTERM, SIGHUP (a
+// closed terminal) and SIGQUIT ask for a stop: the first sets a flag the scenario polls, so the
+// process leaves through its safe stop (exit 0, "signal"); a second one while that runs takes
+// the default action at once, so a stop that hangs can still be broken. SIGPIPE is ignored. An
+// exception that reaches std::terminate (a thread whose code let one escape; every thread of
+// vfreg-robot catches its own) trips the fault latch — the loops then render the safe state,
+// zero master force and the slave held — gives them 100 ms to send it, and aborts: no device
+// `hold`, no stats.
 
 #include "vfreg/robot/rt/fault.hpp"
 

@@ -17,8 +17,9 @@ class SlaveMlc {
  public:
   explicit SlaveMlc(const Pose& T_base_task) : T_base_task_(T_base_task) {}
   virtual ~SlaveMlc() = default;
-  // One MLC cycle: the arm's servo_* for the command. RT-safe.
-  virtual void update(const SlaveCommand& command, const SlaveState& state, double dt) = 0;
+  // One MLC cycle: the arm's servo_* for the command; what the arm answered (the worst of its
+  // answers: invalid, a non-finite value the law produced, is the supervisor's fault). RT-safe.
+  virtual Status update(const SlaveCommand& command, const SlaveState& state, double dt) = 0;
   // Forgets what earlier cycles left (goals, integrals): the next update starts from the arm's
   // measured state. RT-safe.
   virtual void reset() = 0;
@@ -41,7 +42,7 @@ class PsmSlaveMlc final : public SlaveMlc {
  public:
   PsmSlaveMlc(SlaveArm& arm, const PsmKinematics& kinematics, const Pose& T_base_task,
               const PsmSlaveOptions& options = {});
-  void update(const SlaveCommand& command, const SlaveState& state, double dt) override;
+  Status update(const SlaveCommand& command, const SlaveState& state, double dt) override;
   void reset() override;
 
  private:
@@ -55,7 +56,7 @@ class PsmSlaveMlc final : public SlaveMlc {
 class StageSlaveMlc final : public SlaveMlc {
  public:
   StageSlaveMlc(SlaveArm& arm, const CartesianMlcOptions& options = {});
-  void update(const SlaveCommand& command, const SlaveState& state, double dt) override;
+  Status update(const SlaveCommand& command, const SlaveState& state, double dt) override;
   void reset() override { mlc_.reset(); }
 
  private:

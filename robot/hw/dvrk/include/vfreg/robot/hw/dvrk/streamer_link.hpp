@@ -103,6 +103,13 @@ class StreamerLink {
   // cleared, or a console restarted elsewhere). Any thread.
   void relatch() { relatch_.store(true, std::memory_order_release); }
   bool latched() const { return latched_.load(std::memory_order_acquire); }
+  // The console's period as measured (s; 0 until known). Any thread.
+  double period_s() const { return period_s_.load(std::memory_order_relaxed); }
+  // The same in ns, the configured period (or 2 ms) until it is measured. RT-safe.
+  std::int64_t period_ns() const {
+    const double p = period_s() > 0.0 ? period_s() : (o_.expected_period_s > 0.0 ? o_.expected_period_s : 0.002);
+    return static_cast<std::int64_t>(p * 1e9);
+  }
   const StreamerLinkOptions& options() const { return o_; }
 
  private:
@@ -119,6 +126,7 @@ class StreamerLink {
   std::atomic<bool> streamer_known_{false};
   std::atomic<std::int64_t> hold_requested_ns_{0}, hold_sent_ns_{0};
   std::atomic<bool> latched_{false}, relatch_{false};
+  in_addr_t peer_ip_ = 0;  // --dvrk-peer, resolved at construction; 0: any
   std::atomic<double> period_s_{0.0};
   net::StreamMeter meter_;
   std::atomic<std::uint64_t> received_{0}, malformed_{0}, unknown_{0}, oversized_{0}, lost_{0},
