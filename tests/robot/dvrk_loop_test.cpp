@@ -412,7 +412,11 @@ TEST(DvrkHold, AnInstrumentThatIsNotTheOneConfiguredIsExitFour) {
   out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
                                  " --psm-tool LARGE_NEEDLE_DRIVER --scenario hold --duration-s 1 --no-realtime",
                              &code);
-  EXPECT_EQ(code, 0) << out;
+  // The right instrument passes the check and the run goes on (what it does after is other
+  // tests' business: a sanitizer build's loops may overrun into a FAULT).
+  EXPECT_NE(code, 4) << out;
+  EXPECT_NE(out.find("devices ready"), std::string::npos) << out;
+  EXPECT_EQ(out.find("is --psm-tool the instrument"), std::string::npos) << out;
   out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() + " --psm-tool SCALPEL --scenario hold",
                              &code);
   EXPECT_EQ(code, 2) << out;
