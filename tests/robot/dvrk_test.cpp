@@ -16,6 +16,7 @@
 #include "support/eventually.hpp"
 #include "vfreg/robot/hw/dvrk/mtm_arm.hpp"
 #include "vfreg/robot/hw/dvrk/psm_arm.hpp"
+#include "vfreg/robot/rt/rt_thread.hpp"
 #include "vfreg/robot/hw/dvrk/streamer_json.hpp"
 #include "vfreg/robot/control/vf_law.hpp"
 
@@ -380,6 +381,8 @@ TEST(DvrkPsm, TheLinkLatchesOntoItsConsoleUntilRelatched) {
     std::this_thread::sleep_for(1ms);
   }
   first.reset();  // the first console is gone; a clear relatches
+  // (Once its last datagrams are read: one still queued would be taken as the ready console.)
+  ASSERT_TRUE(wait_for([&] { return psm.link().monitor().received_ns < rt::monotonic_ns() - 100'000'000; }));
   psm.link().relatch();
   ASSERT_TRUE(wait_for([&] {
     psm.read(0.0);

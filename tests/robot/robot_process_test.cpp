@@ -209,6 +209,10 @@ TEST(VfregRobot, FullScenarioSwapsInTheServersUpdateWhileRunningAndTracesIt) {
   for (Eigen::Index i = 0; i < scan.points.rows(); ++i)
     sq += std::pow(surface.closest(scan.points.row(i).transpose()).distance, 2);
   EXPECT_LT(std::sqrt(sq / scan.points.rows()), 0.3);
+  if (HasFailure()) {  // what the run said, for a failure seen once in many
+    std::printf("report: %s\nstats: %s\n%s\n", r.dump().c_str(), s.dump().c_str(), out.c_str());
+    return;
+  }
   fs::remove_all(d);
 }
 

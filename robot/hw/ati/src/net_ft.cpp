@@ -25,10 +25,7 @@ void NetFtSensor::start() {
   if (running_.exchange(true)) return;
   if (o_.bias_at_start) send(RdtCommand::set_bias, 0);
   send(RdtCommand::start_realtime, 0);
-  thread_ = std::thread([this] {
-    if (o_.io_priority > 0) (void)rt::make_current_thread_fifo(o_.io_priority);
-    receive_loop();
-  });
+  thread_ = rt::start_io_thread(o_.io_priority, [this] { receive_loop(); });
 }
 
 void NetFtSensor::stop() {

@@ -17,14 +17,8 @@ StageClient::~StageClient() { stop(); }
 
 void StageClient::start() {
   if (running_.exchange(true)) return;
-  rx_ = std::thread([this] {
-    if (o_.io_priority > 0) (void)rt::make_current_thread_fifo(o_.io_priority);
-    receive_loop();
-  });
-  tx_ = std::thread([this] {
-    if (o_.io_priority > 0) (void)rt::make_current_thread_fifo(o_.io_priority);
-    send_loop();
-  });
+  rx_ = rt::start_io_thread(o_.io_priority, [this] { receive_loop(); });
+  tx_ = rt::start_io_thread(o_.io_priority, [this] { send_loop(); });
 }
 
 void StageClient::stop() {

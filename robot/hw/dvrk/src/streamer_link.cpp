@@ -39,14 +39,8 @@ StreamerLink::~StreamerLink() { stop(); }
 
 void StreamerLink::start() {
   if (running_.exchange(true)) return;
-  rx_ = std::thread([this] {
-    if (o_.io_priority > 0) (void)rt::make_current_thread_fifo(o_.io_priority);
-    receive_loop();
-  });
-  tx_ = std::thread([this] {
-    if (o_.io_priority > 0) (void)rt::make_current_thread_fifo(o_.io_priority);
-    send_loop();
-  });
+  rx_ = rt::start_io_thread(o_.io_priority, [this] { receive_loop(); });
+  tx_ = rt::start_io_thread(o_.io_priority, [this] { send_loop(); });
 }
 
 void StreamerLink::stop() {

@@ -94,4 +94,13 @@ constexpr int baseline = 90, master = 85, slave = 80, device_io = 75;
 // refuses (then it runs on as it was). Not real-time code.
 bool make_current_thread_fifo(int priority);
 
+// A device's I/O thread running `body`: SCHED_FIFO at `priority` where granted (0: normal).
+template <class Body>
+std::thread start_io_thread(int priority, Body body) {
+  return std::thread([priority, body = std::move(body)]() mutable {
+    if (priority > 0) (void)make_current_thread_fifo(priority);
+    body();
+  });
+}
+
 }  // namespace vfreg::robot::rt
