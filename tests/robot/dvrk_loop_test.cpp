@@ -123,6 +123,23 @@ TEST(DvrkHold, CleanRunAgainstAFakeConsoleAndNetFt) {
   }
 }
 
+// vfreg-robot on a thread of its own, for a test that acts on the console while it runs: the
+// constructor returns once the PSM has taken 100 commands (the loops drive it).
+struct BackgroundRobot {
+  std::string out;
+  int code = 0;
+  std::thread thread;
+  BackgroundRobot(const std::string& args, FakeStreamer& psm)
+      : thread([this, args] { out = testing::run_command(std::string(VFREG_ROBOT) + args, &code); }) {
+    const auto end = std::chrono::steady_clock::now() + 20s;
+    while (psm.accepted.load() < 100 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+  }
+  void join() { thread.join(); }
+  ~BackgroundRobot() {
+    if (thread.joinable()) thread.join();
+  }
+};
+
 // Mid-run, once the PSM is being commanded, something goes wrong at the console.
 struct MidRunFault {
   const char* name;
@@ -135,21 +152,14 @@ class DvrkHoldFault : public ::testing::TestWithParam<MidRunFault> {};
 TEST_P(DvrkHoldFault, EndsInFaultWithExitSixAndTheReason) {
   Console c;
   const fs::path d = temp_dir("dvrk", GetParam().name);
-  int code = 0;
-  std::string out;
-  std::thread robot([&] {
-    // Tolerant of a VM stall (stale 0.4 s): the MTM, which nothing happens to, must not trip.
-    out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
+  // Tolerant of a VM stall (stale 0.4 s): the MTM, which nothing happens to, must not trip.
+  BackgroundRobot robot(c.flags() + testing::tolerant_config(d) +
                                    " --scenario hold --duration-s 3 --no-realtime --stats " +
-                                   (d / "stats.json").string() + " --report " + (d / "report.json").string(),
-                               &code);
-  });
-  const auto end = std::chrono::steady_clock::now() + 20s;
-  while (c.psm.accepted.load() < 100 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+                                   (d / "stats.json").string() + " --report " + (d / "report.json").string(), c.psm);
   GetParam().inflict(c.psm);
   robot.join();
-  ASSERT_EQ(code, 6) << out;
-  EXPECT_NE(out.find("FAULT"), std::string::npos) << out;
+  ASSERT_EQ(robot.code, 6) << robot.out;
+  EXPECT_NE(robot.out.find("FAULT"), std::string::npos) << robot.out;
   const nlohmann::json s = read_json(d / "stats.json"), r = read_json(d / "report.json");
   EXPECT_EQ(s["fault"]["reason"], GetParam().fault);
   EXPECT_EQ(r["fault"], GetParam().fault);
@@ -226,23 +236,16 @@ TEST(DvrkHold, FlagsThatDoNotFitAreConfigErrors) {
 TEST(DvrkSafety, ASixNewtonContactEndsInForceLimitAndTheArmsHold) {
   Console c;
   const fs::path d = temp_dir("dvrk", "force_limit");
-  int code = 0;
-  std::string out;
-  std::thread robot([&] {
-    out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
+  BackgroundRobot robot(c.flags() + testing::tolerant_config(d) +
                                    " --scenario hold --duration-s 20 --no-realtime --stats " +
-                                   (d / "stats.json").string(),
-                               &code);
-  });
-  const auto end = std::chrono::steady_clock::now() + 20s;
-  while (c.psm.accepted.load() < 100 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+                                   (d / "stats.json").string(), c.psm);
   Wrench w;
   w.force = Vec3(0.0, 0.0, 6.0);  // a 6 N contact
   c.ft.set_wrench(w);
   const auto pressed = std::chrono::steady_clock::now();
   robot.join();
   const double to_exit = std::chrono::duration<double>(std::chrono::steady_clock::now() - pressed).count();
-  ASSERT_EQ(code, 6) << out;
+  ASSERT_EQ(robot.code, 6) << robot.out;
   const nlohmann::json s = read_json(d / "stats.json");
   EXPECT_EQ(s["fault"]["reason"], "force_limit");
   EXPECT_GT(s["fault"]["at_s"].get<double>(), 0.0);
@@ -350,16 +353,9 @@ TEST(DvrkSafety, AForeignSenderCannotMoveTheArm) {
   Console c;
   const Vec3 p0 = tip(c.psm);
   const fs::path d = temp_dir("dvrk", "foreign");
-  int code = 0;
-  std::string out;
-  std::thread robot([&] {
-    out = testing::run_command(std::string(VFREG_ROBOT) + c.flags() + testing::tolerant_config(d) +
+  BackgroundRobot robot(c.flags() + testing::tolerant_config(d) +
                                    " --dvrk-peer 127.0.0.1 --scenario hold --duration-s 3 --no-realtime --stats " +
-                                   (d / "stats.json").string(),
-                               &code);
-  });
-  const auto end = std::chrono::steady_clock::now() + 20s;
-  while (c.psm.accepted.load() < 100 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+                                   (d / "stats.json").string(), c.psm);
   {
     FakeStreamer intruder(FakeStreamer::Arm::psm, c.psm_port);  // its joints elsewhere
     intruder.set_joints((Vec6() << 0.3, -0.2, 0.15, 0.5, 0.2, -0.1).finished());
@@ -367,7 +363,7 @@ TEST(DvrkSafety, AForeignSenderCannotMoveTheArm) {
     EXPECT_EQ(intruder.accepted.load(), 0) << "a command went to the foreign sender";
   }
   robot.join();
-  ASSERT_EQ(code, 0) << out;
+  ASSERT_EQ(robot.code, 0) << robot.out;
   const nlohmann::json s = read_json(d / "stats.json");
   EXPECT_EQ(s["fault"]["reason"], "none");
   EXPECT_GT((*device(s, "PSM1"))["foreign"].get<long>(), 100);

@@ -74,16 +74,22 @@ TEST(Supervisor, TheHandFeelsAtMostTheMasterForceLimit) {
   EXPECT_NEAR(vf_force(soft.spec, Vec3::Zero(), Vec3::Zero()).norm(), 2.0, 1e-9);
 }
 
+// One cycle's commands and states, the master's spec the stiff wall.
+struct Cycle {
+  MasterCommand m;
+  MasterState ms;
+  SlaveCommand sc;
+  SlaveState ss;
+  Cycle() { m.spec = stiff_wall(); }
+};
+
 TEST(Supervisor, ANaNInAnyCommandTripsNonFiniteAndHoldsAtTheMeasuredPosition) {
   for (int which = 0; which < 5; ++which) {
     rt::FaultLatch latch;
     Supervisor s({}, latch);
-    MasterCommand m;
-    m.spec = stiff_wall();
-    MasterState ms;
-    SlaveCommand sc;
+    Cycle cy;
+    auto& [m, ms, sc, ss] = cy;
     sc.x_des = Vec3(0.01, 0.02, 0.03);
-    SlaveState ss;
     ss.p = Vec3(0.001, 0.002, 0.003);
     if (which == 0) m.spec.b_pos.y() = kNaN;
     if (which == 1) sc.x_des.z() = std::numeric_limits<double>::infinity();
@@ -116,11 +122,8 @@ TEST(Supervisor, ARigWithoutAForceSensorRunsNoForceLoop) {
 TEST(Supervisor, CycleMethodsAllocateNothing) {
   rt::FaultLatch latch;
   Supervisor s({}, latch);
-  MasterCommand m;
-  m.spec = stiff_wall();
-  MasterState ms;
-  SlaveCommand sc;
-  SlaveState ss;
+  Cycle cy;
+  auto& [m, ms, sc, ss] = cy;
   const testing::AllocationScope scope;
   for (int i = 0; i < 100; ++i) {
     s.check_force(Vec3(0, 0, 0.5), i);

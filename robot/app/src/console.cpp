@@ -76,7 +76,8 @@ bool console_command(RobotProcess& robot, const std::string& line, std::ostream&
     out << "behavior " << to_string(s.behavior) << ", fault "
         << (robot.fault().tripped() ? rt::to_string(robot.fault().reason()) : "none")
         << ", fixture version " << s.fixture_version << ", slave " << s.slave_p.transpose() * 1e3
-        << " mm" << (s.in_contact ? ", in contact" : "") << ", t " << s.time << " s\n";
+        << " mm" << (s.in_contact ? ", in contact" : "")
+        << (robot.operator_present() ? "" : ", operator away") << ", t " << s.time << " s\n";
   } else if (cmd == "quit" || cmd == "exit") {
     return false;
   } else if (!cmd.empty()) {

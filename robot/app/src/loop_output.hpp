@@ -26,7 +26,6 @@ class LoopOutput {
   // Keep the rows drained from now on (true), or stop and drop them (false).
   void keep_records(bool keep);
   const std::vector<RecordSample>& kept() const { return kept_; }
-  std::size_t rows() const { return rows_; }  // drained so far
   // The sensor's force (its frame) over every row drained, per axis.
   std::array<MeanSd, 3> sensor_force() const;
   void close();  // the recording's last rows; throws when it could not be written
@@ -36,7 +35,7 @@ class LoopOutput {
   std::vector<RecordSample> batch_, kept_;
   bool keep_ = false;
   std::unique_ptr<RecordingWriter> writer_;
-  std::size_t rows_ = 0;
+  std::size_t rows_ = 0;  // drained so far
   Vec3 mean_ = Vec3::Zero(), m2_ = Vec3::Zero();
 };
 
