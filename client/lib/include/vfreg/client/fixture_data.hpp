@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <string>
 
+#include "vfreg/api/fit_check.hpp"
 #include "vfreg/geometry/mesh.hpp"
 
 namespace vfreg::client {
@@ -16,6 +17,7 @@ struct FixtureData {
   geometry::TriangleMesh mesh;          // mm
   geometry::Points curve;               // mm, in order along the curve
   Eigen::VectorXd curve_confidence_mm;  // empty, or one per curve row
+  api::FitCheck fit_check;              // suspect: the robot keeps the previous version
 };
 
 }  // namespace vfreg::client

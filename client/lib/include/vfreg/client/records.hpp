@@ -5,6 +5,7 @@
 
 #include <optional>
 
+#include "vfreg/api/fit_check.hpp"
 #include "vfreg/api/model_info.hpp"
 #include "vfreg/api/registration_stats.hpp"
 #include "vfreg/client/fixture_data.hpp"
@@ -20,6 +21,7 @@ struct Registered {
   v1::Transform transform;                    // T
   geometry::Correspondences correspondences;  // L_corr, when asked for
   api::RegistrationStats stats;
+  api::FitCheck fit_check;
 };
 
 // A fixture version as the server sends it: what the robot renders, and P̌_a, L_corr, T2's stats

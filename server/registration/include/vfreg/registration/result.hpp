@@ -3,6 +3,7 @@
 
 #include <string>
 
+#include "vfreg/api/fit_check.hpp"
 #include "vfreg/api/registration_stats.hpp"
 #include "vfreg/registration/estep.hpp"
 #include "vfreg/registration/transform.hpp"
@@ -19,6 +20,7 @@ struct RegistrationResult {
   Points moved;                     // T(Y)
   Correspondences correspondences;  // L_corr: for each y_m the x_n of largest posterior
   RegistrationStats stats;
+  api::FitCheck fit_check;  // unchecked unless the caller ran one (fit_check.hpp)
 };
 
 }  // namespace vfreg::registration
