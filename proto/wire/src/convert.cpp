@@ -88,4 +88,49 @@ api::ModelInfo from_proto(const v1::ModelInfo& m) {
           static_cast<std::size_t>(m.curve_points()), m.curve_fit_rms_mm()};
 }
 
+void to_proto(const api::FitCheck& f, v1::FitCheck* m) {
+  switch (f.verdict) {
+    case api::FitVerdict::unchecked:
+      m->set_verdict(v1::FIT_UNCHECKED);
+      break;
+    case api::FitVerdict::ok:
+      m->set_verdict(v1::FIT_OK);
+      break;
+    case api::FitVerdict::suspect:
+      m->set_verdict(v1::FIT_SUSPECT);
+      break;
+  }
+  m->set_residual_mm(f.residual_mm);
+  m->set_inlier_fraction(f.inlier_fraction);
+  m->set_roughness_mm(f.roughness_mm);
+  if (f.runner_up.exists()) {
+    m->mutable_runner_up()->set_score_gap(f.runner_up.score_gap);
+    m->mutable_runner_up()->set_curve_shift_mm(f.runner_up.curve_shift_mm);
+  }
+  m->set_reason(f.reason);
+}
+
+api::FitCheck from_proto(const v1::FitCheck& m, const std::string& field) {
+  api::FitCheck f;
+  switch (m.verdict()) {
+    case v1::FIT_UNCHECKED:
+      return f;  // nothing else of it means anything
+    case v1::FIT_OK:
+      f.verdict = api::FitVerdict::ok;
+      break;
+    case v1::FIT_SUSPECT:
+      f.verdict = api::FitVerdict::suspect;
+      break;
+    default:
+      throw WireError(field + ".verdict: " + std::to_string(static_cast<int>(m.verdict())) +
+                      " is no verdict this client knows");
+  }
+  f.residual_mm = m.residual_mm();
+  f.inlier_fraction = m.inlier_fraction();
+  f.roughness_mm = m.roughness_mm();
+  if (m.has_runner_up()) f.runner_up = {m.runner_up().score_gap(), m.runner_up().curve_shift_mm()};
+  f.reason = m.reason();
+  return f;
+}
+
 }  // namespace vfreg::wire

@@ -7,6 +7,7 @@
 
 #include <string>
 
+#include "vfreg/api/fit_check.hpp"
 #include "vfreg/api/model_info.hpp"
 #include "vfreg/api/progress.hpp"
 #include "vfreg/api/registration_stats.hpp"
@@ -26,6 +27,10 @@ void to_proto(const api::RegistrationStats& s, v1::RegistrationStats* m);
 api::RegistrationStats from_proto(const v1::RegistrationStats& m);
 void to_proto(const geometry::Correspondences& c, v1::Correspondences* m);
 geometry::Correspondences from_proto(const v1::Correspondences& m, const std::string& field);
+// An unset message reads as unchecked; a verdict this build does not know throws WireError (a
+// robot must not take an answer it cannot judge for a firm one).
+void to_proto(const api::FitCheck& f, v1::FitCheck* m);
+api::FitCheck from_proto(const v1::FitCheck& m, const std::string& field);
 
 // Models.
 void to_proto(const api::ModelInfo& i, v1::ModelInfo* m);
