@@ -44,6 +44,7 @@ grpc::Status RegistrationService::Register(grpc::ServerContext* context,
     wire::to_proto(state->result.correspondences, r->mutable_correspondences());
   state->result.stats.seconds_queued = queued;
   wire::to_proto(state->result.stats, r->mutable_stats());
+  wire::to_proto(state->result.fit_check, r->mutable_fit_check());
   call.sent(event.ByteSizeLong());
   if (!writer->Write(event)) return call.finish({grpc::StatusCode::CANCELLED, "client gone"});
   return call.finish(grpc::Status::OK);

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <thread>
 
@@ -94,6 +96,25 @@ class Contract : public ::testing::TestWithParam<std::string> {
     if (!uri_.empty()) return std::make_unique<PostgresStore>(uri_);
     return std::make_unique<fixture::DirectoryStore>(dir_);
   }
+  // Rewrites the record of model m's `version` behind the store's back: `edit` on the data
+  // dir's version.json, `record_sql` (an expression of `record`, jsonb) in PostgreSQL.
+  void tamper(int version, const std::function<void(nlohmann::json&)>& edit,
+              const std::string& record_sql) const {
+    if (!uri_.empty()) {
+      vfreg::testing::psql(uri_, "UPDATE fixture_versions SET record = " + record_sql +
+                                     " WHERE model = 'm' AND version = " + std::to_string(version));
+      return;
+    }
+    for (const auto& d : fs::directory_iterator(dir_ / "models" / "m" / "versions")) {
+      const fs::path file = d.path() / "version.json";
+      nlohmann::json j = nlohmann::json::parse(std::ifstream(file));
+      if (j.at("version") != version) continue;
+      edit(j);
+      std::ofstream(file) << j.dump();
+      return;
+    }
+    FAIL() << "no version " << version;
+  }
   std::string uri_;
   fs::path dir_;
 };
@@ -182,6 +203,66 @@ TEST_P(Contract, NonFiniteStatsReadBackByteForByte) {
   wire::to_proto("m", v, &made);
   EXPECT_EQ(stored.stats().SerializeAsString(), made.stats().SerializeAsString())
       << stored.stats().DebugString() << " against " << made.stats().DebugString();
+}
+
+// An ok check with no distinct runner-up and a suspect one with a runner-up and non-finite
+// numbers, read back byte for byte; a version stored before the check reads unchecked, and a
+// verdict no build knows is corrupt.
+TEST_P(Contract, FitChecksReadBackByteForByteAndOlderVersionsAreUnchecked) {
+  const auto store = open();
+  store->create("m", small_model());
+  FixtureVersion ok = version_tagged(1.0), suspect = version_tagged(2.0);
+  ok.fit_check.verdict = api::FitVerdict::ok;
+  ok.fit_check.residual_mm = 0.1 + 0.02;  // no short decimal holds these
+  ok.fit_check.inlier_fraction = 49.0 / 50.0;
+  ok.fit_check.roughness_mm = 1.0 / 30.0;
+  suspect.fit_check.verdict = api::FitVerdict::suspect;
+  suspect.fit_check.residual_mm = std::numeric_limits<double>::infinity();
+  suspect.fit_check.inlier_fraction = 0.25;
+  suspect.fit_check.runner_up = {0.004, 6.1};
+  suspect.fit_check.reason = "a pose 6.1 mm away explains the scan as well (a flat patch slides)";
+  ok.version = store->add_version("m", ok);
+  suspect.version = store->add_version("m", suspect);
+  const auto other = open();
+  const FixtureVersion ok_back = other->version("m", 1), suspect_back = other->version("m", 2);
+  EXPECT_EQ(ok_back.fit_check.verdict, api::FitVerdict::ok);
+  EXPECT_EQ(ok_back.fit_check.residual_mm, 0.1 + 0.02);
+  EXPECT_FALSE(ok_back.fit_check.runner_up.exists());
+  EXPECT_TRUE(std::isnan(ok_back.fit_check.runner_up.curve_shift_mm));
+  EXPECT_EQ(suspect_back.fit_check.verdict, api::FitVerdict::suspect);
+  EXPECT_EQ(suspect_back.fit_check.residual_mm, std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(suspect_back.fit_check.roughness_mm));
+  EXPECT_EQ(suspect_back.fit_check.runner_up.score_gap, 0.004);
+  EXPECT_EQ(suspect_back.fit_check.runner_up.curve_shift_mm, 6.1);
+  EXPECT_EQ(suspect_back.fit_check.reason, suspect.fit_check.reason);
+  for (const FixtureVersion* v : {&ok, &suspect}) {
+    ::vfreg::v1::FitCheck stored, made;
+    wire::to_proto(other->version("m", v->version).fit_check, &stored);
+    wire::to_proto(v->fit_check, &made);
+    EXPECT_EQ(stored.SerializeAsString(), made.SerializeAsString())
+        << stored.DebugString() << " against " << made.DebugString();
+  }
+  // Stored before there was a check: unchecked, every number NaN.
+  tamper(
+      1, [](nlohmann::json& j) { j.erase("fit_check"); }, "record - 'fit_check'");
+  const api::FitCheck old = other->version("m", 1).fit_check;
+  EXPECT_EQ(old.verdict, api::FitVerdict::unchecked);
+  EXPECT_TRUE(std::isnan(old.residual_mm));
+  EXPECT_FALSE(old.runner_up.exists());
+  EXPECT_TRUE(old.reason.empty());
+  EXPECT_EQ(other->version("m", 1).curve, ok.curve);  // the rest as it was
+  tamper(
+      2, [](nlohmann::json& j) { j["fit_check"]["verdict"] = "probably"; },
+      "jsonb_set(record, '{fit_check,verdict}', '\"probably\"')");
+  try {
+    other->version("m", 2);
+    FAIL() << "read a verdict that is none";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.kind(), StoreError::Kind::corrupt);
+    EXPECT_NE(std::string(e.what()).find("fit_check.verdict: 'probably' is no verdict"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 StoreError::Kind kind_of(const std::function<void()>& f) {
@@ -277,6 +358,7 @@ TEST_P(OneRecord, GetFixtureAndWatchFixtureGiveTheStreamedVersionByteForByte) {
   EXPECT_GT(seen.stats().pairs(), 0);
   EXPECT_GT(seen.stats().seconds_estep(), 0.0);
   EXPECT_GT(seen.curve_confidence_mm_size(), 0);
+  EXPECT_TRUE(seen.has_fit_check());
   ::vfreg::v1::GetFixtureRequest get;
   get.set_name("m");
   for (int version : {0, 1}) {  // the latest, and by number
@@ -284,6 +366,8 @@ TEST_P(OneRecord, GetFixtureAndWatchFixtureGiveTheStreamedVersionByteForByte) {
     grpc::ClientContext context;
     ::vfreg::v1::FixtureVersion got;
     ASSERT_TRUE(stub->GetFixture(&context, get, &got).ok());
+    EXPECT_EQ(got.fit_check().SerializeAsString(), seen.fit_check().SerializeAsString())
+        << got.fit_check().DebugString() << " against " << seen.fit_check().DebugString();
     EXPECT_EQ(got.SerializeAsString(), streamed) << "GetFixture version " << version;
   }
   // A second server on the same store (a restart, or another replica) gives it too.
@@ -296,6 +380,7 @@ TEST_P(OneRecord, GetFixtureAndWatchFixtureGiveTheStreamedVersionByteForByte) {
   auto reader = other->WatchFixture(&context, watch);
   ::vfreg::v1::FixtureVersion watched;
   ASSERT_TRUE(reader->Read(&watched));
+  EXPECT_EQ(watched.fit_check().SerializeAsString(), seen.fit_check().SerializeAsString());
   EXPECT_EQ(watched.SerializeAsString(), streamed);
   context.TryCancel();
   while (reader->Read(&watched)) {

@@ -76,6 +76,54 @@ TEST(Wire, StatsAndCorrespondencesRoundTrip) {
             std::string::npos);
 }
 
+TEST(Wire, FitChecksRoundTripAndAnUnknownVerdictIsRefused) {
+  api::FitCheck ok;
+  ok.verdict = api::FitVerdict::ok;
+  ok.residual_mm = 0.12, ok.inlier_fraction = 0.98, ok.roughness_mm = 0.05;
+  api::FitCheck suspect = ok;
+  suspect.verdict = api::FitVerdict::suspect;
+  suspect.runner_up = {0.004, 6.1};
+  suspect.reason = "another pose explains the scan as well";
+  for (const api::FitCheck& f : {ok, suspect}) {
+    v1::FitCheck m;
+    to_proto(f, &m);
+    const api::FitCheck b = from_proto(m, "result.fit_check");
+    EXPECT_EQ(b.verdict, f.verdict);
+    EXPECT_EQ(b.residual_mm, f.residual_mm);
+    EXPECT_EQ(b.inlier_fraction, f.inlier_fraction);
+    EXPECT_EQ(b.roughness_mm, f.roughness_mm);
+    EXPECT_EQ(b.runner_up.exists(), f.runner_up.exists());
+    if (f.runner_up.exists()) {
+      EXPECT_EQ(b.runner_up.score_gap, f.runner_up.score_gap);
+      EXPECT_EQ(b.runner_up.curve_shift_mm, f.runner_up.curve_shift_mm);
+    }
+    EXPECT_EQ(b.reason, f.reason);
+  }
+  // No distinct runner-up: none on the wire, none read.
+  v1::FitCheck m;
+  to_proto(ok, &m);
+  EXPECT_FALSE(m.has_runner_up());
+  EXPECT_TRUE(std::isnan(from_proto(m, "f").runner_up.score_gap));
+  // Unset (an older server): unchecked, its numbers NaN.
+  const api::FitCheck unset = from_proto(v1::FitCheck{}, "f");
+  EXPECT_EQ(unset.verdict, api::FitVerdict::unchecked);
+  EXPECT_TRUE(std::isnan(unset.residual_mm));
+  // A verdict this build does not know (a newer server's): refused, naming the field.
+  m.set_verdict(static_cast<v1::FitVerdict>(9));
+  EXPECT_NE(error_of([&] {
+              from_proto(m, "version.fit_check");
+            }).find("version.fit_check.verdict: 9 is no verdict"),
+            std::string::npos);
+  // A fixture version carries its check.
+  fixture::FixtureVersion v;
+  v.fit_check = suspect;
+  v1::FixtureVersion vm;
+  to_proto("liver", v, &vm);
+  EXPECT_EQ(vm.fit_check().verdict(), v1::FIT_SUSPECT);
+  EXPECT_EQ(vm.fit_check().runner_up().curve_shift_mm(), 6.1);
+  EXPECT_EQ(vm.fit_check().reason(), suspect.reason);
+}
+
 TEST(Wire, MalformedGeometryIsRefusedNamingTheField) {
   v1::PointSet ps;
   for (double v : {1.0, 2.0, 3.0, 4.0}) ps.add_xyz(v);
@@ -164,8 +212,9 @@ TEST(Wire, MalformedTransformsAreRefused) {
             std::string::npos);
   for (int i = 0; i < 3; ++i) n->add_coefficients(0.1);
   n->set_kernel_width(-1.0);
-  EXPECT_NE(error_of([&] { from_proto(t, "transform"); }).find("kernel_width: must be finite and > 0"),
-            std::string::npos);
+  EXPECT_NE(
+      error_of([&] { from_proto(t, "transform"); }).find("kernel_width: must be finite and > 0"),
+      std::string::npos);
 }
 
 }  // namespace
