@@ -41,8 +41,7 @@ FixtureVersion decode(const v1::FixtureVersion& m) {
 struct Client::Impl {
   explicit Impl(ClientOptions o) : channel(std::move(o)) {}
   Channel channel;
-  std::unique_ptr<v1::Registration::Stub> registration =
-      v1::Registration::NewStub(channel.get());
+  std::unique_ptr<v1::Registration::Stub> registration = v1::Registration::NewStub(channel.get());
   std::unique_ptr<v1::Fixtures::Stub> fixtures = v1::Fixtures::NewStub(channel.get());
   std::unique_ptr<grpc::health::v1::Health::Stub> health =
       grpc::health::v1::Health::NewStub(channel.get());
@@ -100,6 +99,7 @@ Registered Client::register_points(const geometry::PointSet& fixed,
         r.correspondences =
             wire::from_proto(e.result().correspondences(), "result.correspondences");
         r.stats = wire::from_proto(e.result().stats());
+        r.fit_check = wire::from_proto(e.result().fit_check(), "result.fit_check");
         got = true;
         return true;
       });

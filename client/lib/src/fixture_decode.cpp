@@ -1,5 +1,6 @@
 #include "fixture_decode.hpp"
 
+#include "vfreg/wire/convert.hpp"
 #include "vfreg/wire/geometry.hpp"
 
 namespace vfreg::client {
@@ -12,6 +13,8 @@ FixtureData decode_fixture_data(const ::vfreg::v1::FixtureVersion& m) {
   f.curve = wire::from_proto(m.curve(), "version.curve");
   f.curve_confidence_mm = wire::errors_from_proto(m.curve_confidence_mm(), f.curve.rows(),
                                                   "version.curve_confidence_mm");
+  // A verdict this build does not know is a WireError: the version is undecodable, not firm.
+  f.fit_check = wire::from_proto(m.fit_check(), "version.fit_check");
   return f;
 }
 

@@ -4,6 +4,9 @@ vfreg_add_test(channel_test SOURCES channel_test.cpp
 # The one WatchFixture reconnect loop, against an in-test Fixtures service.
 vfreg_add_test(fixture_watch_test SOURCES fixture_watch_test.cpp
                LIBS vfreg::client_channel vfreg_test_support LABELS concurrency)
+# The fit check as both clients decode it, against an in-test server (an unknown verdict included).
+vfreg_add_test(fit_check_decode_test SOURCES fit_check_decode_test.cpp
+               LIBS vfreg::client vfreg::fixture_link vfreg::wire)
 # What a program that links only the client carries (ldd): a bare one and the example scan tool.
 add_executable(client_only client_only.cpp)
 target_link_libraries(client_only PRIVATE vfreg::client vfreg::warnings)

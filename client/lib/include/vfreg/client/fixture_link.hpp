@@ -16,7 +16,7 @@ namespace vfreg::client {
 
 struct LinkWatchOptions : WatchOptions {
   // Told of each version the wire cannot decode (a bad index, a confidence of the wrong
-  // length); the watch skips it and goes on.
+  // length, a fit verdict this build does not know); the watch skips it and goes on.
   std::function<void(int version, const std::string& why)> on_bad_version;
 };
 
