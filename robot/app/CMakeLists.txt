@@ -14,7 +14,7 @@ target_include_directories(vfreg_robot_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/sr
 target_link_libraries(vfreg_robot_app
   PUBLIC vfreg_robot_tissue vfreg::robot_teleop vfreg::robot_safety vfreg::robot_rt vfreg::robot_sim vfreg::robot_model vfreg::phantom
          vfreg::robot_dvrk vfreg::robot_ati vfreg::robot_cartesian
-         vfreg::fixture_link vfreg::geometry vfreg::config
+         vfreg::fixture_link vfreg::api vfreg::geometry vfreg::config
          nlohmann_json::nlohmann_json
   PRIVATE spdlog::spdlog vfreg::warnings)
 add_executable(vfreg-robot src/main.cpp)
