@@ -13,10 +13,11 @@
 // rigid=N: the rigid mode on N partial members per family, ending point to point against plane.
 //
 //   global_start [members=24] [family=dome|lobes|both] [first=SEED] [half=0|1] [only=SEED]
-//                [methods=none,multistart,features] [time5k=REPS] [rows=0|1] [blob=CASES] [rigid=MEMBERS]
-//                [anchors=N] [rings=N] [max_rot=DEG] [coarse=MM] [inlier=MM] [start_sigma=MM]
-//                [refined=N] [screen_points=N] [screen_iter=N] [refine_points=N] [refine_iter=N]
-//                [voxel=MM] [radius=MM] [ransac=N] [ransac_inlier=MM] [feature_poses=N]
+//                [methods=none,multistart,features] [time5k=REPS] [rows=0|1] [blob=CASES]
+//                [rigid=MEMBERS] [anchors=N] [rings=N] [max_rot=DEG] [coarse=MM] [inlier=MM]
+//                [start_sigma=MM] [refined=N] [screen_points=N] [screen_iter=N] [refine_points=N]
+//                [refine_iter=N] [voxel=MM] [radius=MM] [ransac=N] [ransac_inlier=MM]
+//                [feature_poses=N]
 //   (unset: GlobalStartOptions{} for every field but the method; time5k 0: no timing section)
 
 #include <algorithm>
@@ -50,6 +51,8 @@ struct Run {
   double covered_rms = 0, eps_o = 0, seconds = 0;
   double best_score = 0, runner_score = 0, runner_curve_mm = 0;  // hypotheses (none: 0)
   int hypotheses = 0;
+  api::FitCheck check;
+  double est_rms = 0, est_p95 = 0, explored = 0;  // the curve's estimated error; share within reach
   bool catastrophic() const { return covered_rms > 5.0 || eps_o > 3.0; }
 };
 
@@ -63,7 +66,8 @@ double curve_rms(const geometry::Points& a, const geometry::Points& b) {
 }
 
 // RMS over the model points over scanned tissue of `moved` against where the tissue took them.
-double covered_rms(const phantom::Member& m, const fixture::AprioriModel& model, const geometry::Points& moved) {
+double covered_rms(const phantom::Member& m, const fixture::AprioriModel& model,
+                   const geometry::Points& moved) {
   const geometry::Points truth = m.deform(model.points.points);
   double sq = 0;
   int n = 0;
@@ -82,6 +86,14 @@ Run run(const phantom::Member& m, const fixture::AprioriModel& model, const Poin
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   r.eps_o = fixture::curve_error(v.curve, m.curve_truth).rms;
   r.covered_rms = covered_rms(m, model, v.points.points);
+  r.check = v.fit_check;
+  if (v.curve_confidence_mm.size() > 0) {
+    std::vector<double> c(v.curve_confidence_mm.data(),
+                          v.curve_confidence_mm.data() + v.curve_confidence_mm.size());
+    r.est_rms = std::sqrt(v.curve_confidence_mm.squaredNorm() / static_cast<double>(c.size()));
+    std::sort(c.begin(), c.end());
+    r.est_p95 = c[static_cast<std::size_t>(0.95 * static_cast<double>(c.size() - 1))];
+  }
   const auto& h = v.global_start.hypotheses;
   r.hypotheses = static_cast<int>(h.size());
   if (!h.empty()) r.best_score = h[0].score;
@@ -95,41 +107,56 @@ Run run(const phantom::Member& m, const fixture::AprioriModel& model, const Poin
 std::vector<GlobalStartMethod> parse_methods(const std::string& text) {
   std::vector<GlobalStartMethod> out;
   std::stringstream ss(text);
-  for (std::string item; std::getline(ss, item, ',');) out.push_back(registration::parse_global_start(item));
+  for (std::string item; std::getline(ss, item, ',');)
+    out.push_back(registration::parse_global_start(item));
   return out;
 }
 
-void summary(const std::vector<Row>& rows, bool held, const std::vector<GlobalStartMethod>& methods) {
+void summary(const std::vector<Row>& rows, bool held,
+             const std::vector<GlobalStartMethod>& methods) {
   double base_seconds = 0;
   for (const Row& r : rows)
     if (r.held_out == held) base_seconds += r.runs.at(methods.front()).seconds;
   for (const GlobalStartMethod method : methods) {
     std::vector<double> cov, eps, sec;
-    int bad = 0, off = 0;  // off: covered RMS over 5 mm (the pose wrong, whatever the curve's extrapolation)
+    int bad = 0,
+        off = 0;  // off: covered RMS over 5 mm (the pose wrong, whatever the curve's extrapolation)
+    int bad_suspect = 0, good = 0, false_alarms = 0;
     for (const Row& r : rows) {
       if (r.held_out != held) continue;
       const Run& x = r.runs.at(method);
-      cov.push_back(x.covered_rms), eps.push_back(x.eps_o), sec.push_back(x.seconds), bad += x.catastrophic();
+      cov.push_back(x.covered_rms), eps.push_back(x.eps_o), sec.push_back(x.seconds),
+          bad += x.catastrophic();
       off += x.covered_rms > 5.0;
+      if (x.catastrophic())
+        bad_suspect += x.check.suspect();
+      else
+        ++good, false_alarms += x.check.suspect();
     }
     if (cov.empty()) return;
     double total = 0;
     for (const double s : sec) total += s;
-    std::printf("| %s | %s | %zu | %d | %d | %.3f | %.3f | %.3f | %.2f | %.2f |\n", held ? "held out" : "tuning",
-                registration::to_string(method), cov.size(), bad, off, perf::half_median(cov), perf::half_median(eps),
-                *std::max_element(eps.begin(), eps.end()), perf::half_median(sec),
-                base_seconds > 0 ? total / base_seconds : 0.0);
+    std::printf(
+        "| %s | %s | %zu | %d | %d | %d of %d | %d of %d | %.3f | %.3f | %.3f | %.2f | %.2f |\n",
+        held ? "held out" : "tuning", registration::to_string(method), cov.size(), bad, off,
+        bad_suspect, bad, false_alarms, good, perf::half_median(cov), perf::half_median(eps),
+        *std::max_element(eps.begin(), eps.end()), perf::half_median(sec),
+        base_seconds > 0 ? total / base_seconds : 0.0);
   }
 }
 
 // Update time at 5k × 5k: a full-coverage member (the family's own scan) cut to 5000 points.
-void time_5k(int reps, const std::vector<GlobalStartMethod>& methods, const fixture::UpdateOptions& base) {
-  std::printf("\n| update at 5k × 5k (family member 2, dome) | method | median s | ratio to %s |\n|---|---|---|---|\n",
-              registration::to_string(methods.front()));
+void time_5k(int reps, const std::vector<GlobalStartMethod>& methods,
+             const fixture::UpdateOptions& base) {
+  std::printf(
+      "\n| update at 5k × 5k (family member 2, dome) | method | median s | ratio to %s "
+      "|\n|---|---|---|---|\n",
+      registration::to_string(methods.front()));
   const phantom::Member m = phantom::make_member(phantom::family_specs(2, 1)[1]);
   fixture::ModelOptions mo;
   mo.sample_count = 5000;
-  const fixture::AprioriModel model = fixture::build_model(m.model, m.curve_digitized, &m.laser_scan, mo);
+  const fixture::AprioriModel model =
+      fixture::build_model(m.model, m.curve_digitized, &m.laser_scan, mo);
   PointSet scan = m.scan;
   if (scan.size() > 5000) {  // an even 5000
     PointSet cut;
@@ -149,21 +176,22 @@ void time_5k(int reps, const std::vector<GlobalStartMethod>& methods, const fixt
       uo.dreg.global_start.method = method;
       const auto t0 = std::chrono::steady_clock::now();
       (void)fixture::update_fixture(model, scan, 1, uo);
-      t[method].push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+      t[method].push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
     }
   const double base_s = perf::half_median(t[methods.front()]);
   for (const GlobalStartMethod method : methods)
     std::printf("| %lld × %lld | %s | %.3f | %.2f |\n", static_cast<long long>(model.points.size()),
-                static_cast<long long>(scan.size()), registration::to_string(method), perf::half_median(t[method]),
-                perf::half_median(t[method]) / base_s);
+                static_cast<long long>(scan.size()), registration::to_string(method),
+                perf::half_median(t[method]), perf::half_median(t[method]) / base_s);
 }
-
 
 // The closed organ: the blob (phantom/blob.hpp) as the model, a scan of one flank of it
 // (the points whose normal lies within 60° of a drawn side direction, 0.1 mm noise), bent
 // (bend_blob) or not, then moved by up to 30° and 20 mm. Rigid and nonrigid modes, each method;
 // the covered RMS is the flank's model points against their true places.
-void blob_cases(int cases, const std::vector<GlobalStartMethod>& methods, const registration::GlobalStartOptions& g) {
+void blob_cases(int cases, const std::vector<GlobalStartMethod>& methods,
+                const registration::GlobalStartOptions& g) {
   std::printf("\n| blob case | bent | turn ° | shift mm | scan points |");
   for (const GlobalStartMethod method : methods)
     std::printf(" %s: rigid covered RMS mm | rigid, point to plane | nonrigid covered RMS mm | s |",
@@ -183,9 +211,12 @@ void blob_cases(int cases, const std::vector<GlobalStartMethod>& methods, const 
     const bool bent = c % 2 == 0;
     geometry::Similarity truth;
     const double turn = 15.0 + 15.0 * u(rng), shift = 10.0 + 10.0 * u(rng);
-    truth.R = geometry::rotation_about(geometry::Vec3(u(rng), u(rng), u(rng)), turn * 3.14159265358979 / 180);
+    truth.R = geometry::rotation_about(geometry::Vec3(u(rng), u(rng), u(rng)),
+                                       turn * 3.14159265358979 / 180);
     truth.t = geometry::Vec3(u(rng), u(rng), u(rng)).normalized() * shift;
-    auto moved = [&](const geometry::Points& p) { return truth.apply(bent ? phantom::bend_blob(p) : p); };
+    auto moved = [&](const geometry::Points& p) {
+      return truth.apply(bent ? phantom::bend_blob(p) : p);
+    };
     std::vector<Eigen::Index> rows, covered;
     for (Eigen::Index i = 0; i < dense.size(); ++i)
       if (dense.normals.row(i).dot(d.normalized()) > 0.5) rows.push_back(i);
@@ -210,10 +241,12 @@ void blob_cases(int cases, const std::vector<GlobalStartMethod>& methods, const 
       const auto t0 = std::chrono::steady_clock::now();
       for (int k = 0; k < 3; ++k) {  // rigid point to point, rigid point to plane, nonrigid
         mo.mode = k < 2 ? registration::Mode::rigid : registration::Mode::nonrigid;
-        mo.rigid_ending = k == 1 ? registration::RigidEnding::point_to_plane : registration::RigidEnding::point_to_point;
+        mo.rigid_ending = k == 1 ? registration::RigidEnding::point_to_plane
+                                 : registration::RigidEnding::point_to_point;
         const registration::RegistrationResult r = registration::register_by_mode(scan, model, mo);
         double sq = 0;
-        for (const Eigen::Index i : covered) sq += (r.moved.row(i) - truth_model.row(i)).squaredNorm();
+        for (const Eigen::Index i : covered)
+          sq += (r.moved.row(i) - truth_model.row(i)).squaredNorm();
         rms[k] = std::sqrt(sq / static_cast<double>(covered.size()));
         bad[method][static_cast<std::size_t>(k)] += rms[k] > 5.0;
       }
@@ -224,17 +257,21 @@ void blob_cases(int cases, const std::vector<GlobalStartMethod>& methods, const 
     std::fflush(stdout);
   }
   for (const GlobalStartMethod method : methods)
-    std::printf("blob, %s: covered RMS over 5 mm in %d (rigid), %d (rigid, point to plane) and %d (nonrigid) of %d\n",
-                registration::to_string(method), bad[method][0], bad[method][1], bad[method][2], cases);
+    std::printf(
+        "blob, %s: covered RMS over 5 mm in %d (rigid), %d (rigid, point to plane) and %d "
+        "(nonrigid) of %d\n",
+        registration::to_string(method), bad[method][0], bad[method][1], bad[method][2], cases);
 }
 
 // The rigid mode (register_by_mode) on the families' partial scans, point to point against point
 // to plane (ModeOptions::rigid_ending), per method: covered RMS (the deformation included).
 void rigid_endings(int members, std::uint64_t first, const std::vector<phantom::FamilyKind>& kinds,
-                   const std::vector<GlobalStartMethod>& methods, const registration::GlobalStartOptions& g) {
+                   const std::vector<GlobalStartMethod>& methods,
+                   const registration::GlobalStartOptions& g) {
   std::printf("\n| family | seed | coverage |");
   for (const GlobalStartMethod method : methods)
-    std::printf(" %s: rigid covered RMS mm, point to point | point to plane |", registration::to_string(method));
+    std::printf(" %s: rigid covered RMS mm, point to point | point to plane |",
+                registration::to_string(method));
   std::printf("\n|---|---|---|");
   for (std::size_t i = 0; i < methods.size(); ++i) std::printf("---|---|");
   std::printf("\n");
@@ -243,16 +280,18 @@ void rigid_endings(int members, std::uint64_t first, const std::vector<phantom::
     for (const phantom::MemberSpec& s : phantom::partial_specs(members, first, kind)) {
       const phantom::Member m = phantom::make_member(s);
       const fixture::AprioriModel model = perf::member_model(m);
-      std::printf("| %s | %llu | %.0f %% |", phantom::to_string(kind), static_cast<unsigned long long>(s.seed),
-                  100 * m.coverage);
+      std::printf("| %s | %llu | %.0f %% |", phantom::to_string(kind),
+                  static_cast<unsigned long long>(s.seed), 100 * m.coverage);
       for (const GlobalStartMethod method : methods)
         for (int k = 0; k < 2; ++k) {
           registration::ModeOptions mo;
           mo.mode = registration::Mode::rigid;
           mo.global_start = g;
           mo.global_start.method = method;
-          mo.rigid_ending = k == 1 ? registration::RigidEnding::point_to_plane : registration::RigidEnding::point_to_point;
-          const double rms = covered_rms(m, model, registration::register_by_mode(m.scan, model.points, mo).moved);
+          mo.rigid_ending = k == 1 ? registration::RigidEnding::point_to_plane
+                                   : registration::RigidEnding::point_to_point;
+          const double rms =
+              covered_rms(m, model, registration::register_by_mode(m.scan, model.points, mo).moved);
           all[method][static_cast<std::size_t>(k)].push_back(rms);
           std::printf(" %.3f |", rms);
         }
@@ -305,6 +344,12 @@ int main(int argc, char** argv) {
       {"ransac", [&](double v) { g.ransac_iterations = static_cast<int>(v); }},
       {"ransac_inlier", [&](double v) { g.ransac_inlier_mm = v; }},
       {"feature_poses", [&](double v) { g.feature_poses = static_cast<int>(v); }},
+      {"check", [&](double v) { uo.fit_check.enabled = v != 0.0; }},
+      {"check_distinct", [&](double v) { uo.fit_check.distinct_mm = v; }},
+      {"check_margin", [&](double v) { uo.fit_check.score_margin = v; }},
+      {"check_ratio_score", [&](double v) { uo.fit_check.score_ratio = v; }},
+      {"check_inliers", [&](double v) { uo.fit_check.min_inlier_fraction = v; }},
+      {"check_ratio", [&](double v) { uo.fit_check.max_residual_ratio = v; }},
   };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -324,25 +369,31 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::printf("global_start: %d members per family from seed %llu; multistart %d rings to %.0f° × %d anchors; "
-              "features voxel %.1f mm radius %.1f mm, %d RANSAC; coarse σ %.1f mm, inlier %.1f mm, start σ %.1f mm, "
-              "%d refined\n\n",
-              members, static_cast<unsigned long long>(first), g.rotation_rings, g.max_rotation_deg, g.anchors,
-              g.voxel_mm, g.feature_radius_mm, g.ransac_iterations, g.coarse_sigma_mm, g.inlier_mm, g.start_sigma_mm,
-              g.refined);
+  std::printf(
+      "global_start: %d members per family from seed %llu; multistart %d rings to %.0f° × %d "
+      "anchors; "
+      "features voxel %.1f mm radius %.1f mm, %d RANSAC; coarse σ %.1f mm, inlier %.1f mm, start σ "
+      "%.1f mm, "
+      "%d refined\n\n",
+      members, static_cast<unsigned long long>(first), g.rotation_rings, g.max_rotation_deg,
+      g.anchors, g.voxel_mm, g.feature_radius_mm, g.ransac_iterations, g.coarse_sigma_mm,
+      g.inlier_mm, g.start_sigma_mm, g.refined);
   if (rows_out) {
     std::printf("| family | seed | half | member | coverage | scan points |");
     for (const GlobalStartMethod method : methods)
-      std::printf(" %s: covered RMS mm | eps_o mm | s | best / runner-up score | runner-up moves curve mm |",
-                  registration::to_string(method));
+      std::printf(
+          " %s: covered RMS mm | eps_o mm | s | best / runner-up score | runner-up moves curve mm "
+          "| check |",
+          registration::to_string(method));
     std::printf("\n|---|---|---|---|---|---|");
-    for (std::size_t i = 0; i < methods.size(); ++i) std::printf("---|---|---|---|---|");
+    for (std::size_t i = 0; i < methods.size(); ++i) std::printf("---|---|---|---|---|---|");
     std::printf("\n");
   }
   std::vector<Row> rows;
   for (const phantom::FamilyKind kind : kinds)
-    for (const phantom::MemberSpec& s : members > 0 ? phantom::partial_specs(members, first, kind)
-                                                    : std::vector<phantom::MemberSpec>{}) {  // 0: none
+    for (const phantom::MemberSpec& s : members > 0
+                                            ? phantom::partial_specs(members, first, kind)
+                                            : std::vector<phantom::MemberSpec>{}) {  // 0: none
       if (only > 0 && s.seed != static_cast<std::uint64_t>(only)) continue;
       if (half >= 0 && s.held_out != (half == 1)) continue;
       const phantom::Member m = phantom::make_member(s);
@@ -356,21 +407,29 @@ int main(int argc, char** argv) {
       }
       if (rows_out) {
         std::printf("| %s | %llu | %s | %s | %.0f %% | %lld |", phantom::to_string(kind),
-                    static_cast<unsigned long long>(s.seed), s.held_out ? "held out" : "tuning", s.describe().c_str(),
-                    100 * m.coverage, static_cast<long long>(m.scan.size()));
+                    static_cast<unsigned long long>(s.seed), s.held_out ? "held out" : "tuning",
+                    s.describe().c_str(), 100 * m.coverage, static_cast<long long>(m.scan.size()));
         for (const GlobalStartMethod method : methods) {
           const Run& x = row.runs[method];
-          std::printf(" %.3f%s | %.3f | %.2f | %.3f / %.3f | %.2f |", x.covered_rms, x.catastrophic() ? " (!)" : "",
-                      x.eps_o, x.seconds, x.best_score, x.runner_score, x.runner_curve_mm);
+          std::printf(
+              " %.3f%s | %.3f | %.2f | %.3f / %.3f | %.2f | %s: res %.2f, in %.2f, rough %.2f, gap "
+              "%.3f, shift %.1f; est %.2f / p95 %.2f |",
+              x.covered_rms, x.catastrophic() ? " (!)" : "", x.eps_o, x.seconds, x.best_score,
+              x.runner_score, x.runner_curve_mm, api::to_string(x.check.verdict),
+              x.check.residual_mm, x.check.inlier_fraction, x.check.roughness_mm,
+              x.check.runner_up.score_gap, x.check.runner_up.curve_shift_mm, x.est_rms, x.est_p95);
         }
         std::printf("\n");
         std::fflush(stdout);
       }
       rows.push_back(std::move(row));
     }
-  std::printf("\n| half | method | members | catastrophic | of them covered RMS > 5 mm | median covered RMS mm | median eps_o mm | worst eps_o mm | "
-              "median update s | update time / %s's |\n|---|---|---|---|---|---|---|---|---|---|\n",
-              registration::to_string(methods.front()));
+  std::printf(
+      "\n| half | method | members | catastrophic | of them covered RMS > 5 mm | suspect of "
+      "catastrophic | suspect of the rest (false alarms) | median covered RMS mm | median eps_o mm "
+      "| worst eps_o mm | "
+      "median update s | update time / %s's |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+      registration::to_string(methods.front()));
   summary(rows, false, methods);
   summary(rows, true, methods);
   if (blob > 0) blob_cases(blob, methods, g);

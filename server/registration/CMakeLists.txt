@@ -18,6 +18,7 @@ add_library(vfreg_registration
   src/motion_field_lowrank.cpp
   src/motion_field_sparse.cpp
   src/tall_products.cpp
+  src/fit_check.cpp
   src/global_start.cpp
   src/surface_score.cpp
   src/fpfh.cpp

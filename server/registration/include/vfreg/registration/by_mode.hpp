@@ -6,6 +6,7 @@
 
 #include "vfreg/api/registration_options.hpp"
 #include "vfreg/registration/deformable.hpp"
+#include "vfreg/registration/fit_check.hpp"
 
 namespace vfreg::registration {
 
@@ -28,11 +29,15 @@ struct ModeOptions : api::RegistrationOptions {
   // The rigid mode's ending, with or without a global start. Point to point until the two are
   // measured against each other (perf/global_start).
   RigidEnding rigid_ending = RigidEnding::point_to_point;
+  // The result's fit check (fit_check.hpp), the model's shift standing for the curve's: every
+  // mode, on sets of at least 10 points each (smaller ones stay unchecked).
+  FitCheckOptions fit_check;
 };
 
 // Throws RegistrationError(invalid_input) naming the first option out of range, before any work.
 void check(const ModeOptions& options);
 
+// The result carries its fit check (unchecked for a cancelled run or sets under 10 points).
 RegistrationResult register_by_mode(const PointSet& X, const PointSet& Y,
                                     const ModeOptions& options);
 

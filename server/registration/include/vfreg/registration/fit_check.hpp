@@ -1,0 +1,69 @@
+#pragma once
+// The fit check every result carries (issue 33): does the data single out the answer? Two ways it
+// may not. Another pose explains the scan nearly as well (or better: the answer is a wrong local
+// optimum) and moves the curve farther than the error a fixture may have; the global start's
+// hypotheses, or a multistart made for the check alone, are the candidates, each compared as a
+// rigid pose with the answer's rigid part under one truncated point-to-surface score
+// (global_start.hpp). Or the answer explains the scan badly: too few of its points lie on the
+// answer's surface, or they lie farther from it than the scan's own roughness explains.
+
+#include <string>
+
+#include "vfreg/api/fit_check.hpp"
+#include "vfreg/registration/global_start.hpp"
+
+namespace vfreg::registration {
+
+struct FitCheckOptions {
+  bool enabled = true;  // false: results stay unchecked
+  // The candidates where the registration made none of its own (its global start off): a
+  // multistart for the check alone, as global_start makes it.
+  GlobalStartOptions hypotheses = [] {
+    GlobalStartOptions o;
+    o.method = GlobalStartMethod::multistart;
+    return o;
+  }();
+  double inlier_mm = 3.0;  // a scan point farther than this from a surface is an outlier (mm)
+  // A hypothesis moving the curve (RMS) more than this from the answer's is another answer (mm).
+  double distinct_mm = 2.0;
+  // Another answer whose score is within max(score_margin, score_ratio × the answer's score) of
+  // the answer's, or better, makes it suspect (the score's units: 0 a perfect fit, 1 nothing
+  // fitting). Relative, because a bent scan leaves every rigid pose a residual: on the phantom
+  // families the answers' rigid scores are 0.1–0.3; on a rigid flank scan 0.001.
+  double score_margin = 0.005;
+  double score_ratio = 0.1;
+  double min_inlier_fraction = 0.7;  // fewer of the scan's points on the answer's surface: suspect
+  // A residual over this many times the scan's roughness (at least residual_floor_mm): suspect.
+  double max_residual_ratio = 4.0;
+  double residual_floor_mm = 0.25;
+  // Where the verdict is suspect no sample of the answer's estimated error claims less (mm).
+  double suspect_confidence_mm = 1.0;
+};
+
+// What the check compares. `answer` and `answer_normals`: the model as the result moved it (its
+// surface for the residual). `rigid` and `rigid_normals`: the model as the result's rigid part
+// alone put it (the answer itself for a rigid result), compared with the hypotheses. `probe`
+// (model frame) and `rigid_probe` (where the rigid part put it): the points whose shift
+// measures how far a hypothesis moves the answer: the VF curve, or a subset of the model.
+struct FitCheckInput {
+  const PointSet* scan = nullptr;   // X
+  const PointSet* model = nullptr;  // Y, model frame
+  const Points* answer = nullptr;
+  const Points* answer_normals = nullptr;
+  const Points* rigid = nullptr;
+  const Points* rigid_normals = nullptr;
+  const Points* probe = nullptr;
+  const Points* rigid_probe = nullptr;
+  const GlobalStart* hypotheses = nullptr;  // the registration's own, or null (made here)
+};
+
+// The check, and the hypothesis that came closest (its pose) through `runner_up` when not null.
+// Throws RegistrationError for inputs of mismatched sizes, or a scan or model of fewer than 10
+// points (too few to judge: the caller leaves the result unchecked).
+api::FitCheck check_fit(const FitCheckInput& in, const FitCheckOptions& options = {},
+                        PoseHypothesis* runner_up = nullptr);
+
+// The rigid part a transform begins with: its leading rigid stages composed (identity if none).
+geometry::Similarity leading_rigid(const Transform& transform);
+
+}  // namespace vfreg::registration
