@@ -2,6 +2,7 @@
 add_executable(vfreg
   main.cpp
   cli_common.cpp
+  fit_check_output.cpp
   progress_bar.cpp
   register_command.cpp
   model_command.cpp

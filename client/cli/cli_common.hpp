@@ -13,6 +13,7 @@ enum ExitCode : int {
   kBadInput = 3,  // a file that cannot be read or is malformed
   kRegistrationFailed = 4,
   kServerUnreachable = 5,
+  kSuspect = 7,  // --strict, and the result's fit check says suspect (every output written)
 };
 
 struct GlobalOptions {

@@ -10,6 +10,7 @@
 
 #include "backend.hpp"
 #include "commands.hpp"
+#include "fit_check_output.hpp"
 #include "progress_bar.hpp"
 #include "vfreg/fixture/metrics.hpp"
 #include "vfreg/geometry/io/io.hpp"
@@ -21,6 +22,7 @@ struct FixtureArgs {
   std::string name, scan, out_curve, out_mesh, out_confidence, report;
   int version = 0;
   int after = 0, count = 0;  // watch
+  bool strict = false;       // update: exit kSuspect for a suspect version
 };
 
 // Writes through a temporary beside the target, so a reader never sees half a file.
@@ -73,7 +75,8 @@ nlohmann::json version_json(const std::string& name, const fixture::FixtureVersi
                        {{"iterations", v.stats.iterations},
                         {"sigma2", v.stats.sigma2},
                         {"solver", v.stats.solver},
-                        {"seconds", v.stats.seconds_total}}}};
+                        {"seconds", v.stats.seconds_total}}},
+                      {"fit_check", fit_check_json(v.fit_check)}};
   if (v.curve_confidence_mm.size() > 0) {  // each curve sample's estimated error, in its order
     const Eigen::VectorXd& c = v.curve_confidence_mm;
     j["confidence"] = {{"curve_mm", std::vector<double>(c.data(), c.data() + c.size())},
@@ -120,11 +123,12 @@ int update(const FixtureArgs& a, const GlobalOptions& g) {
   s << "model '" << a.name << "' fixture version " << v.version << ": " << v.stats.iterations
     << " iterations, sigma " << std::sqrt(v.stats.sigma2) << " mm, " << v.stats.seconds_total
     << " s" << confidence_text(v) << "\n";
+  s << "  " << fit_check_line(v.fit_check, "curve");
   if (!a.out_curve.empty()) s << "  updated VF curve -> " << a.out_curve << "\n";
   if (!a.out_mesh.empty()) s << "  updated mesh -> " << a.out_mesh << "\n";
   if (!a.out_confidence.empty()) s << "  estimated errors -> " << a.out_confidence << "\n";
   emit(g, report, s.str());
-  return kOk;
+  return strict_code(a.strict, v.fit_check);
 }
 
 int get(const FixtureArgs& a, const GlobalOptions& g) {
@@ -133,7 +137,7 @@ int get(const FixtureArgs& a, const GlobalOptions& g) {
   write_outputs(a, v);
   nlohmann::json report = version_json(a.name, v);
   report["command"] = "fixture get";
-  emit(g, report, version_line(a.name, v));
+  emit(g, report, version_line(a.name, v) + "  " + fit_check_line(v.fit_check, "curve"));
   return kOk;
 }
 
@@ -185,6 +189,8 @@ Run add_fixture(CLI::App& app, const GlobalOptions& global) {
                   "--out-curve's order)");
   }
   u->add_option("--report", args->report, "Write a JSON report here");
+  u->add_flag("--strict", args->strict,
+              "Exit 7 when the new version's fit check says suspect (every output written first)");
   fixture->require_subcommand(1);  // after the children: they would inherit it
   return [args, &global, u, gcmd, w]() -> int {
     if (u->parsed()) return update(*args, global);

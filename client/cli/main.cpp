@@ -12,6 +12,9 @@ int main(int argc, char** argv) {
   CLI::App app{"vfreg: virtual-fixture registration (CPD) for model-mediated telemanipulation"};
   app.fallthrough();  // global options may come before or after the subcommand
   app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 ok, 2 usage, 3 bad input file, 4 registration failed, 5 server unreachable "
+      "or busy, 7 --strict and the result's fit check says suspect (its outputs are written).");
   GlobalOptions global;
   app.add_flag("--json", global.json, "Print the report as JSON on stdout");
   app.add_flag("--quiet", global.quiet, "Print nothing but errors");
@@ -19,7 +22,10 @@ int main(int argc, char** argv) {
   bool local = false;
   CLI::Option* local_flag = app.add_flag(
       "--local", local, "Run in process with the model store in --store (the default)");
-  app.add_option("--server", global.server, "HOST:PORT of a vfreg-server; replicas: IP:P1,IP:P2 or dns:///NAME:PORT (round robin)")->excludes(local_flag);
+  app.add_option(
+         "--server", global.server,
+         "HOST:PORT of a vfreg-server; replicas: IP:P1,IP:P2 or dns:///NAME:PORT (round robin)")
+      ->excludes(local_flag);
   app.add_option("--token-file", global.token_file, "Bearer token for a secured server");
   app.add_option("--tls-ca", global.tls_ca, "CA certificate (PEM) of a TLS server");
   const std::vector<Run> commands = {add_register(app, global), add_model(app, global),

@@ -6,6 +6,7 @@
 
 #include "backend.hpp"
 #include "commands.hpp"
+#include "fit_check_output.hpp"
 #include "progress_bar.hpp"
 #include "vfreg/geometry/io/io.hpp"
 
@@ -18,7 +19,8 @@ struct RegisterArgs {
   std::string solver = "auto";
   double w = 0.1, beta = 20.0, lambda = 10.0, tolerance = 1e-6;  // DReg's defaults
   int max_iterations = 150, rank = 0;
-  int stop_after = 0;  // end after this many iterations, both stages counted (0: run to the end)
+  int stop_after = 0;   // end after this many iterations, both stages counted (0: run to the end)
+  bool strict = false;  // exit kSuspect for a suspect result
 };
 
 geometry::PointSet read_points(const std::string& path, const char* what) {
@@ -82,10 +84,15 @@ int run(const RegisterArgs& a, const GlobalOptions& g) {
   if (!a.apply.empty()) applied = backend->apply(r.transform, Z.points);
   write_points(a.out, r.moved);
   if (!a.apply.empty()) write_points(a.apply_out, applied);
-  nlohmann::json report = {
-      {"command", "register"},     {"mode", a.mode},        {"fixed", a.fixed},
-      {"moving", a.moving},        {"out", a.out},          {"fixed_points", X.size()},
-      {"moving_points", Y.size()}, {"stats", stats_json(r)}};
+  nlohmann::json report = {{"command", "register"},
+                           {"mode", a.mode},
+                           {"fixed", a.fixed},
+                           {"moving", a.moving},
+                           {"out", a.out},
+                           {"fixed_points", X.size()},
+                           {"moving_points", Y.size()},
+                           {"stats", stats_json(r)},
+                           {"fit_check", fit_check_json(r.fit_check)}};
   if (a.mode == "nonrigid")
     report["options"] = {
         {"w", a.w}, {"beta_mm", a.beta}, {"lambda", a.lambda}, {"solver", a.solver}};
@@ -99,14 +106,14 @@ int run(const RegisterArgs& a, const GlobalOptions& g) {
           << a.mode << ", " << r.stats.solver << "): " << r.stats.iterations
           << " iterations, sigma " << std::sqrt(r.stats.sigma2) << " mm, " << r.stats.seconds_total
           << " s, " << registration::to_string(r.stats.termination) << "\n"
-          << "  moved model -> " << a.out << "\n";
+          << "  " << fit_check_line(r.fit_check, "model") << "  moved model -> " << a.out << "\n";
   if (!a.apply.empty())
     summary << "  " << Z.size() << " points of " << a.apply << " warped -> " << a.apply_out << "\n";
   emit(g, report, summary.str());
   const bool stopped = a.stop_after > 0 && r.stats.iterations >= a.stop_after;
-  return r.stats.termination == registration::Termination::cancelled && !stopped
-             ? kRegistrationFailed
-             : kOk;
+  if (r.stats.termination == registration::Termination::cancelled && !stopped)
+    return kRegistrationFailed;
+  return strict_code(a.strict, r.fit_check);
 }
 
 }  // namespace
@@ -143,6 +150,8 @@ Run add_register(CLI::App& app, const GlobalOptions& global) {
                   "Also warp these points (e.g. the VF curve) with the result");
   cmd->add_option("--apply-out", args->apply_out, "Where to write the warped --apply points");
   cmd->add_option("--report", args->report, "Write a JSON report here");
+  cmd->add_flag("--strict", args->strict,
+                "Exit 7 when the result's fit check says suspect (every output written first)");
   return [args, &global, cmd]() -> int { return cmd->parsed() ? run(*args, global) : -1; };
 }
 

@@ -11,7 +11,7 @@ namespace {
 // The client speaks the wire's records; the commands, the engine's (as the local backend).
 registration::RegistrationResult engine_result(client::Registered&& r) {
   return {wire::from_proto(r.transform, "result.transform"), std::move(r.moved),
-          std::move(r.correspondences), std::move(r.stats)};
+          std::move(r.correspondences), std::move(r.stats), std::move(r.fit_check)};
 }
 
 fixture::FixtureVersion engine_version(client::FixtureVersion&& v) {
@@ -22,6 +22,7 @@ fixture::FixtureVersion engine_version(client::FixtureVersion&& v) {
   e.mesh = std::move(v.mesh);
   e.correspondences = std::move(v.correspondences);
   e.stats = std::move(v.stats);
+  e.fit_check = std::move(v.fit_check);
   e.curve_confidence_mm = std::move(v.curve_confidence_mm);
   e.vertex_confidence_mm = std::move(v.vertex_confidence_mm);
   return e;

@@ -5,13 +5,14 @@
     scan_tool.py [--server HOST:PORT] list
     scan_tool.py [--server HOST:PORT] create NAME --mesh M.stl --curve C.mrk.json
                                              [--laser-scan LS.ply]
-    scan_tool.py [--server HOST:PORT] update NAME --scan S.ply [--out-curve C2.csv]
-    scan_tool.py [--server HOST:PORT] get NAME [--version V] [--out-curve C2.csv]
+    scan_tool.py [--server HOST:PORT] update NAME --scan S.ply [--out-curve C2.csv] [--strict]
+    scan_tool.py [--server HOST:PORT] get NAME [--version V] [--out-curve C2.csv] [--strict]
     scan_tool.py [--server HOST:PORT] watch NAME [--after V] [--count N] [--out-curve C2.csv]
 
 Files are in millimetres (point_files.py reads the formats `vfreg phantom` writes). Exit codes as
-the `vfreg` command line's where they overlap: 0 ok, 1 the server refused or failed the call,
-2 usage, 3 bad input file, 5 server unreachable.
+the `vfreg` command line's where they overlap: 0 ok, 1 the server refused or failed the call (or
+sent a version this tool cannot read), 2 usage, 3 bad input file, 5 server unreachable, 7 --strict
+and the version's fit check says suspect (its curve written all the same).
 """
 
 import argparse
@@ -28,8 +29,10 @@ def main(argv=None):
     args = parse_args(argv)
     try:
         with vfreg_client.Client(args.server) as client:
-            args.run(client, args)
-        return 0
+            return args.run(client, args) or 0
+    except vfreg_client.WireError as error:
+        print(f"scan_tool: {args.command}: {error}", file=sys.stderr)
+        return 1
     except grpc.RpcError as error:
         # code() is a grpc.StatusCode; details() the server's message, which names the field.
         print(f"scan_tool: {args.command}: {error.code().name}: {error.details()}", file=sys.stderr)
@@ -78,11 +81,19 @@ def update(client, args):
     if on_terminal:
         print(file=sys.stderr)  # keep the last iteration's line
     print(f"{events} progress events", file=sys.stderr)
-    report(version, args)
+    return strict_code(report(version, args), args)
 
 
 def get(client, args):
-    report(client.get_fixture(args.name, args.version), args)
+    return strict_code(report(client.get_fixture(args.name, args.version), args), args)
+
+
+def strict_code(check, args):
+    """--strict: 7 for a suspect version (after everything is written), else 0."""
+    if args.strict and check["verdict"] == "suspect":
+        print(f"scan_tool: {args.command}: --strict: the fit check says suspect", file=sys.stderr)
+        return 7
+    return 0
 
 
 def watch(client, args):
@@ -96,14 +107,39 @@ def watch(client, args):
 
 
 def report(version, args):
-    """One line per version, and its curve written where asked."""
+    """A line per version and one of its fit check, and its curve written where asked; returns
+    the fit check."""
+    check = vfreg_client.fit_check_of(version)
     curve = vfreg_client.unpack_points(version.curve.xyz)
     error = np.asarray(version.curve_confidence_mm)
     estimate = f", estimated error median {np.median(error):.2f} mm" if error.size else ""
     print(f"version {version.version} of '{version.name}': {len(curve)} curve samples, "
-          f"{version.stats.iterations} iterations{estimate}", flush=True)
+          f"{version.stats.iterations} iterations{estimate}\n  {fit_check_line(check)}",
+          flush=True)
     if args.out_curve:
         point_files.write_curve_csv(args.out_curve, curve)
+    return check
+
+
+def fit_check_line(check):
+    """`fit check: ok (residual 0.12 mm, 98 % inliers)`, or `fit check: suspect (runner-up 0.004
+    worse, moves the curve 6.1 mm): <reason>`, as the `vfreg` command line prints it."""
+    figures = []
+    runner_up = check["runner_up"]
+    if check["verdict"] == "suspect" and runner_up and runner_up["score_gap"] is not None:
+        gap = runner_up["score_gap"]
+        figures.append(f"runner-up {abs(gap):.3f} {'better' if gap < 0 else 'worse'}")
+        if runner_up["curve_shift_mm"] is not None:
+            figures.append(f"moves the curve {runner_up['curve_shift_mm']:.1f} mm")
+    else:
+        if check["residual_mm"] is not None:
+            figures.append(f"residual {check['residual_mm']:.2f} mm")
+        if check["inlier_fraction"] is not None:
+            figures.append(f"{100 * check['inlier_fraction']:.0f} % inliers")
+    line = f"fit check: {check['verdict']}"
+    if figures:
+        line += f" ({', '.join(figures)})"
+    return line + (f": {check['reason']}" if check["reason"] else "")
 
 
 def parse_args(argv):
@@ -139,6 +175,9 @@ def parse_args(argv):
 
     for sub in (u, g, w):
         sub.add_argument("--out-curve", help="write the version's VF curve here (CSV)")
+    for sub in (u, g):
+        sub.add_argument("--strict", action="store_true",
+                         help="exit 7 when the version's fit check says suspect")
     return parser.parse_args(argv)
 
 

@@ -16,7 +16,12 @@ On the wire, geometry is packed: a PointSet's `xyz` is x0 y0 z0 x1 y1 z1 ... (do
 message per point, and mesh faces index vertices from 0. Here such data is a numpy array of shape
 (N, 3). A refused or failed call raises grpc.RpcError, whose code() (NOT_FOUND, INVALID_ARGUMENT,
 RESOURCE_EXHAUSTED, UNAVAILABLE, ...) and details() say what the server refused and why.
+
+Every FixtureVersion carries a fit check (fit_check_of reads it): whether the scan singles out the
+version. A suspect one may be wrong without looking it: keep the previous version and scan more.
 """
+
+import math
 
 import grpc
 import numpy as np
@@ -24,7 +29,7 @@ import numpy as np
 try:
     import health_pb2
     import health_pb2_grpc
-    from vfreg.v1 import fixtures_pb2, fixtures_pb2_grpc, geometry_pb2
+    from vfreg.v1 import fixtures_pb2, fixtures_pb2_grpc, geometry_pb2, registration_pb2
 except ImportError as error:
     raise ImportError(
         f"vfreg's Python stubs are not importable ({error}): generate them with the protoc "
@@ -58,6 +63,49 @@ def pack_mesh(vertices, faces):
 def unpack_points(packed):
     """An (N, 3) array from a packed field (`curve.xyz`, `points.xyz`, `mesh.vertices`)."""
     return np.array(packed, dtype=np.float64).reshape(-1, 3)
+
+
+class WireError(ValueError):
+    """A message this client cannot read (a verdict a newer server added): like the C++ client,
+    such a version is refused rather than taken for a firm one."""
+
+
+_VERDICTS = {registration_pb2.FIT_UNCHECKED: "unchecked", registration_pb2.FIT_OK: "ok",
+             registration_pb2.FIT_SUSPECT: "suspect"}
+
+
+def fit_check_of(result):
+    """The fit check of a FixtureVersion (or a RegisterResult) as a dict:
+
+        verdict          'ok', 'suspect' or 'unchecked' (a version stored before servers checked)
+        residual_mm      RMS distance of the scan's inliers to the version's surface
+        inlier_fraction  the share of the scan that surface explains
+        roughness_mm     the scan's own roughness about its local planes
+        runner_up        None, or {'score_gap', 'curve_shift_mm'}: the best distinct pose's score
+                         less this one's (0 fits perfectly, 1 nothing; < 0 it fits better) and how
+                         far it moves the curve (RMS, mm)
+        reason           why suspect, in words; '' otherwise
+
+    A NaN or infinite number is None; an unchecked check has none. 'suspect': another pose explains
+    the scan nearly as well, or this one explains it badly. Raises WireError for a verdict this
+    client does not know."""
+    f = result.fit_check
+    if f.verdict not in _VERDICTS:
+        raise WireError(f"fit_check.verdict: {f.verdict} is no verdict this client knows")
+    check = {"verdict": _VERDICTS[f.verdict], "residual_mm": None, "inlier_fraction": None,
+             "roughness_mm": None, "runner_up": None, "reason": ""}
+    if f.verdict == registration_pb2.FIT_UNCHECKED:
+        return check  # nothing else of it means anything
+    check.update(residual_mm=_finite(f.residual_mm), inlier_fraction=_finite(f.inlier_fraction),
+                 roughness_mm=_finite(f.roughness_mm), reason=f.reason)
+    if f.HasField("runner_up"):
+        check["runner_up"] = {"score_gap": _finite(f.runner_up.score_gap),
+                              "curve_shift_mm": _finite(f.runner_up.curve_shift_mm)}
+    return check
+
+
+def _finite(value):
+    return value if math.isfinite(value) else None
 
 
 def _packed(xyz, what):
@@ -147,8 +195,9 @@ class Client:
 
     def update_fixture(self, name, scan, normals=None, on_progress=None):
         """Registers the model onto an exploration scan ((N, 3), with contact normals where known)
-        and returns the new FixtureVersion, once the server has stored it. on_progress gets each
-        Progress message (one per EM iteration) while it runs."""
+        and returns the new FixtureVersion, once the server has stored it (fit_check_of says
+        whether the scan singles it out). on_progress gets each Progress message (one per EM
+        iteration) while it runs."""
         request = fixtures_pb2.UpdateFixtureRequest(name=name, scan=pack_points(scan, normals))
         return _result_of(self.fixtures.UpdateFixture(request, timeout=self.job_timeout_s), "version",
                           on_progress, f"UpdateFixture '{name}'")

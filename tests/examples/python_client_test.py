@@ -5,9 +5,10 @@ The scan tool creates a model from the phantom's files, updates it with progress
 back and watches for it; every curve it writes equals, to the last digit, the one the `vfreg`
 command line writes for the same version, and the one the CLI gets from the same files on its own
 (a model created and updated through the CLI: the Python readers and packing send what the CLI
-sends). A model that does not exist is NOT_FOUND with the server's message, and a server that is
-not there is exit 5, UNAVAILABLE. ctest runs it as python_client_test; exit 77 (skipped) where
-grpcio or the stubs are missing.
+sends). Each version's fit check is printed (the phantom's: ok); a flat patch of a flat plane is
+suspect, and --strict exits 7 for it. A model that does not exist is NOT_FOUND with the server's
+message, and a server that is not there is exit 5, UNAVAILABLE. ctest runs it as
+python_client_test; exit 77 (skipped) where grpcio or the stubs are missing.
 """
 
 import argparse
@@ -15,6 +16,7 @@ import os
 import re
 import shutil
 import socket
+import struct
 import subprocess
 import sys
 import tempfile
@@ -143,6 +145,7 @@ def run_checks(args, target, work):
     expect(watch.returncode == 0, f"watch: exit {watch.returncode}: {watch_err}")
     expect(watch_out.startswith("version 1 of 'py'"), f"watch printed: {watch_out}")
     expect("version 1 of 'py'" in updated.stdout, f"update printed: {updated.stdout}")
+    expect("\n  fit check: ok (residual " in updated.stdout, f"update printed: {updated.stdout}")
     # Each progress line names its run and stage; iteration restarts from 1 (2 after an
     # accelerated step) with each run.
     lines = [re.match(r"run (\d+) \((.+)\), iteration (\d+), sigma\^2 ", line)
@@ -178,7 +181,51 @@ def run_checks(args, target, work):
            f"update kidney: {refused.stderr}")
 
     check_library(args, target, reference)
+    check_strict(tool, run, work)
     check_unreachable(tool[:2], env, run)
+
+
+def check_strict(tool, run, work):
+    """A flat 30 x 30 mm patch scanned on a flat 80 x 60 mm plane: any slide fits it, so the
+    version is suspect; --strict exits 7 after writing the curve (update and get), and without it
+    get exits 0."""
+    write_plane_stl(work / "plane.stl", 80.0, 60.0, cells=(16, 12))
+    with open(work / "plane_curve.csv", "w") as out:
+        out.write("x,y,z\n" + "".join(f"{-30 + 1.5 * i},5,0\n" for i in range(41)))
+    patch = [(-10 + 1.5 * i, -12 + 1.5 * j) for i in range(21) for j in range(21)]
+    with open(work / "patch.ply", "w") as out:  # with the contact normals, +z
+        out.write(f"ply\nformat ascii 1.0\nelement vertex {len(patch)}\n" +
+                  "".join(f"property double {c}\n" for c in ("x", "y", "z", "nx", "ny", "nz")) +
+                  "end_header\n" + "".join(f"{x} {y} 0 0 0 1\n" for x, y in patch))
+    run(tool + ["create", "plane", "--mesh", str(work / "plane.stl"),
+                "--curve", str(work / "plane_curve.csv")])
+    strict = run(tool + ["update", "plane", "--scan", str(work / "patch.ply"), "--strict",
+                         "--out-curve", str(work / "plane.csv")], expect_code=7)
+    expect("\n  fit check: suspect (" in strict.stdout, f"update --strict printed: {strict.stdout}")
+    expect("--strict: the fit check says suspect" in strict.stderr, f"stderr: {strict.stderr}")
+    expect(len(read_curve(work / "plane.csv")) > 10, "update --strict wrote no curve")
+    got = run(tool + ["get", "plane"])
+    expect("fit check: suspect" in got.stdout, f"get printed: {got.stdout}")
+    run(tool + ["get", "plane", "--strict"], expect_code=7)
+
+
+def write_plane_stl(path, size_x, size_y, cells):
+    """A flat grid z = 0, centred on the origin, as binary STL (normals up)."""
+    nx, ny = cells
+    corner = [[(size_x * (i / nx - 0.5), size_y * (j / ny - 0.5)) for j in range(ny + 1)]
+              for i in range(nx + 1)]
+    triangles = []
+    for i in range(nx):
+        for j in range(ny):
+            a, b, c, d = corner[i][j], corner[i + 1][j], corner[i + 1][j + 1], corner[i][j + 1]
+            triangles += [(a, b, c), (a, c, d)]
+    with open(path, "wb") as out:
+        out.write(b"\0" * 80 + struct.pack("<I", len(triangles)))
+        for t in triangles:
+            out.write(struct.pack("<3f", 0, 0, 1))
+            for x, y in t:
+                out.write(struct.pack("<3f", x, y, 0))
+            out.write(struct.pack("<H", 0))
 
 
 def check_library(args, target, reference):
@@ -194,6 +241,9 @@ def check_library(args, target, reference):
         version = client.get_fixture("py")
         curve = vfreg_client.unpack_points(version.curve.xyz)
         expect(version.version == 1 and curve.tolist() == reference, "Client.get_fixture('py')")
+        check = vfreg_client.fit_check_of(version)
+        expect(check["verdict"] == "ok" and check["reason"] == "" and
+               0 < check["inlier_fraction"] <= 1, f"fit_check_of(version 1 of 'py'): {check}")
         try:
             client.get_fixture("kidney")
             raise Failure("Client.get_fixture('kidney') returned")

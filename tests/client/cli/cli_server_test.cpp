@@ -12,6 +12,7 @@
 #include <sstream>
 #include <thread>
 
+#include "flat_patch.hpp"
 #include "support/files.hpp"
 #include "support/server_process.hpp"
 #include "vfreg/geometry/io/io.hpp"
@@ -107,6 +108,8 @@ TEST_F(CliServer, EverySubcommandPrintsWhatLocalModePrints) {
   for (const char* k : {"command", "model", "version", "curve_points", "points", "scan_points"})
     EXPECT_EQ(rj[k], lj[k]) << k;
   EXPECT_EQ(rj["stats"]["solver"], lj["stats"]["solver"]);
+  EXPECT_EQ(rj["fit_check"]["verdict"], lj["fit_check"]["verdict"]);
+  EXPECT_EQ(rj["fit_check"]["verdict"], "ok");
   EXPECT_NEAR(rj["stats"]["iterations"].get<int>(), lj["stats"]["iterations"].get<int>(), 2);
   const auto lcurve = vfreg::geometry::read_curve(p("l1.csv"));
   const auto rcurve = vfreg::geometry::read_curve(p("r1.csv"));
@@ -141,6 +144,8 @@ TEST_F(CliServer, EverySubcommandPrintsWhatLocalModePrints) {
   ASSERT_EQ(rr.code, 0);
   EXPECT_EQ(nlohmann::json::parse(rr.out)["stats"]["transform"],
             nlohmann::json::parse(lr.out)["stats"]["transform"]);
+  EXPECT_EQ(nlohmann::json::parse(rr.out)["fit_check"]["verdict"],
+            nlohmann::json::parse(lr.out)["fit_check"]["verdict"]);
   EXPECT_LT((vfreg::geometry::read_curve(p("ra.csv")) - vfreg::geometry::read_curve(p("la.csv")))
                 .cwiseAbs()
                 .maxCoeff(),
@@ -197,6 +202,35 @@ TEST_F(CliServer, WatchPrintsAVersionAnotherClientMakes) {
   EXPECT_EQ(j["model"], "w");
   EXPECT_EQ(j["version"], 1);
   EXPECT_EQ(j["confidence"]["curve_mm"].size(), j["curve_points"].get<std::size_t>());
+  EXPECT_TRUE(j["fit_check"].is_object()) << line;
+}
+
+// Through the server as in process: a suspect version (and Register's result) exits 7 under
+// --strict, its outputs written and the version stored, and the stored check is the streamed one.
+TEST_F(CliServer, StrictExitsSevenOnASuspectVersion) {
+  vfreg::testing::write_flat_patch_files(dir_);
+  ASSERT_EQ(vfreg("model create plane --mesh " + p("plane.stl") + " --curve " +
+                      p("plane_curve.csv") + remote(),
+                  dir_)
+                .code,
+            0);
+  const Outcome strict = vfreg("fixture update plane --strict --json --scan " + p("patch.ply") +
+                                   " --out-curve " + p("plane_v1.csv") + remote(),
+                               dir_);
+  EXPECT_EQ(strict.code, 7) << strict.out;
+  EXPECT_TRUE(fs::exists(p("plane_v1.csv")));
+  const auto streamed = nlohmann::json::parse(strict.out)["fit_check"];
+  EXPECT_EQ(streamed["verdict"], "suspect");
+  const Outcome got = vfreg("fixture get plane --version 1 --json" + remote(), dir_);
+  EXPECT_EQ(got.code, 0);
+  EXPECT_EQ(nlohmann::json::parse(got.out)["fit_check"], streamed);
+  EXPECT_EQ(vfreg("model delete plane" + remote(), dir_).code, 0);
+  const Outcome reg =
+      vfreg("register --mode rigid --strict --json --fixed " + p("patch.ply") + " --moving " +
+                p("plane.stl") + " --out " + p("plane_moved.ply") + remote(),
+            dir_);
+  EXPECT_EQ(reg.code, 7) << reg.out;
+  EXPECT_EQ(nlohmann::json::parse(reg.out)["fit_check"]["verdict"], "suspect");
 }
 
 TEST(CliServerToken, TheTokenFileIsSentAndAWrongOneIsAUsageError) {

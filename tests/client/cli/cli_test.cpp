@@ -11,6 +11,8 @@
 
 #include <cmath>
 
+#include "flat_patch.hpp"
+#include "support/command.hpp"
 #include "support/files.hpp"
 #include "vfreg/geometry/io/io.hpp"
 #include "vfreg/geometry/mesh_closest_point.hpp"
@@ -27,6 +29,20 @@ int vfreg(const std::string& args) {
 }
 
 using vfreg::testing::read_json;
+
+// The --json fit check's shape: every key, numbers or null.
+void expect_fit_check_object(const nlohmann::json& f) {
+  ASSERT_TRUE(f.is_object()) << f;
+  for (const char* k :
+       {"verdict", "residual_mm", "inlier_fraction", "roughness_mm", "runner_up", "reason"})
+    EXPECT_TRUE(f.contains(k)) << k << " missing from " << f;
+  for (const char* k : {"residual_mm", "inlier_fraction", "roughness_mm"})
+    EXPECT_TRUE(f[k].is_number() || f[k].is_null()) << k << ": " << f[k];
+  EXPECT_TRUE(f["runner_up"].is_null() ||
+              (f["runner_up"].contains("score_gap") && f["runner_up"].contains("curve_shift_mm")))
+      << f["runner_up"];
+  EXPECT_TRUE(f["reason"].is_string());
+}
 
 class Cli : public ::testing::Test {
  protected:
@@ -114,6 +130,7 @@ TEST_F(Cli, RegisterWarpsTheCurveAndEvalScoresIt) {
       0);
   const auto report = read_json(dir_ / "register.json");
   EXPECT_EQ(report["stats"]["transform"], "rigid+nonrigid+rigid");
+  expect_fit_check_object(report["fit_check"]);
   EXPECT_GT(report["stats"]["iterations"].get<int>(), 1);
   EXPECT_EQ(report["moving_points"], vfreg::geometry::read_point_set(p("moved.ply")).size());
   ASSERT_EQ(vfreg("eval curve --curve " + p("curve_updated.csv") + " --truth " +
@@ -169,6 +186,8 @@ TEST_F(Cli, ModelAndFixtureThroughTheStore) {
             0);
   const auto update_report = read_json(dir_ / "update.json");
   EXPECT_EQ(update_report["version"], 1);
+  expect_fit_check_object(update_report["fit_check"]);
+  EXPECT_EQ(update_report["fit_check"]["verdict"], "ok");  // the phantom's scan singles it out
   // One estimated error per curve sample, in the curve's order; the report carries the same.
   const std::vector<double> errors = vfreg::testing::read_values(p("error_v1.txt"));
   ASSERT_EQ(errors.size(),
@@ -211,6 +230,54 @@ TEST_F(Cli, ModelAndFixtureThroughTheStore) {
   EXPECT_EQ(vfreg("fixture update nosuch --scan " + p("exploration.ply") + store), 3);
   EXPECT_EQ(vfreg("model delete liver" + store), 0);
   EXPECT_EQ(vfreg("model show liver" + store), 3);
+}
+
+// A flat square patch scanned on a larger flat plane (flat_patch.hpp): the version is suspect.
+// --strict exits 7 once every output is written; without, 0; either way the verdict is printed, and
+// `fixture get` gives the stored one.
+TEST_F(Cli, AFlatPatchOfAPlaneIsSuspectAndStrictExitsSeven) {
+  vfreg::testing::write_flat_patch_files(dir_);
+  const std::string store = " --store " + p("store_plane");
+  ASSERT_EQ(vfreg("model create plane --mesh " + p("plane.stl") + " --curve " +
+                  p("plane_curve.csv") + store),
+            0);
+  const std::string update = std::string(VFREG_CLI) + " fixture update plane --scan " +
+                             p("patch.ply") + store + " --out-curve " + p("patch_curve.csv");
+  int code = -1;
+  const std::string json_out =
+      vfreg::testing::run_command("(" + update + " --strict --json --report " + p("patch.json") +
+                                      " 2>" + p("strict_err.txt") + ")",
+                                  &code);
+  EXPECT_EQ(code, 7) << json_out;
+  EXPECT_TRUE(fs::exists(p("patch_curve.csv")));
+  const auto report = read_json(dir_ / "patch.json");
+  EXPECT_EQ(nlohmann::json::parse(json_out), report);
+  expect_fit_check_object(report["fit_check"]);
+  EXPECT_EQ(report["fit_check"]["verdict"], "suspect");
+  EXPECT_FALSE(report["fit_check"]["reason"].get<std::string>().empty());
+  const std::string said = vfreg::testing::read_text(p("strict_err.txt"));
+  EXPECT_NE(said.find("vfreg: --strict: the fit check says suspect"), std::string::npos) << said;
+  // Without --strict: exit 0, the verdict on its own line; the version was stored either way.
+  const std::string text = vfreg::testing::run_command(update, &code);
+  EXPECT_EQ(code, 0) << text;
+  EXPECT_NE(text.find("fixture version 2:"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n  fit check: suspect"), std::string::npos) << text;
+  const std::string got = vfreg::testing::run_command(
+      std::string(VFREG_CLI) + " fixture get plane --version 1 --json" + store, &code);
+  EXPECT_EQ(code, 0) << got;
+  EXPECT_EQ(nlohmann::json::parse(got)["fit_check"], report["fit_check"]);
+  const std::string line =
+      vfreg::testing::run_command(std::string(VFREG_CLI) + " fixture get plane" + store, &code);
+  EXPECT_NE(line.find("  fit check: suspect"), std::string::npos) << line;
+  // Register alike: the patch singles out no pose of the plane.
+  const std::string reg = std::string(VFREG_CLI) + " register --mode rigid --strict --fixed " +
+                          p("patch.ply") + " --moving " + p("plane.stl") + " --out " +
+                          p("plane_moved.ply") + " --report " + p("plane_register.json");
+  const std::string reg_out = vfreg::testing::run_command(reg, &code);
+  EXPECT_EQ(code, 7) << reg_out;
+  EXPECT_NE(reg_out.find("\n  fit check: suspect ("), std::string::npos) << reg_out;
+  EXPECT_TRUE(fs::exists(p("plane_moved.ply")));
+  EXPECT_EQ(read_json(dir_ / "plane_register.json")["fit_check"]["verdict"], "suspect");
 }
 
 TEST_F(Cli, GlobalOptionsGoBeforeOrAfterTheSubcommand) {

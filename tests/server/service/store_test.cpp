@@ -358,7 +358,7 @@ TEST_P(OneRecord, GetFixtureAndWatchFixtureGiveTheStreamedVersionByteForByte) {
   EXPECT_GT(seen.stats().pairs(), 0);
   EXPECT_GT(seen.stats().seconds_estep(), 0.0);
   EXPECT_GT(seen.curve_confidence_mm_size(), 0);
-  EXPECT_TRUE(seen.has_fit_check());
+  EXPECT_EQ(seen.fit_check().verdict(), ::vfreg::v1::FIT_OK) << seen.fit_check().DebugString();
   ::vfreg::v1::GetFixtureRequest get;
   get.set_name("m");
   for (int version : {0, 1}) {  // the latest, and by number
