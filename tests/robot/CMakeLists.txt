@@ -56,3 +56,8 @@ vfreg_add_test(robot_fixture_refusal_test SOURCES fixture_refusal_test.cpp
                LIBS vfreg::proto vfreg::wire_geometry vfreg::geometry vfreg_test_support LABELS robot)
 target_compile_definitions(robot_fixture_refusal_test PRIVATE VFREG_ROBOT="$<TARGET_FILE:vfreg-robot>")
 add_dependencies(robot_fixture_refusal_test vfreg-robot)
+# A suspect version (its fit check) from a scripted Fixtures service is not rendered.
+vfreg_add_test(robot_fixture_suspect_test SOURCES fixture_suspect_test.cpp
+               LIBS vfreg::proto vfreg::wire_geometry vfreg::geometry vfreg_test_support LABELS robot)
+target_compile_definitions(robot_fixture_suspect_test PRIVATE VFREG_ROBOT="$<TARGET_FILE:vfreg-robot>")
+add_dependencies(robot_fixture_suspect_test vfreg-robot)

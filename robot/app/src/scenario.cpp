@@ -37,10 +37,12 @@ int bring_up(const RobotConfig& c, Backend& backend, ProcessOptions& po) {
   backend.start();
   std::string why;
   if (!backend.wait_ready(c.ready_timeout_s, &why)) {
-    std::fprintf(stderr, "vfreg-robot: not ready after %.0f s: %s\n", c.ready_timeout_s, why.c_str());
+    std::fprintf(stderr, "vfreg-robot: not ready after %.0f s: %s\n", c.ready_timeout_s,
+                 why.c_str());
     return 4;
   }
-  if (const std::string wrong = backend.instrument_mismatch(); !wrong.empty()) return say(wrong.c_str(), 4);
+  if (const std::string wrong = backend.instrument_mismatch(); !wrong.empty())
+    return say(wrong.c_str(), 4);
   spdlog::info("devices ready");
   po.master = backend.master();
   po.slave = backend.slave();
@@ -62,7 +64,8 @@ int run(const RobotConfig& c) {
     return say(e.what(), 3);
   }
   const rt::ProcessGrants pg = c.realtime ? rt::prepare_process() : rt::ProcessGrants{};
-  const Placement placement = place(tissue, c.placement_mm, c.placement_yaw_deg, ContactOptions{}.probe_radius_m);
+  const Placement placement =
+      place(tissue, c.placement_mm, c.placement_yaw_deg, ContactOptions{}.probe_radius_m);
   ProcessOptions po;
   try {
     po = process_options(c, tissue, placement);
@@ -92,7 +95,8 @@ int run(const RobotConfig& c) {
     if (!c.server.empty()) {
       link = std::make_unique<ServerLink>(c, robot->fixtures(), placement);
       if (!link->wait_healthy(10.0)) {
-        std::fprintf(stderr, "vfreg-robot: --server %s: not reachable or not serving\n", c.server.c_str());
+        std::fprintf(stderr, "vfreg-robot: --server %s: not reachable or not serving\n",
+                     c.server.c_str());
         return 5;
       }
     }
@@ -104,7 +108,8 @@ int run(const RobotConfig& c) {
   if (c.model.empty() && curve_task.rows() >= 2) {  // no server: the true geometry is the fixture
     const std::string bad = FixtureGeometry::check(tissue.mesh_mm, tissue.curve_mm, {});
     if (!bad.empty()) return say(("--true-curve: " + bad).c_str(), 3);
-    robot->fixtures().publish(FixtureGeometry::build(0, tissue.mesh_mm, tissue.curve_mm, {}, placement));
+    robot->fixtures().publish(
+        FixtureGeometry::build(0, tissue.mesh_mm, tissue.curve_mm, {}, placement));
   }
   const CycleCountsBefore before{rt::cycle_counts().allocations, rt::cycle_counts().locks};
   install_stop_signals();
@@ -112,8 +117,11 @@ int run(const RobotConfig& c) {
   robot->start();
   if (link) link->start();
   robot->advance(0.050);
-  spdlog::info("vfreg-robot: {} slave, scenario {}, {} clock; mlockall {}, heap {}; {}", c.slave, c.scenario, c.clock,
-               pg.mlockall ? "granted" : ("refused" + (pg.mlock_error.empty() ? "" : " (" + pg.mlock_error + ")")),
+  spdlog::info("vfreg-robot: {} slave, scenario {}, {} clock; mlockall {}, heap {}; {}", c.slave,
+               c.scenario, c.clock,
+               pg.mlockall
+                   ? "granted"
+                   : ("refused" + (pg.mlock_error.empty() ? "" : " (" + pg.mlock_error + ")")),
                pg.heap_prefaulted ? "pre-faulted" : "not pre-faulted", robot->grants());
 
   json report;
@@ -123,11 +131,14 @@ int run(const RobotConfig& c) {
   // The server's fixture first (the a-priori model while it has no version): with loop time
   // standing still on the simulated clock, every scenario starts on it at loop time 0.05 s.
   if (link) {
-    scene.await_external(c.duration_s, [&] { return link->latest_version() >= 0 || !link->gave_up().empty(); });
+    scene.await_external(c.duration_s,
+                         [&] { return link->latest_version() >= 0 || !link->gave_up().empty(); });
     if (link->latest_version() < 0 && stop_signal() == 0) {
       ok = false;
-      report["error"] = "--server " + c.server + ": no fixture (" +
-                        (link->gave_up().empty() ? std::string("none within --duration-s") : link->gave_up()) + ")";
+      report["error"] =
+          "--server " + c.server + ": no fixture (" +
+          (link->gave_up().empty() ? std::string("none within --duration-s") : link->gave_up()) +
+          ")";
     }
   }
   try {
@@ -165,20 +176,24 @@ int run(const RobotConfig& c) {
   try {
     if (!c.out_scan.empty()) geometry::write_point_set(c.out_scan, scene.scan_set());
     out->close();
-    if (!c.stats.empty()) write_json(c.stats, stats_json(*robot, *backend, link.get(), stopped, before, pg));
+    if (!c.stats.empty())
+      write_json(c.stats, stats_json(*robot, *backend, link.get(), stopped, before, pg));
     report["scenario"] = c.scenario;
     report["slave"] = c.slave;
     report["backend"] = c.backend;
     report["loop_time_s"] = robot->loop_time();
     report["fault"] = robot->fault().tripped() ? rt::to_string(robot->fault().reason()) : "none";
     report["safe_stop"] = safe_stop_json(stopped);
+    report["fixture"] = fixture_json(*robot, link.get());
     if (!failure.empty()) report["error"] = failure;
     if (!c.report.empty()) write_json(c.report, report);
   } catch (const std::exception& e) {
     return say(e.what(), 3);
   }
   std::printf("%s\n", report.dump(2).c_str());
-  if (code == 6) std::fprintf(stderr, "vfreg-robot: ended in FAULT (%s)\n", rt::to_string(robot->fault().reason()));
+  if (code == 6)
+    std::fprintf(stderr, "vfreg-robot: ended in FAULT (%s)\n",
+                 rt::to_string(robot->fault().reason()));
   return code;
 }
 

@@ -54,11 +54,13 @@ geometry::PointSet Scene::scan_set() const {
 
 void explore(Scene& s) {
   s.robot.send({Command::Kind::behavior, Behavior::scan, Vec3::Zero()});
-  s.run_until(s.c.duration_s, [&] { return s.faulted() || s.robot.status().scan_phase == ScanPhase::done; });
+  s.run_until(s.c.duration_s,
+              [&] { return s.faulted() || s.robot.status().scan_phase == ScanPhase::done; });
   const TeleOpStatus st = s.robot.status();
   if (st.scan_missed_tissue)
-    spdlog::error("explore: no tissue under the scan's start (the approach reached the floor); "
-                  "check --scan-region and the placement");
+    spdlog::error(
+        "explore: no tissue under the scan's start (the approach reached the floor); "
+        "check --scan-region and the placement");
   std::vector<double> forces;
   double sq = 0.0;
   for (const ContactSample& k : s.out.contacts()) {
@@ -68,15 +70,16 @@ void explore(Scene& s) {
   }
   const std::size_t n = s.out.contacts().size();
   const MeanSd f = mean_sd(forces);
-  s.report["explore"] = {{"contacts", n},
-                         {"contact_force_mean_N", f.mean},
-                         {"contact_force_sd_N", f.sd},
-                         {"surface_rms_mm", n == 0 ? 0.0 : std::sqrt(sq / static_cast<double>(n)) * 1e3},
-                         {"stiffness_N_m", st.stiffness_N_m},
-                         {"stiffness_estimated", st.stiffness_estimated},
-                         {"stiffness_fit_r2", st.stiffness_fit_r2},
-                         {"completed", st.scan_phase == ScanPhase::done && !st.scan_missed_tissue},
-                         {"missed_tissue", st.scan_missed_tissue}};
+  s.report["explore"] = {
+      {"contacts", n},
+      {"contact_force_mean_N", f.mean},
+      {"contact_force_sd_N", f.sd},
+      {"surface_rms_mm", n == 0 ? 0.0 : std::sqrt(sq / static_cast<double>(n)) * 1e3},
+      {"stiffness_N_m", st.stiffness_N_m},
+      {"stiffness_estimated", st.stiffness_estimated},
+      {"stiffness_fit_r2", st.stiffness_fit_r2},
+      {"completed", st.scan_phase == ScanPhase::done && !st.scan_missed_tissue},
+      {"missed_tissue", st.scan_missed_tissue}};
 }
 
 void trace(Scene& s) {
@@ -95,7 +98,8 @@ void trace(Scene& s) {
   const Mat3& R = robot.options().teleop.R_task_master;
   geometry::Points master_path = path;
   for (Eigen::Index i = 0; i < path.rows(); ++i)
-    master_path.row(i) = (R.transpose() * (path.row(i).transpose() - st.slave_p) / c.scale).transpose();
+    master_path.row(i) =
+        (R.transpose() * (path.row(i).transpose() - st.slave_p) / c.scale).transpose();
   const double t0 = robot.loop_time();
   s.out.keep_records(true);  // the trace's metrics need its rows
   if (!s.backend.master()) {
@@ -138,11 +142,13 @@ bool full(Scene& s) {
     const double cap = s.c.duration_s;
     s.await_external(s.c.update_timeout_s, [&] {
       return s.faulted() || link.upload_state() == ServerLink::Upload::failed ||
-             link.upload_state() == ServerLink::Upload::done || (cap > 0.0 && s.robot.loop_time() >= cap);
+             link.upload_state() == ServerLink::Upload::done ||
+             (cap > 0.0 && s.robot.loop_time() >= cap);
     });
     const ServerLink::Upload u = link.upload_state();
     const int v = link.uploaded_version();
-    // Done, and not refused by the fixture check: published; TeleOp swaps it in at its next cycle.
+    // Done, neither suspect nor refused by the fixture check: published; TeleOp swaps it in at its
+    // next cycle.
     const bool published = u == ServerLink::Upload::done && link.upload_accepted();
     if (published)
       s.run_until(s.robot.loop_time() + 1.0,
@@ -150,6 +156,10 @@ bool full(Scene& s) {
     if (published && s.robot.status().fixture_version >= v) {
       update = "done";  // the new version is the one the loops render
       ok = true;
+    } else if (u == ServerLink::Upload::done && link.upload_suspect()) {
+      update = "suspect";  // the data do not pin it: not rendered, so not traced either
+      spdlog::error("UpdateFixture: version {} is suspect; not traced; version {} stays in force",
+                    v, s.robot.status().fixture_version);
     } else if (u == ServerLink::Upload::done && !published) {
       update = "refused (the new version failed the fixture check)";
       spdlog::error("UpdateFixture: version {} refused by the fixture check; not traced", v);
@@ -157,7 +167,8 @@ bool full(Scene& s) {
       update = s.faulted() ? "interrupted (fault)" : "interrupted (signal)";
     } else if (u == ServerLink::Upload::running || link.upload_timed_out()) {
       update = "timed out";  // the old fixture is not traced as if it were the new one
-      spdlog::error("UpdateFixture: no new version within update_timeout ({} s)", s.c.update_timeout_s);
+      spdlog::error("UpdateFixture: no new version within update_timeout ({} s)",
+                    s.c.update_timeout_s);
     } else {
       update = "failed: " + link.upload_error();
       spdlog::error("UpdateFixture: {}", link.upload_error());
@@ -183,11 +194,15 @@ void hold(Scene& s) {
     LineReader stdin_lines(0);
     std::printf("vfreg-robot console: hold follow vf safe clutch present clear status quit\n");
     std::fflush(stdout);
-    s.run_until(cap, [&] {
-      while (const auto line = stdin_lines.next())
-        if (!console_command(robot, *line, std::cout, [&] { s.backend.relatch(); })) return true;
-      return stdin_lines.ended();
-    }, Scene::Pace::person);
+    s.run_until(
+        cap,
+        [&] {
+          while (const auto line = stdin_lines.next())
+            if (!console_command(robot, *line, std::cout, [&] { s.backend.relatch(); }))
+              return true;
+          return stdin_lines.ended();
+        },
+        Scene::Pace::person);
   } else {  // until the cap, or a fault
     s.run_until(cap > 0.0 ? cap : 5.0, [&] { return s.faulted(); });
   }

@@ -3,12 +3,14 @@
 // (or the a-priori model as version 0 when there is none yet), then watches for new versions
 // (reconnecting with backoff and resuming after the last one it saw, the robot running on the
 // fixture it has while the server is away); each version is built into a FixtureGeometry here and
-// published to the loops. Uploads of an exploration set run on another thread.
+// published to the loops. A version the data do not pin (fit check suspect) is not rendered: the
+// one in force stays (at the start, the a-priori model). Uploads run on another thread.
 
 #include <atomic>
 #include <mutex>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "config.hpp"
 #include "vfreg/client/fixture_link.hpp"
@@ -31,10 +33,13 @@ class ServerLink {
   Upload upload_state() const { return upload_.load(); }
   double update_seconds() const { return update_seconds_.load(); }
   int uploaded_version() const { return uploaded_version_.load(); }
-  // The uploaded version passed the fixture check and is (or was) the loops' fixture.
+  // The uploaded version passed the fit check and the fixture check and is (or was) the loops'
+  // fixture. Not when its fit check was suspect (upload_suspect()): the version in force stayed.
   bool upload_accepted() const { return upload_accepted_.load(); }
+  bool upload_suspect() const { return upload_suspect_.load(); }
   std::string upload_error() const;
-  bool upload_timed_out() const { return timed_out_.load(); }  // its deadline (update_timeout) passed
+  // Its deadline (update_timeout) passed.
+  bool upload_timed_out() const { return timed_out_.load(); }
 
   int versions_seen() const { return versions_seen_.load(); }  // published from the server
   int latest_version() const { return latest_.load(); }
@@ -42,12 +47,27 @@ class ServerLink {
   // The link gave up before it had a fixture (the model is gone, the server refused the call):
   // why, or empty while it has one or is still trying.
   std::string gave_up() const;
-  // Versions refused before use (FixtureGeometry::check): the previous one stayed in force.
+  // Versions refused before use (undecodable, or FixtureGeometry::check), each once: the previous
+  // one stayed in force.
   int fixtures_refused() const { return refused_.load(); }
+  // Versions not rendered because their fit check was suspect; each once, in the order seen.
+  struct Suspect {
+    int version = 0;
+    std::string reason;
+  };
+  int fixtures_suspect() const { return suspect_count_.load(); }
+  std::vector<Suspect> suspect_versions() const;
 
  private:
   // Checks and hands a version to the loops; true if it is (or already was) in force.
   bool publish(client::FixtureData&& f);
+  // Counts and logs a version that is not used, once per version (under publish_mutex_).
+  void refuse(int version, const std::string& why);
+  bool turned_down(int version) const;  // refused or suspect before (under publish_mutex_)
+  std::string in_force() const;         // "version N stays in force", for the logs
+  // The a-priori model as version 0, when the server has no version fit to render; false (after
+  // give_up) when there is none either.
+  bool start_on_model();
   void run();
   void give_up(const std::string& why);
 
@@ -55,14 +75,16 @@ class ServerLink {
   FixtureSlot& slot_;
   Placement placement_;
   client::FixtureLink link_;
-  std::atomic<bool> stop_{false}, lost_{false}, timed_out_{false}, upload_accepted_{false};
+  std::atomic<bool> stop_{false}, lost_{false}, timed_out_{false}, upload_accepted_{false},
+      upload_suspect_{false};
   std::thread watcher_, uploader_;
   std::atomic<Upload> upload_{Upload::none};
   std::atomic<double> update_seconds_{0.0};
   std::atomic<int> uploaded_version_{0}, versions_seen_{0}, latest_{-1}, disconnects_{0},
-      refused_{0};
-  int last_refused_ = -1;  // under publish_mutex_: each refused version is logged once
-  std::mutex publish_mutex_;  // the watch and the upload both publish
+      refused_{0}, suspect_count_{0};
+  std::vector<int> refused_versions_;  // under publish_mutex_: each is counted and logged once
+  std::vector<Suspect> suspect_;       // under publish_mutex_
+  mutable std::mutex publish_mutex_;   // the watch and the upload both publish
   mutable std::mutex error_mutex_;
   std::string upload_error_, gave_up_;
 };

@@ -51,6 +51,16 @@ json safe_stop_json(const SafeStopReport& r) {
           {"slave_holding", r.slave_holding}};
 }
 
+json fixture_json(RobotProcess& robot, const ServerLink* link) {
+  json suspect = json::array();
+  if (link)
+    for (const ServerLink::Suspect& v : link->suspect_versions())
+      suspect.push_back({{"version", v.version}, {"reason", v.reason}});
+  return {{"version_in_force", robot.status().fixture_version},  // -1: none
+          {"suspect", suspect},
+          {"refused", link ? link->fixtures_refused() : 0}};
+}
+
 json stats_json(RobotProcess& robot, Backend& backend, const ServerLink* link,
                 const SafeStopReport& stopped, const CycleCountsBefore& before,
                 const rt::ProcessGrants& granted) {
@@ -66,7 +76,9 @@ json stats_json(RobotProcess& robot, Backend& backend, const ServerLink* link,
           {"safe_stop", safe_stop_json(stopped)},
           {"behaviours_refused", robot.behaviours_refused()},
           {"fixtures_refused", link ? link->fixtures_refused() : 0},
-          {"allocations_in_cycles", hooks ? json(counts.allocations - before.allocations) : json(nullptr)},
+          {"fixtures_suspect", link ? link->fixtures_suspect() : 0},
+          {"allocations_in_cycles",
+           hooks ? json(counts.allocations - before.allocations) : json(nullptr)},
           {"locks_in_cycles", hooks ? json(counts.locks - before.locks) : json(nullptr)},
           {"fixture_swaps", robot.fixtures().swaps()},
           {"dropped_samples", robot.dropped_samples()},
