@@ -52,7 +52,8 @@ struct Run {
   double best_score = 0, runner_score = 0, runner_curve_mm = 0;  // hypotheses (none: 0)
   int hypotheses = 0;
   api::FitCheck check;
-  double est_rms = 0, est_p95 = 0, explored = 0;  // the curve's estimated error; share within reach
+  double est_rms = 0, est_p95 = 0, true_rms = 0;  // the curve's estimated and true error (RMS)
+  Eigen::VectorXd estimated, truth;               // per curve sample
   bool catastrophic() const { return covered_rms > 5.0 || eps_o > 3.0; }
 };
 
@@ -84,7 +85,12 @@ Run run(const phantom::Member& m, const fixture::AprioriModel& model, const Poin
   const auto t0 = std::chrono::steady_clock::now();
   const fixture::FixtureVersion v = fixture::update_fixture(model, scan, 1, uo);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  r.eps_o = fixture::curve_error(v.curve, m.curve_truth).rms;
+  const fixture::CurveError ce = fixture::curve_error(v.curve, m.curve_truth);
+  r.eps_o = ce.rms;
+  r.truth = ce.per_sample;
+  r.estimated = v.curve_confidence_mm;
+  r.true_rms = std::sqrt(ce.per_sample.squaredNorm() /
+                         static_cast<double>(std::max<Eigen::Index>(1, ce.per_sample.size())));
   r.covered_rms = covered_rms(m, model, v.points.points);
   r.check = v.fit_check;
   if (v.curve_confidence_mm.size() > 0) {
@@ -112,6 +118,13 @@ std::vector<GlobalStartMethod> parse_methods(const std::string& text) {
   return out;
 }
 
+struct Calibration {
+  bool held = false;
+  GlobalStartMethod method{};
+  double spearman_pooled = 0, spearman_median = 0, rms_ratio = 0;
+};
+std::vector<Calibration> calibration;
+
 void summary(const std::vector<Row>& rows, bool held,
              const std::vector<GlobalStartMethod>& methods) {
   double base_seconds = 0;
@@ -134,6 +147,23 @@ void summary(const std::vector<Row>& rows, bool held,
         ++good, false_alarms += x.check.suspect();
     }
     if (cov.empty()) return;
+    // The confidence's honesty over the half: Spearman over every curve sample pooled, the
+    // median of the members' own, and the pooled RMS of the estimates over that of the errors.
+    std::vector<double> est, tru, rho;
+    for (const Row& r : rows) {
+      const Run& x = r.runs.at(method);
+      if (r.held_out != held || x.estimated.size() != x.truth.size() || x.truth.size() == 0)
+        continue;
+      est.insert(est.end(), x.estimated.data(), x.estimated.data() + x.estimated.size());
+      tru.insert(tru.end(), x.truth.data(), x.truth.data() + x.truth.size());
+      rho.push_back(fixture::spearman(x.estimated, x.truth));
+    }
+    const Eigen::Map<const Eigen::VectorXd> e(est.data(), static_cast<Eigen::Index>(est.size())),
+        t(tru.data(), static_cast<Eigen::Index>(tru.size()));
+    calibration.push_back(
+        {held, method, est.empty() ? 0.0 : fixture::spearman(e, t),
+         rho.empty() ? 0.0 : perf::half_median(rho),
+         t.squaredNorm() > 0 ? std::sqrt(e.squaredNorm() / t.squaredNorm()) : 0.0});
     double total = 0;
     for (const double s : sec) total += s;
     std::printf(
@@ -345,6 +375,11 @@ int main(int argc, char** argv) {
       {"ransac_inlier", [&](double v) { g.ransac_inlier_mm = v; }},
       {"feature_poses", [&](double v) { g.feature_poses = static_cast<int>(v); }},
       {"check", [&](double v) { uo.fit_check.enabled = v != 0.0; }},
+      {"max_offset",
+       [&](double v) { g.max_offset_mm = v, uo.fit_check.hypotheses.max_offset_mm = v; }},
+      {"max_turn", [&](double v) { g.max_turn_deg = v, uo.fit_check.hypotheses.max_turn_deg = v; }},
+      {"extrapolation", [&](double v) { uo.confidence.extrapolation = v; }},
+      {"pose", [&](double v) { uo.confidence.pose = v; }},
       {"check_distinct", [&](double v) { uo.fit_check.distinct_mm = v; }},
       {"check_margin", [&](double v) { uo.fit_check.score_margin = v; }},
       {"check_ratio_score", [&](double v) { uo.fit_check.score_ratio = v; }},
@@ -432,6 +467,13 @@ int main(int argc, char** argv) {
       registration::to_string(methods.front()));
   summary(rows, false, methods);
   summary(rows, true, methods);
+  std::printf(
+      "\n| half | method | confidence: Spearman, samples pooled | median of the members' | "
+      "estimated RMS / true RMS, pooled |\n|---|---|---|---|---|\n");
+  for (const Calibration& c : calibration)
+    std::printf("| %s | %s | %.2f | %.2f | %.2f |\n", c.held ? "held out" : "tuning",
+                registration::to_string(c.method), c.spearman_pooled, c.spearman_median,
+                c.rms_ratio);
   if (blob > 0) blob_cases(blob, methods, g);
   if (rigid > 0) rigid_endings(rigid, first, kinds, methods, g);
   if (time5k > 0) time_5k(time5k, methods, uo);

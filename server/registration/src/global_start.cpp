@@ -70,6 +70,11 @@ void check(const PointSet& X, const PointSet& Y, const GlobalStartOptions& o) {
   at_least("score_points", o.score_points, 0);  // 0: all
   positive("distinct_mm", o.distinct_mm);
   at_least("keep", o.keep, 1);
+  if (!(o.max_offset_mm >= 0.0 && std::isfinite(o.max_offset_mm)))
+    bad("max_offset_mm must be finite and >= 0 (0: no bound), got " +
+        std::to_string(o.max_offset_mm));
+  if (!(o.max_turn_deg >= 0.0 && o.max_turn_deg <= 180.0))
+    bad("max_turn_deg must be in [0, 180] (0: no bound), got " + std::to_string(o.max_turn_deg));
   if (!(o.start_sigma_mm >= 0.0 && std::isfinite(o.start_sigma_mm)))
     bad("start_sigma_mm must be finite and >= 0 (0: as without a start), got " +
         std::to_string(o.start_sigma_mm));
@@ -96,7 +101,7 @@ std::vector<Vec3> farthest_points(const Points& p, int count) {
   return out;
 }
 
-// The rotation grid × the scan's centroid on each anchor.
+// The model's own pose, and the rotation grid × the scan's centroid on each anchor.
 std::vector<Similarity> grid_poses(const Points& X, const Points& Y, const GlobalStartOptions& o) {
   const double phi = std::numbers::phi;
   std::vector<Vec3> axes;  // an icosahedron's 12 vertices
@@ -110,7 +115,7 @@ std::vector<Similarity> grid_poses(const Points& X, const Points& Y, const Globa
   std::vector<Vec3> anchors = farthest_points(Y, o.anchors);
   anchors.insert(anchors.begin(), geometry::centroid(Y));
   const Vec3 cx = geometry::centroid(X);
-  std::vector<Similarity> out;
+  std::vector<Similarity> out{Similarity{}};  // the model's own pose, as without a start
   for (const geometry::Mat3& R : turns)
     for (const Vec3& a : anchors) {
       Similarity s;
@@ -153,6 +158,19 @@ std::vector<PoseHypothesis> distinct(std::vector<PoseHypothesis> h, const Points
     if (!twin) out.push_back(c);
   }
   return out;
+}
+
+// The hypotheses within the pose prior (max_offset_mm, max_turn_deg) about the model's centroid.
+std::vector<PoseHypothesis> within_prior(std::vector<PoseHypothesis> h, const Vec3& centroid,
+                                         const GlobalStartOptions& o) {
+  std::erase_if(h, [&](const PoseHypothesis& p) {
+    const double offset = (p.pose.apply(centroid) - centroid).norm();
+    const double cos_turn = std::clamp((p.pose.R.trace() - 1.0) / 2.0, -1.0, 1.0);
+    const double turn_deg = std::acos(cos_turn) * 180.0 / std::numbers::pi;
+    return (o.max_offset_mm > 0.0 && offset > o.max_offset_mm) ||
+           (o.max_turn_deg > 0.0 && turn_deg > o.max_turn_deg);
+  });
+  return h;
 }
 
 // Each start refined (in parallel over starts on tbb) and scored.
@@ -223,19 +241,24 @@ GlobalStart global_start(const PointSet& X, const PointSet& Y, const GlobalStart
           : detail::feature_poses(X.points, normals_of(X), Y.points, yn, o);
   gs.screened = static_cast<int>(starts.size());
   const Points probe = detail::even_rows(Y.points, 200);
+  const Vec3 centroid = geometry::centroid(Y.points);
   // Screening: a short CPD from each start on few points.
   std::vector<PoseHypothesis> screened =
-      distinct(refine_all(starts, detail::even_rows(X.points, o.screen_points),
-                          detail::even_rows(Y.points, o.screen_points),
-                          detail::even_rows(yn, o.screen_points), o.screen_iterations, scorer, o),
+      distinct(within_prior(refine_all(starts, detail::even_rows(X.points, o.screen_points),
+                                       detail::even_rows(Y.points, o.screen_points),
+                                       detail::even_rows(yn, o.screen_points), o.screen_iterations,
+                                       scorer, o),
+                            centroid, o),
                probe, o.distinct_mm, static_cast<std::size_t>(o.refined));
   // The best refined on more points, from where their screening ended.
   std::vector<Similarity> best;
   for (const PoseHypothesis& h : screened) best.push_back(h.pose);
   gs.hypotheses =
-      distinct(refine_all(best, detail::even_rows(X.points, o.refine_points),
-                          detail::even_rows(Y.points, o.refine_points),
-                          detail::even_rows(yn, o.refine_points), o.refine_iterations, scorer, o),
+      distinct(within_prior(refine_all(best, detail::even_rows(X.points, o.refine_points),
+                                       detail::even_rows(Y.points, o.refine_points),
+                                       detail::even_rows(yn, o.refine_points), o.refine_iterations,
+                                       scorer, o),
+                            centroid, o),
                probe, o.distinct_mm, static_cast<std::size_t>(o.keep));
   gs.seconds = detail::seconds_since(t0);
   return gs;

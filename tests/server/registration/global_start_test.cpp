@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -102,7 +103,7 @@ TEST(GlobalStart, HypothesesAreDistinctBestFirstAndBackendsAgree) {
   const GlobalStart tbb = global_start(f.scan, f.model, o);
   ASSERT_GE(tbb.hypotheses.size(), 2u);
   EXPECT_LE(tbb.hypotheses.size(), static_cast<std::size_t>(o.keep));
-  EXPECT_EQ(tbb.screened, (1 + 12 * o.rotation_rings) * (1 + o.anchors));
+  EXPECT_EQ(tbb.screened, 1 + (1 + 12 * o.rotation_rings) * (1 + o.anchors));
   for (std::size_t i = 1; i < tbb.hypotheses.size(); ++i)
     EXPECT_LE(tbb.hypotheses[i - 1].score, tbb.hypotheses[i].score);
   // The best is the truth's basin; the runner-up another (moves the model by more than
@@ -256,6 +257,8 @@ TEST(GlobalStart, RefusesBadInputWithAMessage) {
       {[](auto& o) { o.distinct_mm = -1.0; }, "distinct_mm must be finite and > 0"},
       {[](auto& o) { o.keep = 0; }, "keep must be >= 1, got 0"},
       {[](auto& o) { o.start_sigma_mm = -1.0; }, "start_sigma_mm must be finite and >= 0"},
+      {[](auto& o) { o.max_offset_mm = -1.0; }, "max_offset_mm must be finite and >= 0"},
+      {[](auto& o) { o.max_turn_deg = 200.0; }, "max_turn_deg must be in [0, 180]"},
       {[](auto& o) { o.method = static_cast<GlobalStartMethod>(7); },
        "method must be none, multistart or features"},
       {[](auto& o) { o.backend = static_cast<Backend>(7); }, "backend must be serial or tbb"},
@@ -272,9 +275,29 @@ TEST(GlobalStart, RefusesBadInputWithAMessage) {
   GlobalStartOptions all = multistart();  // 0 points: all of them
   all.screen_points = all.refine_points = all.score_points = 0;
   all.rotation_rings = all.anchors = 0;
-  EXPECT_EQ(global_start(f.scan, f.model, all).screened, 1);
+  EXPECT_EQ(global_start(f.scan, f.model, all).screened,
+            2);  // the model's own pose, and the grid's one
   EXPECT_THROW(parse_global_start("ransac"), std::invalid_argument);
   EXPECT_EQ(parse_global_start("features"), GlobalStartMethod::features);
+}
+
+// The pose prior: a bound on the centroid's offset drops every hypothesis beyond it; the truth's
+// (13 mm, 12°) stays within 20 mm and 20°, and none is left within 1 mm and 1°.
+TEST(GlobalStart, APosePriorDropsTheHypothesesBeyondIt) {
+  const Flank f;
+  GlobalStartOptions o = multistart();
+  o.max_offset_mm = 20.0, o.max_turn_deg = 20.0;
+  const GlobalStart bounded = global_start(f.scan, f.model, o);
+  ASSERT_FALSE(bounded.hypotheses.empty());
+  const geometry::Vec3 c = geometry::centroid(f.model.points);
+  for (const PoseHypothesis& h : bounded.hypotheses) {
+    EXPECT_LE((h.pose.apply(c) - c).norm(), 20.0);
+    EXPECT_LE(std::acos(std::clamp((h.pose.R.trace() - 1.0) / 2.0, -1.0, 1.0)),
+              20.0 * std::numbers::pi / 180.0);
+  }
+  EXPECT_LT(f.covered_rms(bounded.hypotheses[0].pose.apply(f.model.points)), 1.5);
+  o.max_offset_mm = 1.0, o.max_turn_deg = 1.0;
+  EXPECT_TRUE(global_start(f.scan, f.model, o).hypotheses.empty());
 }
 
 }  // namespace

@@ -60,6 +60,11 @@ struct GlobalStartOptions {
   // σ DReg's rigid stage starts from after a global start (mm): the hypothesis' basin, not the
   // sets' extent, from which the partial scan's pull would start over. 0: as without one.
   double start_sigma_mm = 3.0;
+  // A pose prior: hypotheses that move the model's centroid farther than max_offset_mm, or turn it
+  // by more than max_turn_deg, are dropped (how far the tissue can have moved since the model was
+  // registered; a look-alike flank 30–65 mm away otherwise wins on a partial scan). 0: no bound.
+  double max_offset_mm = 0.0;
+  double max_turn_deg = 0.0;
   Backend backend = Backend::tbb;  // hypotheses in parallel (tbb) or in turn (serial)
   unsigned seed = 1;
 };
