@@ -34,6 +34,10 @@ void check(const DeformableOptions& o) {
     bad("register_deformable: bend_beta_mm must be >= 0 (0: no bending stage)");
   if (o.bend_beta_mm > 0.0 && !(o.bend_lambda > 0.0 && std::isfinite(o.bend_lambda)))
     bad("register_deformable: bend_lambda must be > 0");
+  if (o.warm_pose && !(o.warm_pose->R.allFinite() && o.warm_pose->t.allFinite()))
+    bad("register_deformable: warm_pose must be finite");
+  if (o.warm_pose && !(o.warm_sigma_mm > 0.0 && std::isfinite(o.warm_sigma_mm)))
+    bad("register_deformable: warm_sigma_mm must be finite and > 0");
   if (!(o.bend_min_flatness >= 0.0 && o.bend_min_flatness <= 1.0))
     bad("register_deformable: bend_min_flatness must be in [0, 1]");
 }
@@ -114,14 +118,20 @@ DeformableStart deformable_start(const PointSet& X, const PointSet& Y, const Def
   RegistrationResult& aligned = start.aligned;  // the last pass so far
   RigidOptions ro = o.rigid;
   ro.backend = o.backend;
-  start.global = global_start(X, Y, o.global_start);
+  GlobalStartOptions so = o.global_start;
+  if (o.warm_pose) {  // the previous batch's pose, its basin's σ
+    start.global.hypotheses.push_back(score_pose(X, Y, *o.warm_pose, so));
+    so.start_sigma_mm = o.warm_sigma_mm;
+  } else {
+    start.global = global_start(X, Y, so);
+  }
   relay(o, start.done, ro.progress, "rigid");
   if (!start.global.hypotheses.empty() && Y.size() >= 3) {
     // From the best hypothesis, point-to-plane (RigidOptions::moving_normals): point-to-point
     // M-steps from it let the scan's edge pull the unexplored model along a flank by millimetres.
     ro.moving_normals = Y.has_normals() ? Y.normals : geometry::estimate_normals(Y.points);
   }
-  aligned = rigid_from_start(X.points, Y.points, ro, start.global, o.global_start);
+  aligned = rigid_from_start(X.points, Y.points, ro, start.global, so);
   const double reach =
       o.coverage_mm > 0.0 ? o.coverage_mm : o.coverage_sigmas * std::sqrt(aligned.stats.sigma2);
   if (reach > 0.0 && aligned.stats.termination != Termination::cancelled) {
@@ -138,7 +148,7 @@ DeformableStart deformable_start(const PointSet& X, const PointSet& Y, const Def
       second.transform = chain(aligned.transform, second.transform);
       aligned = std::move(second);
     } else {  // again from the start
-      aligned = rigid_from_start(X.points, Y.points, ro, start.global, o.global_start);
+      aligned = rigid_from_start(X.points, Y.points, ro, start.global, so);
     }
   }
   start.done.add_work(aligned.stats);

@@ -7,9 +7,11 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 #include <string>
 #include <vector>
 
+#include "flank.hpp"
 #include "vfreg/geometry/kdtree.hpp"
 #include "vfreg/geometry/polyline.hpp"
 #include "vfreg/geometry/primitives.hpp"
@@ -190,7 +192,8 @@ TEST(Deformable, BendingStageTakesTheBendWithThePoseNotATiltAndASlide) {
       double e = 0;
       int n = 0;
       for (Eigen::Index i = 0; i < c.rows(); i += 10, ++n)
-        e += std::pow(geometry::closest_point_on_polyline(m.curve_truth, c.row(i).transpose()).distance, 2);
+        e += std::pow(
+            geometry::closest_point_on_polyline(m.curve_truth, c.row(i).transpose()).distance, 2);
       return std::sqrt(e / n);
     };
     std::vector<std::string> stages;
@@ -205,7 +208,8 @@ TEST(Deformable, BendingStageTakesTheBendWithThePoseNotATiltAndASlide) {
     const auto bent = register_deformable(m.scan, m.model_points, o, start);
     EXPECT_EQ((std::vector<std::string>{"rigid", "rigid, weighted", "bend", "nonrigid"}), stages);
     EXPECT_EQ(bent.transform.kind(), "rigid+nonrigid+rigid+nonrigid");
-    EXPECT_LT((bent.transform.apply(m.model_points.points) - bent.moved).cwiseAbs().maxCoeff(), 1e-9);
+    EXPECT_LT((bent.transform.apply(m.model_points.points) - bent.moved).cwiseAbs().maxCoeff(),
+              1e-9);
     const DeformableOptions off;  // the default: no bending stage
     const DeformableStart rigid = deformable_start(m.scan, m.model_points, off);
     EXPECT_FALSE(rigid.bent);
@@ -233,8 +237,8 @@ TEST(Deformable, BendingStageTakesTheBendWithThePoseNotATiltAndASlide) {
 // A closed surface is no patch: its normals average to about 0, and DReg runs as without the
 // bending stage, to the bit.
 TEST(Deformable, NoBendingStageOnAClosedSurface) {
-  const geometry::PointSet ball = geometry::sample_surface(geometry::make_icosphere(20.0, 3),
-                                                           {.count = 600, .seed = 5});
+  const geometry::PointSet ball =
+      geometry::sample_surface(geometry::make_icosphere(20.0, 3), {.count = 600, .seed = 5});
   geometry::PointSet X = ball;
   X.normals.resize(0, 3);
   for (Eigen::Index m = 0; m < X.size(); ++m) {
@@ -272,8 +276,39 @@ TEST(Deformable, RejectsBadOptions) {
   off.bend_lambda = 0.0;  // not used without a bending stage
   off.bend_beta_mm = 0.0;
   EXPECT_NO_THROW(deformable_start(f.ph.exploration, f.Pa, off));
+
+  DeformableOptions warm;
+  warm.warm_pose = geometry::Similarity{};
+  warm.warm_sigma_mm = 0.0;
+  EXPECT_THROW(deformable_start(f.ph.exploration, f.Pa, warm), RegistrationError);
+  warm.warm_sigma_mm = 3.0;
+  warm.warm_pose->t.x() = std::nan("");
+  EXPECT_THROW(deformable_start(f.ph.exploration, f.Pa, warm), RegistrationError);
 }
 
+// A warm start (a previous batch's pose) puts the rigid stage in that pose's basin: on the blob's
+// flank, where DReg's cold rigid start settles 1.4 mm off, a warm start near the truth (2 mm, 2°
+// off) ends at it in fewer rigid iterations than the cold start takes; no global start runs.
+TEST(Deformable, AWarmStartBeginsInThePreviousPosesBasin) {
+  const Flank f;
+  DeformableOptions cold;
+  cold.bend_beta_mm = 0.0;
+  const DeformableStart c = deformable_start(f.scan, f.model, cold);
+  EXPECT_GT(f.covered_rms(c.aligned.moved), 1.0);
+  DeformableOptions warm = cold;
+  geometry::Similarity near = f.truth;
+  near.R = geometry::rotation_about({1.0, 0.0, 0.0}, 2.0 * std::numbers::pi / 180.0) * near.R;
+  near.t += geometry::Vec3(2.0, 0.0, 0.0);
+  warm.warm_pose = near;
+  warm.global_start.method = GlobalStartMethod::multistart;  // not run: the warm pose stands for it
+  const DeformableStart w = deformable_start(f.scan, f.model, warm);
+  EXPECT_LT(f.covered_rms(w.aligned.moved), 0.3);
+  ASSERT_EQ(w.global.hypotheses.size(), 1u);
+  EXPECT_LT((w.global.hypotheses[0].pose.t - near.t).norm(), 1e-12);
+  EXPECT_LT(w.done.iterations, c.done.iterations);
+  const RegistrationResult r = register_deformable(f.scan, f.model, warm, w);
+  EXPECT_LT(f.covered_rms(r.moved), 0.3);
+}
 
 // An undeformed member of the second family (seed 7: smooth lobes, patches over half the organ,
 // 14 % outliers, 0.44 mm noise): CPD's point-to-point rigid stage holds the scan's points to
@@ -299,7 +334,8 @@ TEST(Deformable, RefiningTheRigidStartToPlanesUndoesItsSlideOnUndeformedTissue) 
   const RegistrationResult refined = refine_rigid_start(m.scan, m.model_points, o, start);
   EXPECT_EQ(stages, std::vector<std::string>{"rigid, to planes"});
   EXPECT_EQ(refined.transform.kind(), "rigid+rigid");  // the start's pass, then this one
-  EXPECT_LT((refined.transform.apply(m.model_points.points) - refined.moved).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((refined.transform.apply(m.model_points.points) - refined.moved).cwiseAbs().maxCoeff(),
+            1e-9);
   EXPECT_GT(refined.stats.iterations, start.aligned.stats.iterations);  // the start's pass counted
   const double before = rms(start.aligned.moved), after = rms(refined.moved);
   std::printf("model points against the truth: start %.3f mm, refined %.3f mm\n", before, after);

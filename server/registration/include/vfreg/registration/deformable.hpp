@@ -8,6 +8,8 @@
 // shape cannot tell a bend from a tilt plus a slide along it, and a rigid fit of bent tissue takes
 // the tilt and the slide (docs/accuracy-investigation.md, "Phantom family, third part").
 
+#include <optional>
+
 #include "vfreg/geometry/types.hpp"
 #include "vfreg/registration/global_start.hpp"
 #include "vfreg/registration/options.hpp"
@@ -26,12 +28,17 @@ struct DeformableOptions {
   // Those 6 were the rigid mode ending point to plane; ending point to point (the default,
   // ModeOptions::rigid_ending) it fails none of the 12 without a start and 3 with multistart.
   GlobalStartOptions global_start;
-  RigidOptions rigid;        // the pre-alignment stage
-  double beta_mm = 20.0;     // width of the motion field's Gaussian, caller's units (mm)
-  double lambda = 10.0;      // smoothness weight of the motion field
-  double w = 0.1;            // outlier weight of the nonrigid stage
-  int max_iterations = 100;  // nonrigid iterations at most
-  double tolerance = 1e-6;   // nonrigid stop: relative change of the objective
+  // A warm start (issue 29: updates while scanning): the rigid stage starts from this pose
+  // (model → scan frame) at σ = warm_sigma_mm instead of searching, as from a global start's one
+  // hypothesis; a previous batch's result. No global start runs where it is set.
+  std::optional<geometry::Similarity> warm_pose;
+  double warm_sigma_mm = 3.0;  // mm, > 0
+  RigidOptions rigid;          // the pre-alignment stage
+  double beta_mm = 20.0;       // width of the motion field's Gaussian, caller's units (mm)
+  double lambda = 10.0;        // smoothness weight of the motion field
+  double w = 0.1;              // outlier weight of the nonrigid stage
+  int max_iterations = 100;    // nonrigid iterations at most
+  double tolerance = 1e-6;     // nonrigid stop: relative change of the objective
   double regularization_sigma_mm = 4.0;  // the field's stiffness as if σ were at least this
   // Model points with no data within `coverage_sigmas` × the first rigid alignment's σ (or within
   // coverage_mm, when > 0) are unexplored: their mixing weight drops to `unexplored_weight`, so
