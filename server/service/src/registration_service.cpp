@@ -31,7 +31,8 @@ grpc::Status RegistrationService::Register(grpc::ServerContext* context,
     };
     state->result = registration::register_by_mode(state->in.fixed, state->in.moving, o);
   };
-  const grpc::Status status = run_streamed(scheduler_, context, writer, call, work,
+  const grpc::Status status =
+      run_streamed(scheduler_, context, writer, call, work,
                    {.plain = registration::to_string(state->in.options.mode),
                     .field_beta_mm = state->in.options.beta_mm},
                    &queued);
