@@ -17,10 +17,15 @@ namespace vfreg::registration {
 struct FitCheckOptions {
   bool enabled = true;  // false: results stay unchecked
   // The candidates where the registration made none of its own (its global start off): a
-  // multistart for the check alone, as global_start makes it.
+  // multistart for the check alone, as global_start makes it, within a pose prior of 35 mm and
+  // 45° (the families' offsets are drawn up to 20 mm and 30°): without it a look-alike flank
+  // 30 mm away made a good version suspect and its estimate 20× its error (perf/RESULTS.md,
+  // "Fit check").
   GlobalStartOptions hypotheses = [] {
     GlobalStartOptions o;
     o.method = GlobalStartMethod::multistart;
+    o.max_offset_mm = 35.0;
+    o.max_turn_deg = 45.0;
     return o;
   }();
   double inlier_mm = 3.0;  // a scan point farther than this from a surface is an outlier (mm)
