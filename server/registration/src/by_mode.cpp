@@ -11,24 +11,19 @@
 namespace vfreg::registration {
 namespace {
 
-// The fit check of `r` (T(Y) ≈ X), its rigid part (the whole of a rigid or affine result)
-// against `start`'s hypotheses or the check's own, a subset of the model standing for the curve.
-void check_result(const PointSet& X, const PointSet& Y, const GlobalStart& start, bool rigid_part,
+// The fit check of `r` (T(Y) ≈ X) against `start`'s hypotheses or the check's own, a subset of
+// the model standing for the curve.
+void check_result(const PointSet& X, const PointSet& Y, const GlobalStart& start,
                   const FitCheckOptions& o, RegistrationResult& r) {
-  if (!o.enabled || X.size() < 10 || Y.size() < 10 ||
-      r.stats.termination == Termination::cancelled || r.moved.rows() != Y.size())
+  if (!o.enabled || r.stats.termination == Termination::cancelled || r.moved.rows() != Y.size())
     return;
-  const Points answer_normals = geometry::estimate_normals(r.moved);
-  const geometry::Similarity pose = leading_rigid(r.transform);
-  const Points rigid = rigid_part ? pose.apply(Y.points) : r.moved;
-  const Points rigid_normals = rigid_part ? geometry::estimate_normals(rigid) : answer_normals;
+  const Points answer_normals =
+      r.moved.rows() >= 3 ? geometry::estimate_normals(r.moved) : Points::Zero(r.moved.rows(), 3);
   const Points probe = detail::even_rows(Y.points, 200);
-  const Points rigid_probe = rigid_part ? pose.apply(probe) : detail::even_rows(r.moved, 200);
   FitCheckInput in;
   in.scan = &X, in.model = &Y;
   in.answer = &r.moved, in.answer_normals = &answer_normals;
-  in.rigid = &rigid, in.rigid_normals = &rigid_normals;
-  in.probe = &probe, in.rigid_probe = &rigid_probe;
+  in.probe = &probe;
   in.hypotheses = &start;
   const long long t0 = detail::now_ns();
   r.fit_check = check_fit(in, o);
@@ -65,7 +60,7 @@ RegistrationResult register_by_mode(const PointSet& X, const PointSet& Y, const 
     o.global_start = a.global_start;
     const DeformableStart start = deformable_start(X, Y, o);
     RegistrationResult r = register_deformable(X, Y, o, start);
-    check_result(X, Y, start.global, true, a.fit_check, r);
+    check_result(X, Y, start.global, a.fit_check, r);
     return r;
   }
   CommonOptions c;
@@ -79,13 +74,13 @@ RegistrationResult register_by_mode(const PointSet& X, const PointSet& Y, const 
     const GlobalStart start = global_start(X, Y, a.global_start);
     RegistrationResult r = rigid_from_start(X.points, Y.points, o, start, a.global_start);
     r.stats.seconds_total += start.seconds;
-    check_result(X, Y, start, false, a.fit_check, r);
+    check_result(X, Y, start, a.fit_check, r);
     return r;
   }
   AffineOptions o;
   static_cast<CommonOptions&>(o) = c;
   RegistrationResult r = register_affine(X.points, Y.points, o);
-  check_result(X, Y, GlobalStart{}, false, a.fit_check, r);
+  check_result(X, Y, GlobalStart{}, a.fit_check, r);
   return r;
 }
 

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <variant>
 
+#include "feature_ransac.hpp"
 #include "surface_score.hpp"
 #include "vfreg/geometry/normals.hpp"
 #include "vfreg/registration/errors.hpp"
@@ -47,22 +48,24 @@ std::string fixed(double v, int digits) {
 }
 
 void check_input(const FitCheckInput& in) {
-  if (!in.scan || !in.model || !in.answer || !in.answer_normals || !in.rigid || !in.rigid_normals ||
-      !in.probe || !in.rigid_probe)
+  if (!in.scan || !in.model || !in.answer || !in.answer_normals || !in.probe)
     bad("every input but the hypotheses is needed");
-  if (in.scan->size() < 10 || in.model->size() < 10)
-    bad("a scan and a model of at least 10 points each, got " + std::to_string(in.scan->size()) +
-        " and " + std::to_string(in.model->size()));
   const Eigen::Index m = in.model->size();
   for (const auto& [p, name] :
-       {std::pair{in.answer, "answer"}, std::pair{in.answer_normals, "answer_normals"},
-        std::pair{in.rigid, "rigid"}, std::pair{in.rigid_normals, "rigid_normals"}})
+       {std::pair{in.answer, "answer"}, std::pair{in.answer_normals, "answer_normals"}})
     if (p->rows() != m || p->cols() != 3)
       bad(std::string(name) + " has " + std::to_string(p->rows()) + " rows for a model of " +
           std::to_string(m));
-  if (in.probe->rows() != in.rigid_probe->rows() || in.probe->rows() == 0)
-    bad("probe and rigid_probe of the same (non-zero) size, got " +
-        std::to_string(in.probe->rows()) + " and " + std::to_string(in.rigid_probe->rows()));
+  if (in.probe->rows() == 0) bad("an empty probe");
+  for (const auto& [p, name] :
+       {std::pair{&in.scan->points, "scan"}, std::pair{&in.model->points, "model"},
+        std::pair{in.answer, "answer"}, std::pair{in.answer_normals, "answer_normals"},
+        std::pair{in.probe, "probe"}})
+    for (Eigen::Index i = 0; i < p->rows(); ++i)
+      if (!p->row(i).allFinite())
+        bad(std::string(name) + " has a NaN or infinite value at row " + std::to_string(i));
+  if (in.model->has_normals() && (in.model->normals.rows() != m || !in.model->normals.allFinite()))
+    bad("the model's normals are not one finite normal per point");
 }
 
 }  // namespace
@@ -77,11 +80,17 @@ Similarity leading_rigid(const Transform& t) {
   return s;
 }
 
-api::FitCheck check_fit(const FitCheckInput& in, const FitCheckOptions& o,
-                        PoseHypothesis* runner_out) {
+api::FitCheck check_fit(const FitCheckInput& in, const FitCheckOptions& o, FitCheckDetail* out) {
   check_input(in);
   api::FitCheck f;
   if (!o.enabled) return f;
+  if (in.scan->size() < 10 || in.model->size() < 10) {
+    f.verdict = api::FitVerdict::suspect;
+    f.reason = "too few points to judge the fit: " + std::to_string(in.scan->size()) +
+               " in the scan and " + std::to_string(in.model->size()) +
+               " in the model (at least 10 each)";
+    return f;
+  }
   const Points xs = detail::even_rows(in.scan->points, o.hypotheses.score_points);
   const PoseHypothesis answer =
       detail::SurfaceScore(*in.answer, *in.answer_normals, xs, o.inlier_mm).score(Similarity{});
@@ -89,8 +98,8 @@ api::FitCheck check_fit(const FitCheckInput& in, const FitCheckOptions& o,
   f.inlier_fraction = answer.inlier_fraction;
   f.roughness_mm = roughness(in.scan->points);
 
-  // The candidates, all scored here under one scorer (the registration's own were scored on
-  // its subsets), against the answer's rigid part.
+  // The candidates within the prior, all scored here under one scorer on the model's own normals
+  // (the registration's own were scored on its subsets), against the answer's rigid part.
   GlobalStart made;
   const GlobalStart* gs = in.hypotheses;
   if (!gs || gs->hypotheses.empty()) {
@@ -99,30 +108,41 @@ api::FitCheck check_fit(const FitCheckInput& in, const FitCheckOptions& o,
     made = global_start(*in.scan, *in.model, ho);
     gs = &made;
   }
+  const std::vector<PoseHypothesis> candidates =
+      within_prior(gs->hypotheses, geometry::centroid(in.model->points), o.hypotheses);
   const Points yn =
       in.model->has_normals() ? in.model->normals : geometry::estimate_normals(in.model->points);
-  const detail::SurfaceScore model_scorer(in.model->points, yn, xs, o.inlier_mm);
-  const double rigid_score =
-      detail::SurfaceScore(*in.rigid, *in.rigid_normals, xs, o.inlier_mm).score(Similarity{}).score;
-  PoseHypothesis runner;
-  for (const PoseHypothesis& h : gs->hypotheses) {
-    const double shift = rms_apart(h.pose.apply(*in.probe), *in.rigid_probe);
+  const detail::SurfaceScore scorer(in.model->points, yn, xs, o.inlier_mm);
+  FitCheckDetail d;
+  d.rigid_part = detail::kabsch(in.model->points, *in.answer);
+  const double rigid_score = scorer.score(d.rigid_part).score;
+  const Points rigid_probe = d.rigid_part.apply(*in.probe);
+  const double margin = std::max(o.score_margin, o.score_ratio * rigid_score);
+  bool have_runner = false;
+  std::vector<Similarity> credible;
+  for (const PoseHypothesis& h : candidates) {
+    const double shift = rms_apart(h.pose.apply(*in.probe), rigid_probe);
     if (!(shift > o.distinct_mm)) continue;
-    const PoseHypothesis scored = model_scorer.score(h.pose);
-    if (!f.runner_up.exists() || scored.score < runner.score) {
-      runner = scored;
+    const PoseHypothesis scored = scorer.score(h.pose);
+    if (scored.score - rigid_score < margin)
+      credible.push_back(h.pose.compose(d.rigid_part.inverse()));
+    if (!have_runner || scored.score < d.runner_up.score) {
+      have_runner = true;
+      d.runner_up = scored;
       f.runner_up = {scored.score - rigid_score, shift};
     }
   }
-  if (runner_out) *runner_out = runner;
 
   std::string why;
   auto add = [&why](const std::string& s) { why += (why.empty() ? "" : "; ") + s; };
-  if (f.runner_up.exists() &&
-      f.runner_up.score_gap < std::max(o.score_margin, o.score_ratio * rigid_score)) {
+  if (!credible.empty()) {
     add(std::string("a pose that moves the curve ") + fixed(f.runner_up.curve_shift_mm, 1) +
         " mm explains the scan " + (f.runner_up.score_gap < 0.0 ? "better" : "nearly as well") +
-        " (score " + fixed(runner.score, 3) + " against " + fixed(rigid_score, 3) + ")");
+        " (score " + fixed(d.runner_up.score, 3) + " against " + fixed(rigid_score, 3) + ")" +
+        (credible.size() > 1
+             ? ", and " + std::to_string(credible.size() - 1) + " more within the margin"
+             : ""));
+    d.alternatives = std::move(credible);
   }
   if (f.inlier_fraction < o.min_inlier_fraction) {
     add("only " + fixed(100.0 * f.inlier_fraction, 0) + " % of the scan lies within " +
@@ -137,6 +157,7 @@ api::FitCheck check_fit(const FitCheckInput& in, const FitCheckOptions& o,
   }
   f.verdict = why.empty() ? api::FitVerdict::ok : api::FitVerdict::suspect;
   f.reason = why;
+  if (out) *out = std::move(d);
   return f;
 }
 

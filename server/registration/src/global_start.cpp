@@ -160,19 +160,6 @@ std::vector<PoseHypothesis> distinct(std::vector<PoseHypothesis> h, const Points
   return out;
 }
 
-// The hypotheses within the pose prior (max_offset_mm, max_turn_deg) about the model's centroid.
-std::vector<PoseHypothesis> within_prior(std::vector<PoseHypothesis> h, const Vec3& centroid,
-                                         const GlobalStartOptions& o) {
-  std::erase_if(h, [&](const PoseHypothesis& p) {
-    const double offset = (p.pose.apply(centroid) - centroid).norm();
-    const double cos_turn = std::clamp((p.pose.R.trace() - 1.0) / 2.0, -1.0, 1.0);
-    const double turn_deg = std::acos(cos_turn) * 180.0 / std::numbers::pi;
-    return (o.max_offset_mm > 0.0 && offset > o.max_offset_mm) ||
-           (o.max_turn_deg > 0.0 && turn_deg > o.max_turn_deg);
-  });
-  return h;
-}
-
 // Each start refined (in parallel over starts on tbb) and scored.
 std::vector<PoseHypothesis> refine_all(const std::vector<Similarity>& starts, const Points& xs,
                                        const Points& ys, const Points& yn, int iterations,
@@ -190,6 +177,18 @@ std::vector<PoseHypothesis> refine_all(const std::vector<Similarity>& starts, co
 }
 
 }  // namespace
+
+std::vector<PoseHypothesis> within_prior(std::vector<PoseHypothesis> h, const Vec3& centroid,
+                                         const GlobalStartOptions& o) {
+  std::erase_if(h, [&](const PoseHypothesis& p) {
+    const double offset = (p.pose.apply(centroid) - centroid).norm();
+    const double cos_turn = std::clamp((p.pose.R.trace() - 1.0) / 2.0, -1.0, 1.0);
+    const double turn_deg = std::acos(cos_turn) * 180.0 / std::numbers::pi;
+    return (o.max_offset_mm > 0.0 && offset > o.max_offset_mm) ||
+           (o.max_turn_deg > 0.0 && turn_deg > o.max_turn_deg);
+  });
+  return h;
+}
 
 const char* to_string(GlobalStartMethod m) {
   return m == GlobalStartMethod::none         ? "none"

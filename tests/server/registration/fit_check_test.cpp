@@ -78,34 +78,41 @@ TEST(FitCheck, APatchOfAPlaneIsAmbiguous) {
 
 // The check's inputs for the flank, the model placed by `pose` as the answer.
 struct Placed {
-  Points answer, normals, probe, rigid_probe;
+  Points answer, normals, probe;
   FitCheckInput in;
   Placed(const Flank& f, const geometry::Similarity& pose, const GlobalStart* hypotheses) {
     answer = pose.apply(f.model.points);
     normals = f.model.normals * pose.R.transpose();
     probe = f.model.points.topRows(200);
-    rigid_probe = answer.topRows(200);
-    in = {&f.scan,  &f.model, &answer,      &normals,  &answer,
-          &normals, &probe,   &rigid_probe, hypotheses};
+    in = {&f.scan, &f.model, &answer, &normals, &probe, hypotheses};
   }
 };
 
+GlobalStart of(std::initializer_list<geometry::Similarity> poses) {
+  GlobalStart g;
+  for (const geometry::Similarity& p : poses) g.hypotheses.push_back(PoseHypothesis{p});
+  return g;
+}
+
 TEST(FitCheck, AnAnswerOffTheScanExplainsItBadly) {
   const Flank f;
-  GlobalStart truth_only;
-  truth_only.hypotheses.push_back(PoseHypothesis{f.truth});
+  const GlobalStart truth_only = of({f.truth});
   geometry::Similarity off = f.truth;
   off.t += geometry::Vec3(0.0, 0.0, 60.0);  // 60 mm above the flank, twice the blob's height
   const Placed p(f, off, &truth_only);
-  PoseHypothesis runner;
-  const api::FitCheck c = check_fit(p.in, {}, &runner);
+  FitCheckDetail d;
+  const api::FitCheck c = check_fit(p.in, {}, &d);
   EXPECT_EQ(c.verdict, api::FitVerdict::suspect);
   EXPECT_LT(c.inlier_fraction, 0.1);
   EXPECT_NE(c.reason.find("of the scan lies within"), std::string::npos) << c.reason;
   ASSERT_TRUE(c.runner_up.exists());
   EXPECT_NEAR(c.runner_up.curve_shift_mm, 60.0, 1e-6);
   EXPECT_LT(c.runner_up.score_gap, -0.5);
-  EXPECT_LT((runner.pose.t - f.truth.t).norm(), 1e-12);
+  EXPECT_LT((d.runner_up.pose.t - f.truth.t).norm(), 1e-12);
+  EXPECT_LT((d.rigid_part.t - off.t).norm(), 1e-6);  // the answer's rigid part: `off` itself
+  // The truth explains the scan better: the one credible alternative, as a motion of the answer.
+  ASSERT_EQ(d.alternatives.size(), 1u);
+  EXPECT_LT((d.alternatives[0].apply(p.answer) - f.covered_truth).cwiseAbs().maxCoeff(), 1e-6);
 
   const Placed at_truth(f, f.truth, &truth_only);  // the only hypothesis is the answer itself
   const api::FitCheck good = check_fit(at_truth.in);
@@ -113,23 +120,55 @@ TEST(FitCheck, AnAnswerOffTheScanExplainsItBadly) {
   EXPECT_FALSE(good.runner_up.exists());  // none distinct from the answer
 }
 
-TEST(FitCheck, BadInputIsRefusedAndADisabledCheckLeavesItUnchecked) {
+// The registration's own hypotheses pass through the check's pose prior like its own: a
+// look-alike 100 mm away is no runner-up within 35 mm; without the prior it is.
+TEST(FitCheck, TheRegistrationsOwnHypothesesMeetThePosePrior) {
   const Flank f;
-  GlobalStart none;
-  Placed p(f, f.truth, &none);
+  geometry::Similarity far = f.truth, near = f.truth;
+  far.t += geometry::Vec3(100.0, 0.0, 0.0);
+  near.t += geometry::Vec3(0.0, 0.0, 8.0);
+  const GlobalStart hyps = of({f.truth, far, near});
+  const Placed p(f, f.truth, &hyps);
+  FitCheckOptions o;
+  o.hypotheses.max_offset_mm = 35.0;
+  FitCheckDetail d;
+  const api::FitCheck bounded = check_fit(p.in, o, &d);
+  ASSERT_TRUE(bounded.runner_up.exists());
+  EXPECT_LT((d.runner_up.pose.t - near.t).norm(), 1e-12);  // `far` lies beyond 35 mm
+  o.hypotheses.max_offset_mm = 0.0;
+  EXPECT_EQ(check_fit(p.in, o).runner_up.exists(), true);
+}
+
+TEST(FitCheck, TooFewPointsAreSuspectAndBadInputIsRefused) {
+  const Flank f;
+  const GlobalStart none;
+  const Placed p(f, f.truth, &none);
   const Points short_answer = p.answer.topRows(50);
   FitCheckInput bad = p.in;
   bad.answer = &short_answer;
   EXPECT_THROW(check_fit(bad), RegistrationError);
+  const Points empty(0, 3);
   bad = p.in;
-  bad.rigid_probe = &short_answer;  // 50 rows against the probe's 200
+  bad.probe = &empty;
+  EXPECT_THROW(check_fit(bad), RegistrationError);
+  Points nan_probe = p.probe;
+  nan_probe(3, 1) = std::nan("");
+  bad = p.in;
+  bad.probe = &nan_probe;
+  EXPECT_THROW(check_fit(bad), RegistrationError);
+  Points nan_answer = p.answer;
+  nan_answer(7, 2) = HUGE_VAL;
+  bad = p.in;
+  bad.answer = &nan_answer;
+  EXPECT_THROW(check_fit(bad), RegistrationError);
+  bad.scan = nullptr;
   EXPECT_THROW(check_fit(bad), RegistrationError);
   const PointSet few{f.scan.points.topRows(5), {}};
   bad = p.in;
   bad.scan = &few;
-  EXPECT_THROW(check_fit(bad), RegistrationError);
-  bad.scan = nullptr;
-  EXPECT_THROW(check_fit(bad), RegistrationError);
+  const api::FitCheck c = check_fit(bad);
+  EXPECT_EQ(c.verdict, api::FitVerdict::suspect);
+  EXPECT_NE(c.reason.find("too few points"), std::string::npos) << c.reason;
   FitCheckOptions off;
   off.enabled = false;
   EXPECT_EQ(check_fit(p.in, off).verdict, api::FitVerdict::unchecked);
@@ -137,6 +176,24 @@ TEST(FitCheck, BadInputIsRefusedAndADisabledCheckLeavesItUnchecked) {
   ModeOptions o = rigid_mode(GlobalStartMethod::none);
   o.fit_check.enabled = false;
   EXPECT_EQ(register_by_mode(f.scan, f.model, o).fit_check.verdict, api::FitVerdict::unchecked);
+  // Register's smallest sets (4 points) come out suspect, never unchecked.
+  const PointSet four{f.scan.points.topRows(4), {}};
+  EXPECT_EQ(register_by_mode(four, f.model, rigid_mode(GlobalStartMethod::none)).fit_check.verdict,
+            api::FitVerdict::suspect);
+}
+
+// The nonrigid and affine modes are checked as the rigid one is.
+TEST(FitCheck, EveryModeIsChecked) {
+  const Flank f;
+  for (const Mode mode : {Mode::nonrigid, Mode::affine}) {
+    ModeOptions o;
+    o.mode = mode;
+    const RegistrationResult r = register_by_mode(f.scan, f.model, o);
+    EXPECT_NE(r.fit_check.verdict, api::FitVerdict::unchecked) << to_string(mode);
+    EXPECT_TRUE(std::isfinite(r.fit_check.residual_mm) &&
+                std::isfinite(r.fit_check.inlier_fraction));
+    EXPECT_GT(r.fit_check.inlier_fraction, 0.5) << to_string(mode);
+  }
 }
 
 TEST(FitCheck, LeadingRigidComposesTheRigidStagesBeforeAnyOther) {

@@ -30,14 +30,19 @@ struct ModeOptions : api::RegistrationOptions {
   // measured against each other (perf/global_start).
   RigidEnding rigid_ending = RigidEnding::point_to_point;
   // The result's fit check (fit_check.hpp), the model's shift standing for the curve's: every
-  // mode, on sets of at least 10 points each (smaller ones stay unchecked).
-  FitCheckOptions fit_check;
+  // mode (sets under 10 points are suspect). No pose prior: a registration between arbitrary
+  // frames may move the model anywhere (the fixture update's prior is the tissue's motion).
+  FitCheckOptions fit_check = [] {
+    FitCheckOptions o;
+    o.hypotheses.max_offset_mm = o.hypotheses.max_turn_deg = 0.0;
+    return o;
+  }();
 };
 
 // Throws RegistrationError(invalid_input) naming the first option out of range, before any work.
 void check(const ModeOptions& options);
 
-// The result carries its fit check (unchecked for a cancelled run or sets under 10 points).
+// The result carries its fit check (unchecked for a cancelled run).
 RegistrationResult register_by_mode(const PointSet& X, const PointSet& Y,
                                     const ModeOptions& options);
 

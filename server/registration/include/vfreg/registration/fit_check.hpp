@@ -45,28 +45,36 @@ struct FitCheckOptions {
   double suspect_confidence_mm = 1.0;
 };
 
-// What the check compares. `answer` and `answer_normals`: the model as the result moved it (its
-// surface for the residual). `rigid` and `rigid_normals`: the model as the result's rigid part
-// alone put it (the answer itself for a rigid result), compared with the hypotheses. `probe`
-// (model frame) and `rigid_probe` (where the rigid part put it): the points whose shift
-// measures how far a hypothesis moves the answer: the VF curve, or a subset of the model.
+// What the check compares. `answer`: the model as the result moved it (T(Y), one row per model
+// point) with `answer_normals`: its surface, for the residual. The answer's rigid part is the
+// rigid motion closest to it in least squares (Kabsch, over every model point: the leading rigid
+// stages of a DReg result miss the nonrigid stage's own rigid part and a bending stage's
+// tilt), scored like the hypotheses, on the model's own normals. `probe` (model frame): the
+// points whose RMS shift measures how far a hypothesis moves the answer: the VF curve, or a
+// subset of the model.
 struct FitCheckInput {
   const PointSet* scan = nullptr;   // X
   const PointSet* model = nullptr;  // Y, model frame
   const Points* answer = nullptr;
   const Points* answer_normals = nullptr;
-  const Points* rigid = nullptr;
-  const Points* rigid_normals = nullptr;
   const Points* probe = nullptr;
-  const Points* rigid_probe = nullptr;
   const GlobalStart* hypotheses = nullptr;  // the registration's own, or null (made here)
 };
 
-// The check, and the hypothesis that came closest (its pose) through `runner_up` when not null.
-// Throws RegistrationError for inputs of mismatched sizes, or a scan or model of fewer than 10
-// points (too few to judge: the caller leaves the result unchecked).
+// What else the check found: the answer's rigid part and, for a suspect verdict on the runner-up
+// ground, the credible alternatives as motions of the answer (A ∘ answer ≈ the hypothesis: apply
+// them to anything the answer moved to see where the alternative would put it). Empty where the
+// verdict is ok or suspect on residual and inliers alone.
+struct FitCheckDetail {
+  geometry::Similarity rigid_part;
+  PoseHypothesis runner_up;                        // its pose and score, where it exists
+  std::vector<geometry::Similarity> alternatives;  // every distinct hypothesis within the margin
+};
+
+// The check. A scan or model of fewer than 10 points is suspect (too few to judge). Throws
+// RegistrationError for missing inputs, mismatched sizes or NaN/Inf in any of them.
 api::FitCheck check_fit(const FitCheckInput& in, const FitCheckOptions& options = {},
-                        PoseHypothesis* runner_up = nullptr);
+                        FitCheckDetail* out = nullptr);
 
 // The rigid part a transform begins with: its leading rigid stages composed (identity if none).
 geometry::Similarity leading_rigid(const Transform& transform);

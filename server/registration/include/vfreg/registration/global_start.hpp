@@ -97,6 +97,12 @@ RegistrationResult rigid_from_start(const Points& X, const Points& Y, RigidOptio
                                     const GlobalStart& start,
                                     const GlobalStartOptions& start_options);
 
+// The hypotheses within `options`' pose prior (max_offset_mm, max_turn_deg; 0: no bound) about
+// `centroid` (the model's): those moving it farther or turning it more are dropped.
+std::vector<PoseHypothesis> within_prior(std::vector<PoseHypothesis> hypotheses,
+                                         const geometry::Vec3& centroid,
+                                         const GlobalStartOptions& options);
+
 // The score of one pose (the hypotheses' measure), for the fit check and tests.
 PoseHypothesis score_pose(const PointSet& X, const PointSet& Y, const geometry::Similarity& pose,
                           const GlobalStartOptions& options = {});
