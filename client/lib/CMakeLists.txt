@@ -12,6 +12,7 @@ target_link_libraries(vfreg_client_channel PUBLIC vfreg::proto gRPC::grpc++ PRIV
 add_library(vfreg_fixture_link src/fixture_link.cpp src/fixture_decode.cpp)
 add_library(vfreg::fixture_link ALIAS vfreg_fixture_link)
 target_link_libraries(vfreg_fixture_link PUBLIC vfreg::client_channel vfreg::api vfreg::geometry
+                                         vfreg::wire_geometry  # UndecodableVersion is a WireError
                                          PRIVATE vfreg::wire vfreg::warnings)
 
 add_library(vfreg_client src/client.cpp)

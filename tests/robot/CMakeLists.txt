@@ -25,7 +25,8 @@ add_dependencies(robot_process_test vfreg-robot vfreg-server)
 if(VFREG_CYCLE_HOOKS)
   target_link_libraries(robot_rt_test PRIVATE vfreg::robot_rt_hooks)
 endif()
-vfreg_add_test(robot_server_link_test SOURCES server_link_test.cpp
+vfreg_add_test(robot_server_link_test
+               SOURCES server_link_test.cpp server_link_scripted_test.cpp turned_down_test.cpp
                LIBS vfreg_robot_app vfreg::client vfreg::phantom vfreg_test_support LABELS robot)
 target_compile_definitions(robot_server_link_test PRIVATE VFREG_SERVER="$<TARGET_FILE:vfreg-server>")
 add_dependencies(robot_server_link_test vfreg-server)

@@ -4,6 +4,7 @@
 
 #include "fixture_decode.hpp"
 #include "grpc/health/v1/health.grpc.pb.h"
+#include "vfreg/client/undecodable_version.hpp"
 #include "vfreg/v1/fixtures.grpc.pb.h"
 #include "vfreg/wire/geometry.hpp"
 
@@ -56,7 +57,11 @@ FixtureData FixtureLink::get_fixture(const std::string& name, int version) {
   impl_->channel.unary("GetFixture", true, [&](grpc::ClientContext& c) {
     return impl_->fixtures->GetFixture(&c, req, &res);
   });
-  return decode_fixture_data(res);
+  try {
+    return decode_fixture_data(res);
+  } catch (const wire::WireError& e) {  // which version, as the watch's on_bad_version says
+    throw UndecodableVersion(res.version(), e.what());
+  }
 }
 
 FixtureData FixtureLink::update_fixture(const std::string& name, const geometry::PointSet& scan,

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "config.hpp"
+#include "vfreg/client/undecodable_version.hpp"
 
 namespace vfreg::robot::app {
 
@@ -44,15 +45,20 @@ bool ServerLink::wait_healthy(double timeout_s) {
 bool ServerLink::publish(client::FixtureData&& f) {
   std::lock_guard<std::mutex> lock(publish_mutex_);
   const int version = f.version;
-  // Seen already (the watch and the upload both bring it): counted and logged the first time.
-  if (version != 0 && turned_down(version)) return false;
+  // The watch and the upload both bring a version: in force already, or turned down already
+  // (counted and logged the first time).
+  if (version != 0 && version == latest_.load()) return true;
+  if (version != 0 && turned_down_.contains(version)) return false;
   // A registration the data do not pin is not rendered as a firm fixture (issue 33).
   if (f.fit_check.suspect()) {
-    const std::string reason = f.fit_check.reason.empty() ? "no reason given" : f.fit_check.reason;
-    suspect_.push_back({version, reason});
-    suspect_count_.fetch_add(1);
-    spdlog::error("fixture version {} of '{}' is suspect ({}): not rendered; {}", version, c_.model,
-                  reason, in_force());
+    const std::string reason =
+        cap_reason(f.fit_check.reason.empty() ? "no reason given" : f.fit_check.reason,
+                   TurnedDown::kReasonBytes);
+    if (turned_down_.suspect(version, reason)) {
+      suspect_count_.fetch_add(1);
+      spdlog::error("fixture version {} of '{}' is suspect ({}): not rendered; {}", version,
+                    c_.model, reason, in_force());
+    }
     return false;
   }
   if (version != 0 && version <= latest_.load()) return true;
@@ -80,19 +86,14 @@ bool ServerLink::publish(client::FixtureData&& f) {
 }
 
 void ServerLink::refuse(int version, const std::string& why) {
-  if (std::find(refused_versions_.begin(), refused_versions_.end(), version) !=
-      refused_versions_.end())
-    return;
-  refused_versions_.push_back(version);
+  if (!turned_down_.refuse(version)) return;
   refused_.fetch_add(1);
   spdlog::error("fixture version {} of '{}' refused: {}; {}", version, c_.model, why, in_force());
 }
 
-bool ServerLink::turned_down(int version) const {
-  return std::find(refused_versions_.begin(), refused_versions_.end(), version) !=
-             refused_versions_.end() ||
-         std::any_of(suspect_.begin(), suspect_.end(),
-                     [&](const Suspect& s) { return s.version == version; });
+void ServerLink::refuse_undecodable(int version, const std::string& why) {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  refuse(version, why);
 }
 
 std::string ServerLink::in_force() const {
@@ -101,9 +102,10 @@ std::string ServerLink::in_force() const {
                : "version " + std::to_string(v) + " stays in force";
 }
 
-std::vector<ServerLink::Suspect> ServerLink::suspect_versions() const {
+ServerLink::SuspectList ServerLink::suspect_versions() const {
   std::lock_guard<std::mutex> lock(publish_mutex_);
-  return suspect_;
+  const auto& l = turned_down_.listed();
+  return {{l.begin(), l.end()}, turned_down_.suspect_not_listed()};
 }
 
 bool ServerLink::start_on_model() {
@@ -128,20 +130,56 @@ void ServerLink::start() {
   });
 }
 
+bool ServerLink::start_fixture(int& latest) {
+  try {
+    client::FixtureData f = link_.get_fixture(c_.model, 0);
+    latest = f.version;
+    if (publish(std::move(f))) return true;
+  } catch (const client::UndecodableVersion& e) {  // as the watch: refused, and look further
+    latest = e.version();
+    refuse_undecodable(e.version(), e.what());
+  }
+  return start_on_earlier(latest);
+}
+
+bool ServerLink::start_on_earlier(int latest) {
+  // "It keeps the previous version": the newest earlier one fit to render.
+  const int oldest = std::max(1, latest - kLookBack);
+  for (int v = latest - 1; v >= oldest; --v) {
+    if (stop_.load()) return false;
+    try {
+      if (publish(link_.get_fixture(c_.model, v))) {
+        spdlog::warn(
+            "fixture of '{}': the latest version ({}) is not rendered; starting on version {}, "
+            "the newest earlier one that renders",
+            c_.model, latest, v);
+        return true;
+      }
+    } catch (const client::UndecodableVersion& e) {
+      refuse_undecodable(e.version(), e.what());
+    } catch (const client::ClientError& e) {
+      if (e.code() != grpc::StatusCode::NOT_FOUND) throw;  // run() retries or gives up
+    }
+  }
+  if (latest <= 1)
+    spdlog::warn(
+        "fixture of '{}': the latest version ({}) is not rendered and there is none before it; "
+        "starting on the a-priori model (version 0)",
+        c_.model, latest);
+  else
+    spdlog::warn(
+        "fixture of '{}': the latest version ({}) is not rendered, nor is any of the {} before "
+        "it (at most {} are looked at); starting on the a-priori model (version 0)",
+        c_.model, latest, latest - oldest, kLookBack);
+  return start_on_model();
+}
+
 void ServerLink::run() {
   int after = 0;
-  // The starting fixture: the latest version, or the a-priori model while there is none, or
-  // while the latest is not fit to render (suspect, or refused by the fixture check).
+  // The starting fixture (start_fixture), or the a-priori model while there is no version.
   while (!stop_.load() && latest_.load() < 0) {
     try {
-      client::FixtureData f = link_.get_fixture(c_.model, 0);
-      after = f.version;
-      if (publish(std::move(f))) break;
-      spdlog::warn(
-          "fixture of '{}': the latest version ({}) is not rendered; starting on the "
-          "a-priori model (version 0)",
-          c_.model, after);
-      if (!start_on_model()) return;
+      if (!start_fixture(after)) return;
     } catch (const client::ClientError& e) {
       if (e.code() == grpc::StatusCode::NOT_FOUND) {
         if (!start_on_model()) return;
@@ -161,8 +199,7 @@ void ServerLink::run() {
   w.stop = &stop_;
   w.first_backoff_s = c_.watch_backoff_s;
   w.on_bad_version = [this](int version, const std::string& why) {
-    std::lock_guard<std::mutex> lock(publish_mutex_);
-    refuse(version, why);
+    refuse_undecodable(version, why);
   };
   w.on_disconnect = [this](const std::string& why) {  // each failed attempt; one warning a loss
     disconnects_.fetch_add(1);
@@ -187,6 +224,16 @@ void ServerLink::run() {
 
 void ServerLink::upload(geometry::PointSet scan_mm) {
   if (uploader_.joinable()) uploader_.join();
+  // This upload's outcome alone: nothing of the previous one's (exploration uploads batches).
+  upload_accepted_.store(false);
+  upload_suspect_.store(false);
+  timed_out_.store(false);
+  uploaded_version_.store(0);
+  update_seconds_.store(0.0);
+  {
+    std::lock_guard<std::mutex> lock(error_mutex_);
+    upload_error_.clear();
+  }
   upload_.store(Upload::running);
   uploader_ = std::thread([this, scan = std::move(scan_mm)] {
     const auto t0 = std::chrono::steady_clock::now();

@@ -3,8 +3,10 @@
 // (or the a-priori model as version 0 when there is none yet), then watches for new versions
 // (reconnecting with backoff and resuming after the last one it saw, the robot running on the
 // fixture it has while the server is away); each version is built into a FixtureGeometry here and
-// published to the loops. A version the data do not pin (fit check suspect) is not rendered: the
-// one in force stays (at the start, the a-priori model). Uploads run on another thread.
+// published to the loops. A version the data do not pin (fit check suspect) is not rendered, nor
+// one that cannot be decoded or fails the fixture check: the one in force stays (at the start,
+// the newest earlier version that renders, looking back kLookBack versions at most, else the
+// a-priori model). Uploads run on another thread.
 
 #include <atomic>
 #include <mutex>
@@ -13,6 +15,7 @@
 #include <vector>
 
 #include "config.hpp"
+#include "turned_down.hpp"
 #include "vfreg/client/fixture_link.hpp"
 #include "vfreg/client/fixture_watch.hpp"
 #include "vfreg/robot/model/fixture_slot.hpp"
@@ -21,6 +24,8 @@ namespace vfreg::robot::app {
 
 class ServerLink {
  public:
+  static constexpr int kLookBack = 16;  // versions looked at before the latest, at the start
+
   ServerLink(const RobotConfig& config, FixtureSlot& slot, const Placement& placement);
   ~ServerLink();
 
@@ -28,7 +33,8 @@ class ServerLink {
   void start();
   void stop();
 
-  void upload(geometry::PointSet scan_mm);  // returns at once; see upload_state()
+  // Returns at once; see upload_state(). What the upload_*() say is this upload's alone.
+  void upload(geometry::PointSet scan_mm);
   enum class Upload { none, running, done, failed };
   Upload upload_state() const { return upload_.load(); }
   double update_seconds() const { return update_seconds_.load(); }
@@ -50,21 +56,29 @@ class ServerLink {
   // Versions refused before use (undecodable, or FixtureGeometry::check), each once: the previous
   // one stayed in force.
   int fixtures_refused() const { return refused_.load(); }
-  // Versions not rendered because their fit check was suspect; each once, in the order seen.
-  struct Suspect {
-    int version = 0;
-    std::string reason;
+  // Versions not rendered because their fit check was suspect; each once, in the order seen:
+  // the latest TurnedDown::kListed with their reasons (capped), and how many more came before.
+  using Suspect = TurnedDown::Suspect;
+  struct SuspectList {
+    std::vector<Suspect> latest;
+    int earlier = 0;
   };
   int fixtures_suspect() const { return suspect_count_.load(); }
-  std::vector<Suspect> suspect_versions() const;
+  SuspectList suspect_versions() const;
 
  private:
   // Checks and hands a version to the loops; true if it is (or already was) in force.
   bool publish(client::FixtureData&& f);
   // Counts and logs a version that is not used, once per version (under publish_mutex_).
   void refuse(int version, const std::string& why);
-  bool turned_down(int version) const;  // refused or suspect before (under publish_mutex_)
-  std::string in_force() const;         // "version N stays in force", for the logs
+  void refuse_undecodable(int version, const std::string& why);  // takes publish_mutex_
+  std::string in_force() const;  // "version N stays in force", for the logs
+  // The starting fixture: the latest version, else start_on_earlier. `latest` is set to the
+  // latest version's number. ClientError from the server; false: gave up (or stopped).
+  bool start_fixture(int& latest);
+  // The newest version before `latest` that renders, at most kLookBack back, else the a-priori
+  // model. A NOT_FOUND version is passed over; any other ClientError is thrown.
+  bool start_on_earlier(int latest);
   // The a-priori model as version 0, when the server has no version fit to render; false (after
   // give_up) when there is none either.
   bool start_on_model();
@@ -82,9 +96,8 @@ class ServerLink {
   std::atomic<double> update_seconds_{0.0};
   std::atomic<int> uploaded_version_{0}, versions_seen_{0}, latest_{-1}, disconnects_{0},
       refused_{0}, suspect_count_{0};
-  std::vector<int> refused_versions_;  // under publish_mutex_: each is counted and logged once
-  std::vector<Suspect> suspect_;       // under publish_mutex_
-  mutable std::mutex publish_mutex_;   // the watch and the upload both publish
+  TurnedDown turned_down_;            // under publish_mutex_: each is counted and logged once
+  mutable std::mutex publish_mutex_;  // the watch and the upload both publish
   mutable std::mutex error_mutex_;
   std::string upload_error_, gave_up_;
 };

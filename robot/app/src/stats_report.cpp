@@ -53,11 +53,12 @@ json safe_stop_json(const SafeStopReport& r) {
 
 json fixture_json(RobotProcess& robot, const ServerLink* link) {
   json suspect = json::array();
-  if (link)
-    for (const ServerLink::Suspect& v : link->suspect_versions())
-      suspect.push_back({{"version", v.version}, {"reason", v.reason}});
+  const ServerLink::SuspectList s = link ? link->suspect_versions() : ServerLink::SuspectList{};
+  for (const ServerLink::Suspect& v : s.latest)
+    suspect.push_back({{"version", v.version}, {"reason", v.reason}});
   return {{"version_in_force", robot.status().fixture_version},  // -1: none
           {"suspect", suspect},
+          {"suspect_not_listed", s.earlier},  // suspect before the listed ones (bounded list)
           {"refused", link ? link->fixtures_refused() : 0}};
 }
 

@@ -16,7 +16,8 @@ namespace vfreg::robot::app {
 nlohmann::json loop_json(const rt::LoopStats& s);
 nlohmann::json fault_json(RobotProcess& robot);
 nlohmann::json safe_stop_json(const SafeStopReport& r);
-// The fixture the loops render at the end, and the versions the link would not render.
+// The fixture the loops render at the end, and the versions the link would not render (the
+// latest suspect ones, with how many came before them).
 nlohmann::json fixture_json(RobotProcess& robot, const ServerLink* link);
 
 struct CycleCountsBefore {  // the interposer's counts when the loops started

@@ -33,7 +33,8 @@ class FixtureLink {
   bool health();  // the server answers SERVING
   // The a-priori model as version 0: its mesh and C_a.
   FixtureData model(const std::string& name);
-  // version 0: the latest. ClientError(NOT_FOUND) when there is none.
+  // version 0: the latest. ClientError(NOT_FOUND) when there is none; UndecodableVersion
+  // (undecodable_version.hpp) for one the wire cannot decode.
   FixtureData get_fixture(const std::string& name, int version = 0);
   // Uploads an exploration set (mm, contact normals where known) and waits for the new version.
   // `cancel` set: the call is cancelled at the next progress event (the server stops the job).
