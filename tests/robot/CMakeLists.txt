@@ -62,3 +62,6 @@ vfreg_add_test(robot_fixture_suspect_test SOURCES fixture_suspect_test.cpp
                LIBS vfreg::proto vfreg::wire_geometry vfreg::geometry vfreg_test_support LABELS robot)
 target_compile_definitions(robot_fixture_suspect_test PRIVATE VFREG_ROBOT="$<TARGET_FILE:vfreg-robot>")
 add_dependencies(robot_fixture_suspect_test vfreg-robot)
+# The scan's speed governor, alone and driving ScanController's raster.
+vfreg_add_test(robot_scan_governor_test SOURCES scan_governor_test.cpp
+               LIBS vfreg::robot_teleop vfreg::geometry vfreg_test_support LABELS robot)

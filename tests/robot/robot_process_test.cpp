@@ -19,6 +19,8 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "console.hpp"
 #include "recording.hpp"
@@ -86,6 +88,41 @@ TEST(VfregRobot, BadConfigurationExits2NamingTheValue) {
   out = run(std::string(VFREG_ROBOT) + " --config " + (d / "clock.toml").string() + " --scenario hold", &code);
   EXPECT_EQ(code, 2) << out;
   EXPECT_NE(out.find("--clock sim"), std::string::npos) << out;
+  fs::remove_all(d);
+}
+
+// The scan governor's keys: each bad value exits 2 naming its flag; off runs the paper's constant
+// speed, and the report says which ran and how long the raster took against its plan.
+TEST(VfregRobot, ScanGovernorKeysAreCheckedAndReported) {
+  int code = 0;
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"--scan-governor-min-speed", "0"}, {"--scan-governor-min-speed", "1.5"},
+      {"--scan-governor-force", "-1"},    {"--scan-governor-tracking", "0"},
+      {"--scan-governor-dead-band", "1"}, {"--scan-governor-arrive", "-1"},
+      {"--scan-governor-slow-down", "0"}, {"--scan-governor-speed-up", "nan"}};
+  for (const auto& [flag, value] : bad) {
+    const std::string out = run(VFREG_ROBOT " --clock sim " + flag + " " + value, &code);
+    EXPECT_EQ(code, 2) << flag << " " << value << "\n" << out;
+    EXPECT_NE(out.find(flag), std::string::npos) << out;
+  }
+  const fs::path d = temp_dir("robot", "governor");
+  for (const std::string on : {"on", "off"}) {
+    const std::string out =
+        run(std::string(VFREG_ROBOT) + " --clock sim --slave stage --scenario explore" +
+                " --scan-region 10,10,30,20 --scan-spacing 5 --scan-speed 30 --scan-governor " +
+                on + " --report " + (d / "report.json").string(),
+            &code);
+    ASSERT_EQ(code, 0) << out;
+    const nlohmann::json r = read_json(d / "report.json")["explore"];
+    EXPECT_EQ(r["scan_governor"].get<bool>(), on == "on");
+    EXPECT_TRUE(r["completed"].get<bool>());
+    const double raster = r["raster_s"].get<double>(), plan = r["plan_s"].get<double>();
+    if (on == "off") {
+      EXPECT_NEAR(raster, plan, 0.01);  // constant speed: the plan's time
+    } else {
+      EXPECT_GT(raster, plan);  // 30 mm/s is past the stage's 20 mm/s cap
+    }
+  }
   fs::remove_all(d);
 }
 

@@ -21,8 +21,10 @@ void validate_hardware(const RobotConfig& c) {
   if (hw && c.clock == "sim")
     throw ConfigError("--clock sim: only with --backend sim (hardware runs on the wall clock)");
   if (c.backend == "dvrk" && c.dvrk_psm_listen.empty())
-    throw ConfigError("--backend dvrk: needs --dvrk-psm-listen HOST:PORT (the PSM streamer's ip/port)");
-  if (c.backend == "dvrk" && c.slave != "psm") throw ConfigError("--backend dvrk: the slave is the PSM");
+    throw ConfigError(
+        "--backend dvrk: needs --dvrk-psm-listen HOST:PORT (the PSM streamer's ip/port)");
+  if (c.backend == "dvrk" && c.slave != "psm")
+    throw ConfigError("--backend dvrk: the slave is the PSM");
   if (c.backend == "cartesian" && c.stage.empty())
     throw ConfigError("--backend cartesian: needs --stage HOST:PORT");
   if (c.backend == "cartesian" && c.slave != "stage")
@@ -31,14 +33,16 @@ void validate_hardware(const RobotConfig& c) {
     throw ConfigError("--dvrk-psm-listen: only with --backend dvrk");
   if (!hw && !c.dvrk_mtm_listen.empty())
     throw ConfigError("--dvrk-mtm-listen: only with --backend dvrk or cartesian");
-  if (c.backend != "cartesian" && !c.stage.empty()) throw ConfigError("--stage: only with --backend cartesian");
+  if (c.backend != "cartesian" && !c.stage.empty())
+    throw ConfigError("--stage: only with --backend cartesian");
   if (!hw && !c.ati.empty()) throw ConfigError("--ati: only with --backend dvrk or cartesian");
   const bool counts = c.ati_counts_per_force != 0.0 || c.ati_counts_per_torque != 0.0;
   if (!c.ati.empty()) {
     if (counts && !c.ati_calibration.empty())
       throw ConfigError("--ati: give the counts or --ati-calibration, not both");
     if (!counts && c.ati_calibration.empty())
-      throw ConfigError("--ati: needs --ati-counts-per-force and --ati-counts-per-torque, or --ati-calibration");
+      throw ConfigError(
+          "--ati: needs --ati-counts-per-force and --ati-counts-per-torque, or --ati-calibration");
     if (counts) {
       positive(c.ati_counts_per_force, "--ati-counts-per-force");
       positive(c.ati_counts_per_torque, "--ati-counts-per-torque");
@@ -55,7 +59,8 @@ void validate_hardware(const RobotConfig& c) {
   positive(c.dvrk_command_rate_hz, "dvrk_command_rate");
   if (c.dvrk_command_rate_hz > 2000.0) throw ConfigError("dvrk_command_rate: at most 2000 Hz");
   non_negative(c.dvrk_period_s, "dvrk_period");
-  if (!c.dvrk_peer.empty() && c.backend != "dvrk") throw ConfigError("--dvrk-peer: only with --backend dvrk");
+  if (!c.dvrk_peer.empty() && c.backend != "dvrk")
+    throw ConfigError("--dvrk-peer: only with --backend dvrk");
   positive(c.stale_s, "stale");
   positive(c.ready_timeout_s, "ready_timeout");
   // Force control needs a force sensor: the dVRK streams none of its own.
@@ -103,6 +108,27 @@ config::KeyTable robot_keys(RobotConfig& c) {
       .add(c.true_curve, {.toml = "true_curve", .help = "the path the operator aims at (mm)"})
       .add(c.scan_spacing_mm, {.toml = "scan_spacing", .help = "raster line spacing, mm"})
       .add(c.scan_speed_mm_s, {.toml = "scan_speed", .help = "scan speed, mm/s"})
+      .add(c.governor.on, {.toml = "scan_governor",
+                           .help = "slow the scan's reference where the force or tracking error "
+                                   "grows (off: constant speed)",
+                           .bools = BoolStyle::on_off})
+      .add(c.governor.force_N,
+           {.toml = "scan_governor_force", .help = "force error that slows it most, N"})
+      .add(c.governor.tracking_mm, {.toml = "scan_governor_tracking",
+                                    .help = "tangential tracking error that slows it most, mm"})
+      .add(c.governor.min_speed, {.toml = "scan_governor_min_speed",
+                                  .help = "its least speed, a fraction of --scan-speed"})
+      .add(c.governor.dead_band,
+           {.toml = "scan_governor_dead_band",
+            .help = "errors under this fraction of their tolerance keep full speed"})
+      .add(c.governor.arrive_mm,
+           {.toml = "scan_governor_arrive",
+            .help = "at each line's end the reference waits for the probe this close, mm (0: no "
+                    "wait)"})
+      .add(c.governor.slow_down_rate_1_s, {.toml = "scan_governor_slow_down",
+                                           .help = "its speed fraction falls at most this per s"})
+      .add(c.governor.speed_up_rate_1_s,
+           {.toml = "scan_governor_speed_up", .help = "and rises at most this per s"})
       .add(c.scan_region_mm,
            {.toml = "scan_region",
             .help = "the raster's region in mm (tissue frame); 0s: the tissue's bounds",
@@ -222,6 +248,15 @@ void validate(const RobotConfig& c) {
   positive(c.scan_speed_mm_s, "--scan-speed");
   if (c.scan_speed_mm_s > 50.0) throw ConfigError("--scan-speed: at most 50 mm/s");
   non_negative(c.scan_margin_mm, "scan_margin");
+  positive(c.governor.force_N, "--scan-governor-force");
+  positive(c.governor.tracking_mm, "--scan-governor-tracking");
+  positive(c.governor.min_speed, "--scan-governor-min-speed");
+  if (c.governor.min_speed > 1.0) throw ConfigError("--scan-governor-min-speed: at most 1");
+  non_negative(c.governor.dead_band, "--scan-governor-dead-band");
+  if (c.governor.dead_band >= 1.0) throw ConfigError("--scan-governor-dead-band: must be below 1");
+  non_negative(c.governor.arrive_mm, "--scan-governor-arrive");
+  positive(c.governor.slow_down_rate_1_s, "--scan-governor-slow-down");
+  positive(c.governor.speed_up_rate_1_s, "--scan-governor-speed-up");
   non_negative(c.duration_s, "--duration-s");
   for (double v : c.scan_region_mm)
     if (!std::isfinite(v)) throw ConfigError("--scan-region: not finite");
@@ -242,7 +277,8 @@ void validate(const RobotConfig& c) {
   if (c.stale_cycles < 2) throw ConfigError("stale_cycles: must be >= 2");
   positive(c.force_limit_N, "--force-limit");
   if (c.force_N >= c.force_limit_N)
-    throw ConfigError("--force: must be below --force-limit (" + std::to_string(c.force_limit_N) + " N)");
+    throw ConfigError("--force: must be below --force-limit (" + std::to_string(c.force_limit_N) +
+                      " N)");
   positive(c.master_force_limit_N, "--master-force-limit");
   positive(c.safe_stop_timeout_s, "safe_stop_timeout");
   if (!rt::parse_clock(c.clock)) throw ConfigError("--clock: '" + c.clock + "' is not wall or sim");

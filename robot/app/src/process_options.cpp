@@ -55,7 +55,8 @@ Mat3 registration(const RobotConfig& c) {  // roll, pitch, yaw (deg) about x, y,
       .toRotationMatrix();
 }
 
-ProcessOptions process_options(const RobotConfig& c, const Tissue& tissue, const Placement& placement) {
+ProcessOptions process_options(const RobotConfig& c, const Tissue& tissue,
+                               const Placement& placement) {
   ProcessOptions po;
   po.psm = c.slave == "psm";
   po.realtime = c.realtime;
@@ -78,6 +79,14 @@ ProcessOptions process_options(const RobotConfig& c, const Tissue& tissue, const
   po.scan.force_N = c.force_N;
   po.scan.stiffness_N_m = c.stiffness_N_m;
   po.scan.floor_z_m = po.tissue_task_m.vertices.col(2).minCoeff() - 0.003;
+  po.scan.governor.enabled = c.governor.on;
+  po.scan.governor.force_tolerance_N = c.governor.force_N;
+  po.scan.governor.tracking_tolerance_m = c.governor.tracking_mm * 1e-3;
+  po.scan.governor.min_fraction = c.governor.min_speed;
+  po.scan.governor.dead_band = c.governor.dead_band;
+  po.scan.arrive_m = c.governor.arrive_mm * 1e-3;
+  po.scan.governor.slow_down_rate_1_s = c.governor.slow_down_rate_1_s;
+  po.scan.governor.speed_up_rate_1_s = c.governor.speed_up_rate_1_s;
   if (c.scenario == "explore" || c.scenario == "full") po.plan = plan_scan(tissue, placement, c);
   return po;
 }

@@ -195,6 +195,8 @@ struct RobotProcess::TeleOpTask final : rt::CycleTask {
     st.stiffness_estimated = p.scan_ && p.scan_->stiffness_estimated();
     st.stiffness_fit_r2 = p.scan_ ? p.scan_->fit_r2() : 0.0;
     st.scan_missed_tissue = p.scan_ && p.scan_->missed_tissue();
+    st.scan_raster_s = p.scan_ ? p.scan_->raster_s() : 0.0;
+    st.scan_speed_fraction = p.scan_ ? p.scan_->speed_fraction() : 1.0;
     st.time = c.time_s;
     p.status_.write(st);
   }

@@ -71,6 +71,8 @@ struct TeleOpStatus {
   bool stiffness_estimated = false;
   double stiffness_fit_r2 = 0.0;
   bool scan_missed_tissue = false;  // the approach found nothing above the floor
+  double scan_raster_s = 0.0;        // loop time in the raster so far
+  double scan_speed_fraction = 1.0;  // the governor's g (scan_governor.hpp)
   double time = 0.0;
 };
 

@@ -78,6 +78,9 @@ void explore(Scene& s) {
       {"stiffness_N_m", st.stiffness_N_m},
       {"stiffness_estimated", st.stiffness_estimated},
       {"stiffness_fit_r2", st.stiffness_fit_r2},
+      {"scan_governor", s.c.governor.on},
+      {"raster_s", st.scan_raster_s},  // the governor's cost: against plan_s at constant speed
+      {"plan_s", s.robot.options().plan ? s.robot.options().plan->duration() : 0.0},
       {"completed", st.scan_phase == ScanPhase::done && !st.scan_missed_tissue},
       {"missed_tissue", st.scan_missed_tissue}};
 }

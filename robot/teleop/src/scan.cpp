@@ -6,7 +6,13 @@
 namespace vfreg::robot {
 
 ScanController::ScanController(RasterPlan plan, double top_z_m, const ScanOptions& o)
-    : plan_(std::move(plan)), top_z_(top_z_m), o_(o), stiffness_(o.stiffness_N_m) {}
+    : plan_(std::move(plan)),
+      top_z_(top_z_m),
+      o_(o),
+      stiffness_(o.stiffness_N_m),
+      governor_(o.governor) {
+  validate(o.governor);
+}
 
 void ScanController::start(const SlaveState& s, double t) {
   const Eigen::Vector2d xy = plan_.at(0.0);
@@ -22,6 +28,10 @@ void ScanController::start(const SlaveState& s, double t) {
   touched_ = -1.0;
   floor_t_ = -1.0;
   missed_tissue_ = false;
+  governor_.reset(o_.governor.min_fraction);  // from standstill: the reference speeds up
+  plan_t_ = raster_s_ = 0.0;
+  wait_t_ = -1.0;
+  next_ = 1;
 }
 
 void ScanController::fit() {
@@ -30,7 +40,8 @@ void ScanController::fit() {
   const double k = n_ >= 10 && den > 0.0 ? (n_ * sdf_ - sd_ * sf_) / den : 0.0;
   // A line that explains the samples (R² ≥ 0.9); otherwise the configured fallback.
   const double var_f = n_ * sff_ - sf_ * sf_;
-  const double r2 = var_f > 0.0 && den > 0.0 ? std::pow(n_ * sdf_ - sd_ * sf_, 2) / (den * var_f) : 0.0;
+  const double r2 =
+      var_f > 0.0 && den > 0.0 ? std::pow(n_ * sdf_ - sd_ * sf_, 2) / (den * var_f) : 0.0;
   fit_r2_ = r2;
   // Pressed down z by Δz onto a surface whose normal has z component n_z, the probe indents
   // δ = n_z·Δz along the normal: k = (df/dz) / n_z (n̂ averaged over the settle).
@@ -100,43 +111,83 @@ SlaveCommand ScanController::update(const SlaveState& s, double t, ContactSample
       if (phase_ == ScanPhase::settle && t - settled_ > o_.settle_s) {
         fit();
         phase_ = ScanPhase::raster;
-        phase_t0_ = t;
+        phase_t0_ = last_t_ = t;
       }
       return c;
     }
-    case ScanPhase::raster: {
-      const Eigen::Vector2d xy = plan_.at(tau), v = plan_.velocity(tau);
-      c.x_des = Vec3(xy.x(), xy.y(), s.p.z());  // Z from the robot (section 3.3)
-      c.x_dot_ff = Vec3(v.x(), v.y(), 0.0);
-      c.motion_dir = c.x_dot_ff;
-      if (e.in_contact && e.normal.squaredNorm() > 0.5) normal_ = e.normal;
-      c.n = normal_;
-      c.force_N = o_.force_N;
-      if (s.p.z() < o_.floor_z_m) {
-        c.n = Vec3::Zero();
-        c.x_des.z() = o_.floor_z_m;
-      }
-      if (e.in_contact && std::abs(e.force_N - o_.force_N) < o_.force_band_N &&
-          (!have_sample_ || (e.point - last_sample_).norm() >= o_.sample_spacing_m)) {
-        sample->normal = e.normal;
-        sample->point = e.point + e.normal * (e.force_N / stiffness_);  // back to unloaded
-        sample->force_N = e.force_N;
-        sample->time = t;
-        last_sample_ = e.point;
-        have_sample_ = true;
-        *recorded = true;
-      }
-      if (tau > plan_.duration()) {
-        phase_ = ScanPhase::lift;
-        phase_t0_ = t;
-        start_ = s.p + Vec3(0.0, 0.0, o_.lift_m);
-      }
-      return c;
-    }
+    case ScanPhase::raster:
+      return raster(s, t, sample, recorded);
     case ScanPhase::lift:
       c.x_des = start_;
       if ((s.p - start_).norm() < 1e-3 || tau > 3.0) phase_ = ScanPhase::done;
       return c;
+  }
+  return c;
+}
+
+SlaveCommand ScanController::raster(const SlaveState& s, double t, ContactSample* sample,
+                                    bool* recorded) {
+  SlaveCommand c;
+  const ContactEstimate& e = s.contact;
+  const double dt = std::clamp(t - last_t_, 0.0, 0.05);  // a stalled cycle does not leap ahead
+  last_t_ = t;
+  raster_s_ = t - phase_t0_;
+  if (e.in_contact && e.normal.squaredNorm() > 0.5) normal_ = e.normal;
+  // The probe's errors against the reference it was last given: the normal force, and the
+  // position in the tangent plane (Ω̄ of eq. 1; Z is the force loop's). Out of contact the force
+  // error is the whole target: the reference waits while the probe looks for the surface.
+  const Eigen::Vector2d xy_ref = plan_.at(plan_t_);
+  const Vec3 dx(xy_ref.x() - s.p.x(), xy_ref.y() - s.p.y(), 0.0);
+  const double tracking = (dx - normal_ * normal_.dot(dx)).norm();
+  const double force = e.in_contact ? e.force_N - o_.force_N : o_.force_N;
+  const double g = governor_.update(force, tracking, dt);
+  bool end = false;
+  if (!o_.governor.enabled) {
+    plan_t_ = t - phase_t0_;  // the paper's constant speed: τ = t − t_0
+    end = plan_t_ > plan_.duration();
+  } else if (wait_t_ >= 0.0) {  // at a turn point: on once the probe is there too
+    if (tracking <= o_.arrive_m || t - wait_t_ >= o_.arrive_s) {
+      wait_t_ = -1.0;
+      governor_.reset(o_.governor.min_fraction);  // off again from standstill, not a step
+      end = next_ + 1 >= plan_.times.size();
+      next_ = std::min<Eigen::Index>(next_ + 1, plan_.times.size() - 1);
+    }
+  } else {
+    plan_t_ += g * dt;  // s += g·v_scan·dt
+    const double corner = next_ < plan_.times.size() ? plan_.times[next_] : plan_.duration();
+    if (plan_t_ >= corner) {
+      plan_t_ = corner;
+      wait_t_ = t;
+      if (!(o_.arrive_m > 0.0)) wait_t_ = t - o_.arrive_s;  // no wait: on at the next cycle
+    }
+  }
+  const bool waiting = o_.governor.enabled && wait_t_ >= 0.0;
+  const Eigen::Vector2d xy = plan_.at(plan_t_);
+  const Eigen::Vector2d v =
+      waiting ? Eigen::Vector2d::Zero() : Eigen::Vector2d(g * plan_.velocity(plan_t_));
+  c.x_des = Vec3(xy.x(), xy.y(), s.p.z());  // Z from the robot (section 3.3)
+  c.x_dot_ff = Vec3(v.x(), v.y(), 0.0);
+  c.motion_dir = c.x_dot_ff;
+  c.n = normal_;
+  c.force_N = o_.force_N;
+  if (s.p.z() < o_.floor_z_m) {
+    c.n = Vec3::Zero();
+    c.x_des.z() = o_.floor_z_m;
+  }
+  if (e.in_contact && std::abs(e.force_N - o_.force_N) < o_.force_band_N &&
+      (!have_sample_ || (e.point - last_sample_).norm() >= o_.sample_spacing_m)) {
+    sample->normal = e.normal;
+    sample->point = e.point + e.normal * (e.force_N / stiffness_);  // back to unloaded
+    sample->force_N = e.force_N;
+    sample->time = t;
+    last_sample_ = e.point;
+    have_sample_ = true;
+    *recorded = true;
+  }
+  if (end) {
+    phase_ = ScanPhase::lift;
+    phase_t0_ = t;
+    start_ = s.p + Vec3(0.0, 0.0, o_.lift_m);
   }
   return c;
 }

@@ -1,32 +1,39 @@
 #pragma once
 // Autonomous force-controlled exploration (section 3.3, Fig. 12a): travel above the raster's
-// start, approach until contact under force control, then run the raster at constant speed with
-// the contact force held along the estimated normal n̂ (section 3.1), and lift off. While it
-// approaches it fits the tissue's stiffness (slope of force against travel along the normal), so
-// each recorded contact is put back at the unloaded surface: x = x_cont + n̂·f/k (the probe
-// indents soft tissue by f/k, a bias the paper's points carry). Plan at configuration time; the
-// cycle is real-time safe.
+// start, approach until contact under force control, then run the raster with the contact force
+// held along the estimated normal n̂ (section 3.1), and lift off. The raster's reference advances
+// at the scan speed times the governor's fraction (scan_governor.hpp; with it off, at constant
+// speed as in the paper). While it approaches it fits the tissue's stiffness (slope of force
+// against travel along the normal), so each recorded contact is put back at the unloaded
+// surface: x = x_cont + n̂·f/k (the probe indents soft tissue by f/k, a bias the paper's points
+// carry). Plan at configuration time; the cycle is real-time safe.
 
 #include <cstdint>
 
 #include "vfreg/robot/planning/raster.hpp"
+#include "vfreg/robot/planning/scan_governor.hpp"
 #include "vfreg/robot/teleop/signals.hpp"
 
 namespace vfreg::robot {
 
 struct ScanOptions {
   double force_N = 0.7;
-  double travel_speed_m_s = 0.02;       // free motion to the start
-  double clearance_m = 0.01;            // travel this far above the highest tissue point
-  double sample_spacing_m = 0.0005;     // record a contact each time the probe moved this far
-  double settle_s = 0.3;                // in contact and on force this long before the raster
-  double force_band_N = 0.2;            // record only within this of the target force
-  double stiffness_N_m = 0.0;           // tissue stiffness; 0: estimate it on the approach
+  double travel_speed_m_s = 0.02;         // free motion to the start
+  double clearance_m = 0.01;              // travel this far above the highest tissue point
+  double sample_spacing_m = 0.0005;       // record a contact each time the probe moved this far
+  double settle_s = 0.3;                  // in contact and on force this long before the raster
+  double force_band_N = 0.2;              // record only within this of the target force
+  double stiffness_N_m = 0.0;             // tissue stiffness; 0: estimate it on the approach
   double fallback_stiffness_N_m = 500.0;  // when the estimate fails (too few samples)
-  double floor_z_m = -1.0;              // never go below this (task z) hunting for contact
+  double floor_z_m = -1.0;                // never go below this (task z) hunting for contact
   double lift_m = 0.01;
-  double indent_s = 1.0;  // on first contact the force rises to its target over this long
-  double min_fit_r2 = 0.9;  // the stiffness fit is trusted above this R²
+  double indent_s = 1.0;         // on first contact the force rises to its target over this long
+  double min_fit_r2 = 0.9;       // the stiffness fit is trusted above this R²
+  ScanGovernorOptions governor;  // the raster reference's speed
+  // Governed, the reference waits at each turn point of P_XY (a line's end, the plan's end) until
+  // the probe is this close in the tangent plane, m (0: no wait), for arrive_s at most.
+  double arrive_m = 0.0005;
+  double arrive_s = 1.0;
 };
 
 enum class ScanPhase : std::uint8_t { idle, travel, approach, settle, raster, lift, done };
@@ -48,9 +55,15 @@ class ScanController {
   // the scan lifted off and ended there instead of waiting at the floor.
   bool missed_tissue() const { return missed_tissue_; }
   const RasterPlan& plan() const { return plan_; }
+  // The raster phase's loop time so far (all of it once the scan has lifted off), s.
+  double raster_s() const { return raster_s_; }
+  double speed_fraction() const { return governor_.fraction(); }  // g of the last cycle
+  // How far along the plan the reference is, in the plan's own (constant-speed) time: s / v_scan.
+  double plan_time() const { return plan_t_; }
 
  private:
   void fit();
+  SlaveCommand raster(const SlaveState& s, double t, ContactSample* sample, bool* recorded);
   RasterPlan plan_;
   double top_z_;
   ScanOptions o_;
@@ -66,6 +79,11 @@ class ScanController {
   int n_ = 0;
   double stiffness_ = 0.0;
   bool estimated_ = false;
+  // The raster's reference: plan time τ advanced by g·dt, i.e. s += g·v_scan·dt along P_XY.
+  ScanGovernor governor_;
+  // next_: the turn point the reference runs to; wait_t_: since when it waits there (< 0: not).
+  double plan_t_ = 0.0, last_t_ = 0.0, raster_s_ = 0.0, wait_t_ = -1.0;
+  Eigen::Index next_ = 1;
 };
 
 }  // namespace vfreg::robot
