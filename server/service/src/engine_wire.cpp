@@ -96,6 +96,7 @@ void to_proto(const std::string& name, const fixture::FixtureVersion& v, v1::Fix
   to_proto(v.correspondences, m->mutable_correspondences());
   to_proto(v.stats, m->mutable_stats());
   to_proto(v.fit_check, m->mutable_fit_check());
+  m->set_provisional(v.provisional);
   m->mutable_curve_confidence_mm()->Add(
       v.curve_confidence_mm.data(), v.curve_confidence_mm.data() + v.curve_confidence_mm.size());
   m->mutable_vertex_confidence_mm()->Add(

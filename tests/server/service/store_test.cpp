@@ -265,6 +265,40 @@ TEST_P(Contract, FitChecksReadBackByteForByteAndOlderVersionsAreUnchecked) {
   }
 }
 
+// A batch's version keeps its mark on either store; one stored before there were batches (no
+// field) is final, and a mark that is no boolean is corrupt.
+TEST_P(Contract, ProvisionalVersionsKeepTheirMarkAndOlderOnesAreFinal) {
+  const auto store = open();
+  store->create("m", small_model());
+  FixtureVersion batch = version_tagged(1.0), final_version = version_tagged(2.0);
+  batch.provisional = true;
+  store->add_version("m", batch);
+  store->add_version("m", final_version);
+  const auto other = open();
+  EXPECT_TRUE(other->version("m", 1).provisional);
+  EXPECT_FALSE(other->version("m", 2).provisional);
+  EXPECT_FALSE(other->version("m").provisional);
+  ::vfreg::v1::FixtureVersion stored;
+  wire::to_proto("m", other->version("m", 1), &stored);
+  EXPECT_TRUE(stored.provisional());
+  tamper(
+      1, [](nlohmann::json& j) { j.erase("provisional"); }, "record - 'provisional'");
+  EXPECT_FALSE(other->version("m", 1).provisional);
+  EXPECT_EQ(other->version("m", 1).curve, batch.curve);  // the rest as it was
+  tamper(
+      2, [](nlohmann::json& j) { j["provisional"] = "perhaps"; },
+      "jsonb_set(record, '{provisional}', '\"perhaps\"')");
+  try {
+    other->version("m", 2);
+    FAIL() << "read a mark that is no boolean";
+  } catch (const StoreError& e) {
+    EXPECT_EQ(e.kind(), StoreError::Kind::corrupt);
+    EXPECT_NE(std::string(e.what()).find("provisional: \"perhaps\" is no boolean"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 StoreError::Kind kind_of(const std::function<void()>& f) {
   try {
     f();

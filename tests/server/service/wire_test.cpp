@@ -189,6 +189,16 @@ TEST(Wire, FixtureVersionsCarryTheirErrorEstimates) {
   }
 }
 
+TEST(Wire, FixtureVersionsSayWhetherTheyAreProvisional) {
+  fixture::FixtureVersion v;
+  v1::FixtureVersion m;
+  to_proto("liver", v, &m);
+  EXPECT_FALSE(m.provisional());  // final, as every version before batches existed
+  v.provisional = true;
+  to_proto("liver", v, &m);
+  EXPECT_TRUE(m.provisional());
+}
+
 TEST(Wire, MalformedTransformsAreRefused) {
   v1::Transform t;
   t.add_stages();
