@@ -195,9 +195,11 @@ void Client::delete_model(const std::string& name) {
 }
 
 FixtureVersion Client::update_fixture(const std::string& name, const geometry::PointSet& scan,
-                                      const api::ProgressCallback& progress) {
+                                      const api::ProgressCallback& progress,
+                                      const UpdateFixtureOptions& options) {
   v1::UpdateFixtureRequest req;
   req.set_name(name);
+  req.set_provisional(options.provisional);
   wire::to_proto(scan, req.mutable_scan());
   FixtureVersion out;
   bool got = false;

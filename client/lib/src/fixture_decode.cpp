@@ -15,6 +15,7 @@ FixtureData decode_fixture_data(const ::vfreg::v1::FixtureVersion& m) {
                                                   "version.curve_confidence_mm");
   // A verdict this build does not know is a WireError: the version is undecodable, not firm.
   f.fit_check = wire::from_proto(m.fit_check(), "version.fit_check");
+  f.provisional = m.provisional();
   return f;
 }
 

@@ -40,8 +40,9 @@ FixtureData FixtureLink::model(const std::string& name) {
   v1::GetModelRequest req;
   req.set_name(name);
   v1::Model res;
-  impl_->channel.unary("GetModel", true,
-                       [&](grpc::ClientContext& c) { return impl_->fixtures->GetModel(&c, req, &res); });
+  impl_->channel.unary("GetModel", true, [&](grpc::ClientContext& c) {
+    return impl_->fixtures->GetModel(&c, req, &res);
+  });
   FixtureData f;
   f.name = name;
   f.mesh = wire::from_proto(res.mesh(), "model.mesh");
@@ -66,9 +67,11 @@ FixtureData FixtureLink::get_fixture(const std::string& name, int version) {
 
 FixtureData FixtureLink::update_fixture(const std::string& name, const geometry::PointSet& scan,
                                         const std::function<void(const UpdateProgress&)>& progress,
-                                        const std::atomic<bool>* cancel) {
+                                        const std::atomic<bool>* cancel,
+                                        const UpdateFixtureOptions& options) {
   v1::UpdateFixtureRequest req;
   req.set_name(name);
+  req.set_provisional(options.provisional);
   wire::to_proto(scan, req.mutable_scan());
   FixtureData out;
   bool got = false;
@@ -78,7 +81,8 @@ FixtureData FixtureLink::update_fixture(const std::string& name, const geometry:
       [&](const v1::FixtureEvent& e) {
         if (e.has_progress()) {
           const auto& p = e.progress();  // the call's count (older servers: `iteration`)
-          if (progress) progress({p.call_iteration() > 0 ? p.call_iteration() : p.iteration(), p.sigma2()});
+          if (progress)
+            progress({p.call_iteration() > 0 ? p.call_iteration() : p.iteration(), p.sigma2()});
           return !(cancel && cancel->load());
         }
         out = decode_fixture_data(e.version());

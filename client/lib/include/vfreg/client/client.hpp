@@ -16,6 +16,7 @@
 #include "vfreg/client/channel.hpp"
 #include "vfreg/client/fixture_watch.hpp"
 #include "vfreg/client/records.hpp"
+#include "vfreg/client/update_options.hpp"
 
 namespace vfreg::client {
 
@@ -43,8 +44,10 @@ class Client {
   std::vector<api::ModelInfo> list_models();
   void delete_model(const std::string& name);
 
+  // A new version from the scan; options.provisional asks for a batch's lighter one.
   FixtureVersion update_fixture(const std::string& name, const geometry::PointSet& scan,
-                                const api::ProgressCallback& progress = {});
+                                const api::ProgressCallback& progress = {},
+                                const UpdateFixtureOptions& options = {});
   FixtureVersion get_fixture(const std::string& name, int version = 0);
 
   // Calls on_version for each version after `after_version`, in order, until it returns false or

@@ -18,6 +18,9 @@ struct FixtureData {
   geometry::Points curve;               // mm, in order along the curve
   Eigen::VectorXd curve_confidence_mm;  // empty, or one per curve row
   api::FitCheck fit_check;              // suspect: the robot keeps the previous version
+  // Made from a batch of an exploration still under way (issue 29), not from every contact: the
+  // exploration's final version supersedes it. What the robot does with one is its own choice.
+  bool provisional = false;
 };
 
 }  // namespace vfreg::client

@@ -11,6 +11,7 @@
 #include "vfreg/client/channel.hpp"
 #include "vfreg/client/fixture_data.hpp"
 #include "vfreg/client/fixture_watch.hpp"
+#include "vfreg/client/update_options.hpp"
 
 namespace vfreg::client {
 
@@ -38,9 +39,11 @@ class FixtureLink {
   FixtureData get_fixture(const std::string& name, int version = 0);
   // Uploads an exploration set (mm, contact normals where known) and waits for the new version.
   // `cancel` set: the call is cancelled at the next progress event (the server stops the job).
+  // options.provisional: a batch of an exploration under way (its version marked provisional).
   FixtureData update_fixture(const std::string& name, const geometry::PointSet& scan,
                              const std::function<void(const UpdateProgress&)>& progress = {},
-                             const std::atomic<bool>* cancel = nullptr);
+                             const std::atomic<bool>* cancel = nullptr,
+                             const UpdateFixtureOptions& options = {});
   // Delivers each version after `after_version` in order until on_version returns false or
   // options.stop is set, through watch_versions (fixture_watch.hpp): a lost stream reconnects
   // with backoff and resumes after the last version; a permanent error ends it (thrown), as does
