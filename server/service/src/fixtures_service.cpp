@@ -24,6 +24,49 @@ void FixturesService::stop() {
   watch_cv_.notify_all();
 }
 
+std::optional<fixture::WarmStart> FixturesService::warm_start(const std::string& name) {
+  const int latest = store_.latest_version(name);
+  std::lock_guard lock(provisional_mutex_);
+  const auto it = warm_.find(name);
+  if (it == warm_.end() || it->second.version != latest) return std::nullopt;
+  return it->second.start;
+}
+
+void FixturesService::remember(const std::string& name, const fixture::FixtureVersion& v) {
+  const std::optional<fixture::WarmStart> start =
+      v.provisional ? fixture::warm_start_of(v) : std::nullopt;
+  std::lock_guard lock(provisional_mutex_);
+  const auto it = warm_.find(name);
+  if (it != warm_.end() && it->second.version > v.version) return;  // a later one came first
+  if (start)
+    warm_[name] = {v.version, *start};
+  else if (it != warm_.end())
+    warm_.erase(it);
+}
+
+void FixturesService::forget(const std::string& name) {
+  std::lock_guard lock(provisional_mutex_);
+  warm_.erase(name);
+  queued_.erase(name);
+}
+
+void FixturesService::supersede(const std::string& name, const std::shared_ptr<Job>& job) {
+  std::shared_ptr<Job> older;
+  {
+    std::lock_guard lock(provisional_mutex_);
+    std::weak_ptr<Job>& slot = queued_[name];
+    older = slot.lock();
+    if (older && older->sequence() > job->sequence()) {
+      older = job;  // queued after it, but a newer one got here first
+    } else {
+      slot = job;
+    }
+  }
+  if (older)
+    scheduler_.withdraw(older, "superseded by a newer provisional update of model '" + name +
+                                   "' while it was queued: it never ran, nothing was stored");
+}
+
 grpc::Status FixturesService::CreateModel(grpc::ServerContext* context,
                                           const v1::CreateModelRequest* request,
                                           grpc::ServerWriter<v1::ModelEvent>* writer) {
@@ -128,6 +171,7 @@ grpc::Status FixturesService::DeleteModel(grpc::ServerContext* context,
   } catch (...) {
     return call.finish(status_of(std::current_exception()));
   }
+  forget(request->name());
   changed();
   return call.finish(grpc::Status::OK);
 }
@@ -153,23 +197,34 @@ grpc::Status FixturesService::UpdateFixture(grpc::ServerContext* context,
   auto work = [this, st, name](Job& job) {
     fixture::UpdateOptions o;
     o.wide_beta_mm = wide_field_mm_;
-    o.dreg.progress = [&job](const registration::IterationInfo& i) {
+    // The latest version when the job starts: a batch queued behind another warms from its result.
+    const std::optional<fixture::WarmStart> warm =
+        st->in.provisional ? warm_start(name) : std::nullopt;
+    o.dreg.progress = [&job, warm = warm.has_value()](registration::IterationInfo i) {
+      if (warm && i.stage == "rigid") i.stage = "rigid, warm";  // from the last batch's pose
       job.report(i);
       return !job.cancelled();
     };
-    st->version = fixture::update_fixture(st->model, st->in.scan, 0, o);
+    st->version = st->in.provisional
+                      ? fixture::update_provisional(st->model, st->in.scan, 0, o, warm)
+                      : fixture::update_fixture(st->model, st->in.scan, 0, o);
     if (!job.commit()) return;  // from here the call answers OK: watchers get this version
     // Stored whole, so that GetFixture and WatchFixture give the version streamed here.
     st->version.stats.seconds_queued = job.seconds_queued();
     st->version.version = store_.add_version(name, st->version);
+    remember(name, st->version);
     changed();
   };
+  std::function<void(const std::shared_ptr<Job>&)> queued;
+  if (st->in.provisional)
+    queued = [this, name](const std::shared_ptr<Job>& job) { supersede(name, job); };
   const grpc::Status status =
       run_streamed(scheduler_, context, writer, call, work,
                    {.plain = "",
                     .field_beta_mm = fixture::UpdateOptions{}.dreg.beta_mm,
                     .wide_beta_mm = wide_field_mm_,
-                    .bend_beta_mm = fixture::UpdateOptions{}.dreg.bend_beta_mm});
+                    .bend_beta_mm = fixture::UpdateOptions{}.dreg.bend_beta_mm},
+                   nullptr, queued);
   if (!status.ok()) return call.finish(status);
   v1::FixtureEvent event;
   wire::to_proto(name, st->version, event.mutable_version());

@@ -2,13 +2,21 @@
 // vfreg.v1.Fixtures: models and fixture versions in a ModelStore (whichever it is). Builds and
 // updates run on the scheduler; watchers wake on every new version, whether made here or, on a
 // shared store, through another replica, and end when the server stops or the client leaves.
+// A provisional update (a batch of an exploration under way, issue 29) warm-starts from the
+// model's latest version where that is a provisional one made here: its pose is kept in memory
+// per model, not in the store, so after a restart or on another replica the batch starts cold.
 
 #include <atomic>
 #include <condition_variable>
+#include <map>
+#include <memory>
 #include <mutex>
+#include <optional>
+#include <string>
 
 #include "call.hpp"
 #include "vfreg/fixture/model_store.hpp"
+#include "vfreg/fixture/provisional.hpp"
 #include "vfreg/service/engine_wire.hpp"
 #include "vfreg/service/scheduler.hpp"
 #include "vfreg/v1/fixtures.grpc.pb.h"
@@ -50,6 +58,14 @@ class FixturesService final : public v1::Fixtures::Service {
 
  private:
   void changed();  // a model or version was written or removed: wake the watchers
+  // The warm start of the model's latest version, where it is a provisional one made here.
+  std::optional<fixture::WarmStart> warm_start(const std::string& name);
+  // After a version is stored: the next batch warm-starts from it (provisional) or cold (final).
+  void remember(const std::string& name, const fixture::FixtureVersion& v);
+  void forget(const std::string& name);  // the model is gone
+  // A provisional job just queued: withdraws the model's older one still queued (or this one,
+  // where a newer one is queued already), which ends ABORTED.
+  void supersede(const std::string& name, const std::shared_ptr<Job>& job);
 
   fixture::ModelStore& store_;
   Scheduler& scheduler_;
@@ -61,6 +77,13 @@ class FixturesService final : public v1::Fixtures::Service {
   long long generation_ = 0;
   bool stopping_ = false;
   std::atomic<int> watchers_{0};
+  struct Warm {
+    int version = 0;  // the provisional version it belongs to
+    fixture::WarmStart start;
+  };
+  std::mutex provisional_mutex_;
+  std::map<std::string, Warm> warm_;                  // per model
+  std::map<std::string, std::weak_ptr<Job>> queued_;  // its provisional job queued last
 };
 
 }  // namespace vfreg::service

@@ -198,7 +198,8 @@ UpdateFixtureInput read_request(const v1::UpdateFixtureRequest& r, const wire::L
   require_name(r.name());
   in.name = r.name();
   in.scan = wire::from_proto(r.scan(), "scan", limits);
-  require_points(in.scan, "scan", kMinScanPoints);
+  require_points(in.scan, "scan", kMinScanPoints);  // a provisional batch's too
+  in.provisional = r.provisional();
   return in;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
 // Reading the requests that carry work: every field of each message checked in one place, before
 // any job is queued, with messages in one style that name the proto field at fault
-// (`options.sample_spacing_mm: must be finite and in (0, 1000] (0: 1)`). Zero fields take the engine's
-// defaults; NaN and ±Inf are refused everywhere. Each throws wire::WireError.
+// (`options.sample_spacing_mm: must be finite and in (0, 1000] (0: 1)`). Zero fields take the
+// engine's defaults; NaN and ±Inf are refused everywhere. Each throws wire::WireError.
 
 #include <string>
 
@@ -27,7 +27,7 @@ registration::ModeOptions mode_options(const v1::RegisterRequest& request,
 struct CreateModelInput {
   std::string name;
   geometry::TriangleMesh mesh;
-  geometry::Points curve;   // C_dig
+  geometry::Points curve;    // C_dig
   geometry::PointSet laser;  // P_ls; empty: none
   fixture::ModelOptions options;
 };
@@ -36,7 +36,8 @@ CreateModelInput read_request(const v1::CreateModelRequest& request, const wire:
 
 struct UpdateFixtureInput {
   std::string name;
-  geometry::PointSet scan;  // P̃_a
+  geometry::PointSet scan;   // P̃_a
+  bool provisional = false;  // a batch of an exploration under way (issue 29)
 };
 UpdateFixtureInput read_request(const v1::UpdateFixtureRequest& request,
                                 const wire::Limits& limits);

@@ -43,6 +43,11 @@ std::exception_ptr Job::error() const {
   return error_;
 }
 
+std::string Job::withdrawn() const {
+  std::lock_guard lock(mutex_);
+  return withdrawn_;
+}
+
 bool Job::started() const {
   std::lock_guard lock(mutex_);
   return started_;
@@ -104,11 +109,28 @@ std::shared_ptr<Job> Scheduler::submit(Job::Work work) {
       ++counters_.rejected;
       return nullptr;
     }
-    ++counters_.accepted;
+    job->sequence_ = ++counters_.accepted;
     queue_.push_back(job);
   }
   wake_.notify_one();
   return job;
+}
+
+bool Scheduler::withdraw(const std::shared_ptr<Job>& job, const std::string& why) {
+  {
+    std::lock_guard lock(mutex_);  // a worker pops under it: the job is queued or taken
+    const auto it = std::find(queue_.begin(), queue_.end(), job);
+    if (it == queue_.end()) return false;
+    queue_.erase(it);
+    ++counters_.cancelled;
+  }
+  {
+    std::lock_guard lock(job->mutex_);
+    job->withdrawn_ = why;
+  }
+  job->cancel();
+  job->finish(nullptr);
+  return true;
 }
 
 void Scheduler::run_in_arena(const std::function<void()>& f) {

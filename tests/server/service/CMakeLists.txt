@@ -12,6 +12,10 @@ vfreg_add_test(server_test SOURCES server_test.cpp undecodable_request_test.cpp
                     vfreg_test_support spdlog::spdlog)
 # streamed_job_test drives the service's own run_streamed.
 target_include_directories(server_test PRIVATE ${PROJECT_SOURCE_DIR}/server/service/src)
+# Updates while scanning (issue 29): provisional versions through the real server.
+vfreg_add_test(provisional_test SOURCES provisional_test.cpp
+               LIBS vfreg::service vfreg::client vfreg::fixture_link vfreg::phantom
+                    vfreg_test_support)
 vfreg_add_test(security_test SOURCES security_test.cpp
                LIBS vfreg::service vfreg::client vfreg::phantom vfreg_test_support)
 vfreg_add_test(crash_test SOURCES crash_test.cpp

@@ -178,7 +178,7 @@ TEST(RequestOptions, CreateModelRefusesEveryBadOptionNamingItsFieldAndStoresNoth
   EXPECT_TRUE(s.client().list_models().empty());
 }
 
-TEST(RequestOptions, UpdateFixtureRefusesAScanTooSmallToRegister) {
+TEST(RequestOptions, UpdateFixtureRefusesAScanTooSmallToRegisterProvisionalOrNot) {
   TestServer s;
   auto stub =
       v1::Fixtures::NewStub(grpc::CreateChannel(s.target(), grpc::InsecureChannelCredentials()));
@@ -186,10 +186,18 @@ TEST(RequestOptions, UpdateFixtureRefusesAScanTooSmallToRegister) {
   r.set_name("m");
   wire::to_proto(geometry::PointSet{phantom::blob_mesh(1).vertices.topRows(9), {}},
                  r.mutable_scan());
+  for (const bool provisional : {false, true}) {  // a batch is held to the same
+    r.set_provisional(provisional);
+    const grpc::Status st = streamed<v1::FixtureEvent>(
+        [&](grpc::ClientContext* ctx) { return stub->UpdateFixture(ctx, r); });
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << provisional;
+    EXPECT_EQ(st.error_message(), "scan: 9 points (at least 10)") << provisional;
+  }
+  // Enough points, no such model: NOT_FOUND before any job, provisional or not.
+  wire::to_proto(geometry::PointSet{phantom::blob_mesh(1).vertices, {}}, r.mutable_scan());
   const grpc::Status st = streamed<v1::FixtureEvent>(
       [&](grpc::ClientContext* ctx) { return stub->UpdateFixture(ctx, r); });
-  EXPECT_EQ(st.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_EQ(st.error_message(), "scan: 9 points (at least 10)");
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::NOT_FOUND) << st.error_message();
   EXPECT_EQ(s.server->counters().accepted, 0);
 }
 

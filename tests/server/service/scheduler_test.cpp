@@ -102,6 +102,35 @@ TEST(Scheduler, ACancelledQueuedJobNeverRuns) {
   EXPECT_FALSE(second->started());
 }
 
+// A newer request superseding a queued one: withdrawn, it ends at once (the running job still
+// holds the slot), never runs and says why; a running job cannot be withdrawn.
+TEST(Scheduler, AWithdrawnQueuedJobEndsAtOnceNeverRunsAndSaysWhy) {
+  Scheduler s({1, 1, 4});
+  std::atomic<bool> release{false};
+  std::atomic<int> ran{0};
+  auto first = s.submit(blocking(release, ran));
+  auto second = s.submit(blocking(release, ran));
+  auto third = s.submit(blocking(release, ran));
+  EXPECT_LT(first->sequence(), second->sequence());
+  EXPECT_LT(second->sequence(), third->sequence());
+  while (!first->started()) std::this_thread::sleep_for(1ms);
+  EXPECT_FALSE(s.withdraw(first, "running"));
+  EXPECT_TRUE(s.withdraw(second, "superseded"));
+  EXPECT_FALSE(s.withdraw(second, "twice"));
+  EXPECT_TRUE(drain(*second, 1s));  // before the running job is released
+  EXPECT_EQ(second->withdrawn(), "superseded");
+  EXPECT_TRUE(second->cancelled());
+  EXPECT_EQ(first->withdrawn(), "");
+  EXPECT_EQ(s.counters().queued, 1);
+  release = true;
+  EXPECT_TRUE(drain(*first));
+  EXPECT_TRUE(drain(*third));
+  EXPECT_EQ(ran.load(), 2);
+  EXPECT_FALSE(second->started());
+  EXPECT_EQ(s.counters().cancelled, 1);
+  EXPECT_EQ(s.counters().finished, 2);
+}
+
 TEST(Scheduler, WorkErrorsComeBackToTheOwner) {
   Scheduler s({1, 1, 1});
   auto job = s.submit([](Job&) { throw std::runtime_error("boom"); });

@@ -14,6 +14,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -38,8 +39,11 @@ class Job {
   // first). True once the job has finished (or will never run).
   bool wait(std::vector<registration::IterationInfo>& out, std::chrono::milliseconds timeout);
   std::exception_ptr error() const;  // what the work threw, if anything
+  // Why the scheduler withdrew the job before it started (Scheduler::withdraw); empty otherwise.
+  std::string withdrawn() const;
   bool started() const;
   bool committed() const;
+  long long sequence() const { return sequence_; }  // 1, 2, ... in the order accepted
   double seconds_queued() const;
 
  private:
@@ -55,6 +59,8 @@ class Job {
   std::vector<registration::IterationInfo> progress_;
   bool started_ = false, committed_ = false, done_ = false;
   std::exception_ptr error_;
+  std::string withdrawn_;
+  long long sequence_ = 0;  // set by submit before the job is shared
   std::chrono::steady_clock::time_point submitted_, start_;
 };
 
@@ -78,6 +84,9 @@ class Scheduler {
 
   // nullptr when the queue is full (or the scheduler is shutting down).
   std::shared_ptr<Job> submit(Job::Work work);
+  // Takes a job that has not started out of the queue: it never runs, ends now (cancelled,
+  // Job::withdrawn() = `why`). False where it is running, done, or not queued here.
+  bool withdraw(const std::shared_ptr<Job>& job, const std::string& why);
   // Runs f in the registration arena on the calling thread (short calls such as Apply).
   void run_in_arena(const std::function<void()>& f);
   // Stops accepting; cancels queued and running jobs; joins the workers.
