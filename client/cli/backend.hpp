@@ -32,9 +32,12 @@ class Backend {
   virtual fixture::AprioriModel model(const std::string& name) = 0;  // mesh, P_a, C_a, C_dig_a
   virtual void delete_model(const std::string& name) = 0;
 
+  // options.provisional: a batch's lighter version (--local: always cold, the store keeps no
+  // pose to warm from).
   virtual fixture::FixtureVersion update_fixture(const std::string& name,
                                                  const geometry::PointSet& scan,
-                                                 const registration::ProgressCallback& p) = 0;
+                                                 const registration::ProgressCallback& p,
+                                                 const client::UpdateFixtureOptions& options) = 0;
   virtual fixture::FixtureVersion get_fixture(const std::string& name, int version) = 0;
   // Calls on_version for each version after `after` as it is made, until it returns false.
   virtual void watch(const std::string& name, int after,

@@ -23,6 +23,7 @@ struct FixtureArgs {
   int version = 0;
   int after = 0, count = 0;  // watch
   bool strict = false;       // update: exit kSuspect for a suspect version
+  bool provisional = false;  // update: a batch of an exploration under way (issue 29)
 };
 
 // Writes through a temporary beside the target, so a reader never sees half a file.
@@ -76,7 +77,8 @@ nlohmann::json version_json(const std::string& name, const fixture::FixtureVersi
                         {"sigma2", v.stats.sigma2},
                         {"solver", v.stats.solver},
                         {"seconds", v.stats.seconds_total}}},
-                      {"fit_check", fit_check_json(v.fit_check)}};
+                      {"fit_check", fit_check_json(v.fit_check)},
+                      {"provisional", v.provisional}};
   if (v.curve_confidence_mm.size() > 0) {  // each curve sample's estimated error, in its order
     const Eigen::VectorXd& c = v.curve_confidence_mm;
     j["confidence"] = {{"curve_mm", std::vector<double>(c.data(), c.data() + c.size())},
@@ -96,9 +98,14 @@ std::string confidence_text(const fixture::FixtureVersion& v) {
   return s.str();
 }
 
+// "version 3" or "version 3 (provisional)".
+std::string version_text(const fixture::FixtureVersion& v) {
+  return "version " + std::to_string(v.version) + (v.provisional ? " (provisional)" : "");
+}
+
 std::string version_line(const std::string& name, const fixture::FixtureVersion& v) {
   std::ostringstream s;
-  s << "model '" << name << "' fixture version " << v.version << ": VF curve " << v.curve.rows()
+  s << "model '" << name << "' fixture " << version_text(v) << ": VF curve " << v.curve.rows()
     << " samples" << confidence_text(v) << "\n";
   return s.str();
 }
@@ -113,14 +120,15 @@ int update(const FixtureArgs& a, const GlobalOptions& g) {
   }
   const auto backend = make_backend(g);
   ProgressBar bar("fixture " + a.name, 150, g.quiet || g.json);
-  const fixture::FixtureVersion v = backend->update_fixture(a.name, scan, bar.callback());
+  const fixture::FixtureVersion v =
+      backend->update_fixture(a.name, scan, bar.callback(), {.provisional = a.provisional});
   write_outputs(a, v);
   nlohmann::json report = version_json(a.name, v);
   report["command"] = "fixture update";
   report["scan_points"] = scan.size();
   write_report(a.report, report);
   std::ostringstream s;
-  s << "model '" << a.name << "' fixture version " << v.version << ": " << v.stats.iterations
+  s << "model '" << a.name << "' fixture " << version_text(v) << ": " << v.stats.iterations
     << " iterations, sigma " << std::sqrt(v.stats.sigma2) << " mm, " << v.stats.seconds_total
     << " s" << confidence_text(v) << "\n";
   s << "  " << fit_check_line(v.fit_check, "curve");
@@ -189,6 +197,10 @@ Run add_fixture(CLI::App& app, const GlobalOptions& global) {
                   "--out-curve's order)");
   }
   u->add_option("--report", args->report, "Write a JSON report here");
+  u->add_flag("--provisional", args->provisional,
+              "A batch of an exploration still under way (the scan: every contact so far): a "
+              "lighter update, warm-started through a server from its last provisional version, "
+              "marked provisional; the final update, without it, is the one that counts");
   u->add_flag("--strict", args->strict,
               "Exit 7 when the new version's fit check says suspect (every output written first)");
   fixture->require_subcommand(1);  // after the children: they would inherit it

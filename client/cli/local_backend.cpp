@@ -5,6 +5,7 @@
 
 #include "backend.hpp"
 #include "vfreg/fixture/directory_store.hpp"
+#include "vfreg/fixture/provisional.hpp"
 #include "vfreg/fixture/update.hpp"
 #include "vfreg/registration/errors.hpp"
 
@@ -100,7 +101,8 @@ class LocalBackend final : public Backend {
   }
 
   fixture::FixtureVersion update_fixture(const std::string& name, const geometry::PointSet& scan,
-                                         const registration::ProgressCallback& p) override {
+                                         const registration::ProgressCallback& p,
+                                         const client::UpdateFixtureOptions& options) override {
     fixture::AprioriModel model;
     try {
       model = store().model(name);
@@ -111,7 +113,8 @@ class LocalBackend final : public Backend {
     o.dreg.progress = p;
     fixture::FixtureVersion v;
     try {
-      v = fixture::update_fixture(model, scan, 0, o);
+      v = options.provisional ? fixture::update_provisional(model, scan, 0, o)
+                              : fixture::update_fixture(model, scan, 0, o);
     } catch (const registration::RegistrationError& e) {
       throw Failure{kRegistrationFailed, std::string("registration failed: ") + e.what()};
     }

@@ -23,6 +23,7 @@ fixture::FixtureVersion engine_version(client::FixtureVersion&& v) {
   e.correspondences = std::move(v.correspondences);
   e.stats = std::move(v.stats);
   e.fit_check = std::move(v.fit_check);
+  e.provisional = v.provisional;
   e.curve_confidence_mm = std::move(v.curve_confidence_mm);
   e.vertex_confidence_mm = std::move(v.vertex_confidence_mm);
   return e;
@@ -97,8 +98,10 @@ class RemoteBackend final : public Backend {
     call(server_, [&] { client_.delete_model(name); });
   }
   fixture::FixtureVersion update_fixture(const std::string& name, const geometry::PointSet& scan,
-                                         const registration::ProgressCallback& p) override {
-    return call(server_, [&] { return engine_version(client_.update_fixture(name, scan, p)); });
+                                         const registration::ProgressCallback& p,
+                                         const client::UpdateFixtureOptions& options) override {
+    return call(server_,
+                [&] { return engine_version(client_.update_fixture(name, scan, p, options)); });
   }
   fixture::FixtureVersion get_fixture(const std::string& name, int version) override {
     return call(server_, [&] { return engine_version(client_.get_fixture(name, version)); });

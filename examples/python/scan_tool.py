@@ -6,6 +6,7 @@
     scan_tool.py [--server HOST:PORT] create NAME --mesh M.stl --curve C.mrk.json
                                              [--laser-scan LS.ply]
     scan_tool.py [--server HOST:PORT] update NAME --scan S.ply [--out-curve C2.csv] [--strict]
+                                             [--provisional]
     scan_tool.py [--server HOST:PORT] get NAME [--version V] [--out-curve C2.csv] [--strict]
     scan_tool.py [--server HOST:PORT] watch NAME [--after V] [--count N] [--out-curve C2.csv]
 
@@ -77,7 +78,8 @@ def update(client, args):
         print(f"run {p.run} ({p.stage}), iteration {p.iteration}, sigma^2 {p.sigma2:.4g} mm^2",
               file=sys.stderr, end="\r" if on_terminal else "\n", flush=True)
 
-    version = client.update_fixture(args.name, scan, normals, on_progress=progress)
+    version = client.update_fixture(args.name, scan, normals, on_progress=progress,
+                                    provisional=args.provisional)
     if on_terminal:
         print(file=sys.stderr)  # keep the last iteration's line
     print(f"{events} progress events", file=sys.stderr)
@@ -113,8 +115,9 @@ def report(version, args):
     curve = vfreg_client.unpack_points(version.curve.xyz)
     error = np.asarray(version.curve_confidence_mm)
     estimate = f", estimated error median {np.median(error):.2f} mm" if error.size else ""
-    print(f"version {version.version} of '{version.name}': {len(curve)} curve samples, "
-          f"{version.stats.iterations} iterations{estimate}\n  {fit_check_line(check)}",
+    provisional = " (provisional)" if version.provisional else ""
+    print(f"version {version.version} of '{version.name}'{provisional}: {len(curve)} curve "
+          f"samples, {version.stats.iterations} iterations{estimate}\n  {fit_check_line(check)}",
           flush=True)
     if args.out_curve:
         point_files.write_curve_csv(args.out_curve, curve)
@@ -160,6 +163,9 @@ def parse_args(argv):
     u = commands.add_parser("update", help="register the model onto a scan: a new version")
     u.add_argument("name")
     u.add_argument("--scan", required=True, help="exploration (.ply with normals, .csv .xyz)")
+    u.add_argument("--provisional", action="store_true",
+                   help="a batch of an exploration under way (every contact so far): a lighter, "
+                        "warm-started version, marked provisional")
     u.set_defaults(run=update)
 
     g = commands.add_parser("get", help="a stored fixture version")

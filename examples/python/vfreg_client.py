@@ -19,6 +19,8 @@ RESOURCE_EXHAUSTED, UNAVAILABLE, ...) and details() say what the server refused 
 
 Every FixtureVersion carries a fit check (fit_check_of reads it): whether the scan singles out the
 version. A suspect one may be wrong without looking it: keep the previous version and scan more.
+A version's `provisional` is True where it was made from a batch of an exploration still under way
+(update_fixture(..., provisional=True)); the exploration's final version is the one that counts.
 """
 
 import math
@@ -193,12 +195,17 @@ class Client:
         return _result_of(self.fixtures.CreateModel(request, timeout=self.job_timeout_s), "created",
                           on_progress, f"CreateModel '{name}'")
 
-    def update_fixture(self, name, scan, normals=None, on_progress=None):
+    def update_fixture(self, name, scan, normals=None, on_progress=None, provisional=False):
         """Registers the model onto an exploration scan ((N, 3), with contact normals where known)
         and returns the new FixtureVersion, once the server has stored it (fit_check_of says
         whether the scan singles it out). on_progress gets each Progress message (one per EM
-        iteration) while it runs."""
-        request = fixtures_pb2.UpdateFixtureRequest(name=name, scan=pack_points(scan, normals))
+        iteration) while it runs. provisional=True: the scan is a batch of an exploration still
+        under way (every contact so far); the server makes a lighter version, warm-started from its
+        last provisional one, with `provisional` set, and answers a still queued provisional
+        update of the same model ABORTED. The final update (provisional=False) is the one that
+        counts."""
+        request = fixtures_pb2.UpdateFixtureRequest(name=name, scan=pack_points(scan, normals),
+                                                    provisional=provisional)
         return _result_of(self.fixtures.UpdateFixture(request, timeout=self.job_timeout_s), "version",
                           on_progress, f"UpdateFixture '{name}'")
 

@@ -6,7 +6,8 @@ back and watches for it; every curve it writes equals, to the last digit, the on
 command line writes for the same version, and the one the CLI gets from the same files on its own
 (a model created and updated through the CLI: the Python readers and packing send what the CLI
 sends). Each version's fit check is printed (the phantom's: ok); a flat patch of a flat plane is
-suspect, and --strict exits 7 for it. A model that does not exist is NOT_FOUND with the server's
+suspect, and --strict exits 7 for it. A provisional update (a batch of an exploration under way)
+is marked provisional when streamed, got and watched, and the next one warm-starts. A model that does not exist is NOT_FOUND with the server's
 message, and a server that is not there is exit 5, UNAVAILABLE. ctest runs it as
 python_client_test; exit 77 (skipped) where grpcio or the stubs are missing.
 """
@@ -181,8 +182,32 @@ def run_checks(args, target, work):
            f"update kidney: {refused.stderr}")
 
     check_library(args, target, reference)
+    check_provisional(tool, run, target, ph)
     check_strict(tool, run, work)
     check_unreachable(tool[:2], env, run)
+
+
+def check_provisional(tool, run, target, ph):
+    """Two batches of an exploration: versions 2 and 3 of 'py', provisional when streamed, got and
+    watched (version 1, the final one, is not); the second warm-starts from the first."""
+    import point_files
+    import vfreg_client
+
+    updated = run(tool + ["update", "py", "--scan", str(ph / "exploration.ply"), "--provisional"])
+    expect("version 2 of 'py' (provisional): " in updated.stdout, f"update: {updated.stdout}")
+    scan, normals = point_files.read_points(ph / "exploration.ply")
+    with vfreg_client.Client(target) as client:
+        stages = []
+        batch = client.update_fixture("py", scan, normals, provisional=True,
+                                      on_progress=lambda p: stages.append(p.stage))
+        expect(batch.version == 3 and batch.provisional, f"batch: version {batch.version}")
+        expect(stages and stages[0] == "rigid, warm", f"batch's first stage: {stages[:1]}")
+        expect(client.get_fixture("py").provisional and client.get_fixture("py", 2).provisional
+               and not client.get_fixture("py", 1).provisional, "get_fixture: provisional")
+        watched = [(v.version, v.provisional) for _, v in zip(range(3), client.watch_fixture("py"))]
+        expect(watched == [(1, False), (2, True), (3, True)], f"watch_fixture: {watched}")
+    got = run(tool + ["get", "py", "--version", "1"])
+    expect("version 1 of 'py': " in got.stdout, f"get --version 1: {got.stdout}")
 
 
 def check_strict(tool, run, work):

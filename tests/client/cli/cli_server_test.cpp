@@ -205,6 +205,40 @@ TEST_F(CliServer, WatchPrintsAVersionAnotherClientMakes) {
   EXPECT_TRUE(j["fit_check"].is_object()) << line;
 }
 
+// Two batches of an exploration (--provisional) and the final update: the text and --json say
+// which versions are provisional, as update, get and watch print them.
+TEST_F(CliServer, ProvisionalVersionsAreMarkedInTextAndJson) {
+  ASSERT_EQ(vfreg("model create prov --mesh " + p("model.stl") + " --curve " +
+                      p("curve_model.csv") + remote(),
+                  dir_)
+                .code,
+            0);
+  const std::string update = "fixture update prov --scan " + p("exploration.ply");
+  const Outcome batch = vfreg(update + " --provisional" + remote(), dir_);
+  ASSERT_EQ(batch.code, 0);
+  EXPECT_NE(batch.out.find("model 'prov' fixture version 1 (provisional): "), std::string::npos)
+      << batch.out;
+  const Outcome second = vfreg(update + " --provisional --json" + remote(), dir_);
+  ASSERT_EQ(second.code, 0);
+  EXPECT_EQ(nlohmann::json::parse(second.out)["provisional"], true);
+  const Outcome final_update = vfreg(update + " --json" + remote(), dir_);
+  ASSERT_EQ(final_update.code, 0);
+  EXPECT_EQ(nlohmann::json::parse(final_update.out)["provisional"], false);
+  const Outcome got = vfreg("fixture get prov --version 2" + remote(), dir_);
+  EXPECT_NE(got.out.find("fixture version 2 (provisional): VF curve"), std::string::npos)
+      << got.out;
+  const Outcome latest = vfreg("fixture get prov" + remote(), dir_);
+  EXPECT_NE(latest.out.find("fixture version 3: VF curve"), std::string::npos) << latest.out;
+  const Outcome watched = vfreg("fixture watch prov --count 3 --json" + remote(), dir_);
+  ASSERT_EQ(watched.code, 0);
+  std::istringstream lines(watched.out);
+  std::vector<bool> marks;
+  for (std::string line; std::getline(lines, line);)
+    marks.push_back(nlohmann::json::parse(line)["provisional"].get<bool>());
+  EXPECT_EQ(marks, (std::vector<bool>{true, true, false}));
+  EXPECT_EQ(vfreg("model delete prov" + remote(), dir_).code, 0);
+}
+
 // Through the server as in process: a suspect version (and Register's result) exits 7 under
 // --strict, its outputs written and the version stored, and the stored check is the streamed one.
 TEST_F(CliServer, StrictExitsSevenOnASuspectVersion) {

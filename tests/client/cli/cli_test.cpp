@@ -232,6 +232,30 @@ TEST_F(Cli, ModelAndFixtureThroughTheStore) {
   EXPECT_EQ(vfreg("model show liver" + store), 3);
 }
 
+// In process a batch's version is provisional too (cold: the store keeps no pose to warm from),
+// in the text, --json and what `fixture get` reads back from the store.
+TEST_F(Cli, AProvisionalUpdateInProcessIsMarkedAndStoredSo) {
+  const std::string store = " --store " + p("provisional_store");
+  ASSERT_EQ(
+      vfreg("model create m --mesh " + p("model.stl") + " --curve " + p("curve_model.csv") + store),
+      0);
+  ASSERT_EQ(vfreg("fixture update m --provisional --scan " + p("exploration.ply") + " --report " +
+                  p("provisional.json") + store),
+            0);
+  const auto report = read_json(dir_ / "provisional.json");
+  EXPECT_EQ(report["version"], 1);
+  EXPECT_EQ(report["provisional"], true);
+  int code = -1;
+  const std::string got =
+      vfreg::testing::run_command(std::string(VFREG_CLI) + " fixture get m --json" + store, &code);
+  ASSERT_EQ(code, 0) << got;
+  EXPECT_EQ(nlohmann::json::parse(got)["provisional"], true) << got;
+  const std::string text =
+      vfreg::testing::run_command(std::string(VFREG_CLI) + " fixture get m" + store, &code);
+  EXPECT_NE(text.find("model 'm' fixture version 1 (provisional): VF curve"), std::string::npos)
+      << text;
+}
+
 // A flat square patch scanned on a larger flat plane (flat_patch.hpp): the version is suspect.
 // --strict exits 7 once every output is written; without, 0; either way the verdict is printed, and
 // `fixture get` gives the stored one.
