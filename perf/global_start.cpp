@@ -17,14 +17,17 @@
 //                [rigid=MEMBERS] [anchors=N] [rings=N] [max_rot=DEG] [coarse=MM] [inlier=MM]
 //                [start_sigma=MM] [refined=N] [screen_points=N] [screen_iter=N] [refine_points=N]
 //                [refine_iter=N] [voxel=MM] [radius=MM] [ransac=N] [ransac_inlier=MM]
-//                [feature_poses=N]
-//   (unset: GlobalStartOptions{} for every field but the method; time5k 0: no timing section)
+//                [feature_poses=N] [dump=DIR]
+//   (unset: GlobalStartOptions{} for every field but the method; time5k 0: no timing section;
+//    dump: also write each partial member's inputs and truth under DIR/FAMILY/SEED/ for
+//    perf/bcpd_baseline.py, as perf::dump_member lists them)
 
 #include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <random>
@@ -344,6 +347,7 @@ int main(int argc, char** argv) {
   int members = 24, only = 0, half = -1, time5k = 0, blob = 0, rigid = 0;
   bool rows_out = true;
   std::uint64_t first = 1;
+  std::string dump;  // a folder for each member's inputs (none: not written)
   std::vector<phantom::FamilyKind> kinds{phantom::FamilyKind::dome, phantom::FamilyKind::lobes};
   std::vector<GlobalStartMethod> methods{GlobalStartMethod::none, GlobalStartMethod::multistart,
                                          GlobalStartMethod::features};
@@ -399,6 +403,8 @@ int main(int argc, char** argv) {
       first = static_cast<std::uint64_t>(std::atof(text.c_str()));
     } else if (k == "methods") {
       methods = parse_methods(text);
+    } else if (k == "dump" && !text.empty()) {
+      dump = text;
     } else {
       std::fprintf(stderr, "global_start: unknown argument %s\n", a.c_str());
       return 2;
@@ -433,6 +439,8 @@ int main(int argc, char** argv) {
       if (half >= 0 && s.held_out != (half == 1)) continue;
       const phantom::Member m = phantom::make_member(s);
       const fixture::AprioriModel model = perf::member_model(m);
+      if (!dump.empty())
+        perf::dump_member(std::filesystem::path(dump) / phantom::to_string(kind), m, model);
       Row row;
       row.held_out = s.held_out;
       for (const GlobalStartMethod method : methods) {

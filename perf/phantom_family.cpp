@@ -20,16 +20,13 @@
 //    rigid_w / rigid_iter: the outlier weight and iteration cap of DReg's rigid stage, which the
 //    rigid-only column uses too; pose / pose_floor: the confidence's pose term, ConfidenceOptions;
 //    dump: also write each member's inputs and truth under DIR/SEED/ for an outside registration,
-//    perf/bcpd_baseline.py: model.xyz (the model's points, model frame), scan.xyz, curve.xyz (the
-//    model's curve C_a), truth.xyz (the deformed curve), member.txt (half, deformed, describe()))
+//    perf/bcpd_baseline.py (perf::dump_member lists the files))
 //   (unset: UpdateOptions{}, the defaults the server uses)
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
-#include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
@@ -37,7 +34,6 @@
 #include "vfreg/fixture/metrics.hpp"
 #include "vfreg/fixture/model.hpp"
 #include "vfreg/fixture/update.hpp"
-#include "vfreg/geometry/io/xyz.hpp"
 #include "vfreg/geometry/mesh_closest_point.hpp"
 #include "vfreg/phantom/family.hpp"
 #include "vfreg/registration/cpd.hpp"
@@ -60,24 +56,12 @@ struct Row {
 
 using perf::half_median;
 
-// The member's section 4 inputs and its truth, as `dump=DIR` writes them (the header's list).
-void dump_member(const std::filesystem::path& dir, const phantom::Member& m, const fixture::AprioriModel& model) {
-  const std::filesystem::path d = dir / std::to_string(m.spec.seed);
-  std::filesystem::create_directories(d);
-  geometry::write_xyz(d / "model.xyz", {model.points.points, {}});
-  geometry::write_xyz(d / "scan.xyz", {m.scan.points, {}});
-  geometry::write_xyz(d / "curve.xyz", {model.curve, {}});
-  geometry::write_xyz(d / "truth.xyz", {m.curve_truth, {}});
-  std::ofstream(d / "member.txt") << (m.spec.held_out ? "held_out" : "tuning") << ' '
-                                   << (m.spec.deformed() ? "deformed" : "undeformed") << ' ' << m.spec.describe() << '\n';
-}
-
 Row run_member(const phantom::Member& m, const fixture::UpdateOptions& uo, const std::string& dump) {
   Row r;
   r.held_out = m.spec.held_out;
   r.deformed = m.spec.deformed();
   const fixture::AprioriModel model = perf::member_model(m);
-  if (!dump.empty()) dump_member(dump, m, model);
+  if (!dump.empty()) perf::dump_member(dump, m, model);
   const auto t0 = std::chrono::steady_clock::now();
   const fixture::FixtureVersion v = fixture::update_fixture(model, m.scan, 1, uo);
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
