@@ -1,6 +1,6 @@
 // How well surface samples pin a rigid pose: known answers on a flat square (three directions
 // held, three not at all), an ellipsoid that holds all six, a cylinder that lets the pose slide
-// along its axis, and bad input.
+// along its axis, the same built from running sums (PoseInformation), and bad input.
 
 #include "vfreg/geometry/pose_stability.hpp"
 
@@ -91,6 +91,62 @@ TEST(PoseStability, ACylinderLetsThePoseSlideAlongItsAxis) {
   EXPECT_LT(PoseStability(pb, nb, reg).sensitivity(s.centre()), s.sensitivity(s.centre()));
 }
 
+TEST(PoseStability, FromSumsEqualsFromSamplesAddedInAnyBatches) {
+  Points p, n;
+  on_shape(p, n, [](double u, double v, Vec3& q, Vec3& m) {
+    const double th = std::numbers::pi * u, ph = 2.0 * std::numbers::pi * v;
+    q << 30 * std::sin(th) * std::cos(ph), 20 * std::sin(th) * std::sin(ph), 12 * std::cos(th);
+    m << q.x() / 900.0, q.y() / 400.0, q.z() / 144.0;
+  });
+  p.rowwise() += Eigen::RowVector3d(1000.0, -500.0, 250.0);  // far from the origin (mm)
+  const PoseStability direct(p, n);
+  PoseInformation info;
+  info.add_all(p.topRows(7), n.topRows(7));
+  for (Eigen::Index i = 7; i < p.rows(); ++i) info.add(p.row(i).transpose(), n.row(i).transpose());
+  EXPECT_EQ(info.count(), p.rows());
+  const PoseStability summed(info);
+  EXPECT_NEAR((summed.centre() - direct.centre()).norm(), 0.0, 1e-9);
+  EXPECT_NEAR(summed.radius(), direct.radius(), 1e-9);
+  for (const Vec3& q : {direct.centre(), Vec3(direct.centre() + Vec3(40, 0, 0)), Vec3(0, 0, 0)})
+    EXPECT_NEAR(summed.sensitivity(q) / direct.sensitivity(q), 1.0, 1e-9);
+  // A flat patch's free slides, pinned by a few tilted samples added to the sums.
+  Points fp, fn;
+  flat_square(fp, fn);
+  PoseInformation flat;
+  flat.add_all(fp, fn);
+  const double before = PoseStability(flat).sensitivity(Vec3::Zero());
+  EXPECT_NEAR(before, PoseStability(fp, fn).sensitivity(Vec3::Zero()), 1e-9 * before);
+  for (int k = 0; k < 10; ++k) {
+    flat.add(Vec3(k, 11, 0), Vec3(1, 0, 1).normalized());
+    flat.add(Vec3(11, k, 0), Vec3(0, 1, 1).normalized());
+  }
+  EXPECT_LT(PoseStability(flat).sensitivity(Vec3::Zero()), 0.8 * before);
+}
+
+TEST(PoseStability, InAFixedFrameMoreOfTheSameFlatLeavesTheSlideAsFreeAsItWas) {
+  Points fp, fn;
+  flat_square(fp, fn);
+  PoseInformation info;
+  info.add_all(fp, fn);
+  const PoseStability own(info);
+  const PoseStability framed(info, own.frame());
+  const Vec3 q(30, 5, 0);
+  EXPECT_NEAR(framed.sensitivity(q), own.sensitivity(q), 1e-9 * own.sensitivity(q));
+  // Flat samples far off: in their own frame the larger radius and count alone change the
+  // answer; in the first frame the free slide and turn keep their information (reg), only the
+  // tilts gain.
+  for (int k = 0; k < 40; ++k) info.add(Vec3(40 + k % 5, 20 + k / 5, 0), Vec3::UnitZ());
+  const double same = PoseStability(info, own.frame()).sensitivity(q);
+  EXPECT_LE(same, own.sensitivity(q));
+  EXPECT_GT(same, 0.999 * own.sensitivity(q));
+  EXPECT_GT(std::abs(PoseStability(info).sensitivity(q) / own.sensitivity(q) - 1.0), 0.01);
+  // Tilted ones pin the slide: information is only ever added in one frame.
+  for (int k = 0; k < 10; ++k) info.add(Vec3(k, 11, 0), Vec3(1, 0, 1).normalized());
+  EXPECT_LT(PoseStability(info, own.frame()).sensitivity(q), 0.8 * same);
+  EXPECT_THROW(PoseStability(info, PoseFrame{Vec3::Zero(), 0.0, 1.0}), std::invalid_argument);
+  EXPECT_THROW(PoseStability(info, PoseFrame{Vec3::Zero(), 1.0, 0.0}), std::invalid_argument);
+}
+
 TEST(PoseStability, RefusesBadInput) {
   Points p, n;
   flat_square(p, n);
@@ -101,6 +157,11 @@ TEST(PoseStability, RefusesBadInput) {
   Points bad = p;
   bad(5, 1) = std::numeric_limits<double>::infinity();
   EXPECT_THROW(PoseStability(bad, n), std::invalid_argument);
+  EXPECT_THROW(PoseStability(PoseInformation{}), std::invalid_argument);
+  PoseInformation info;
+  EXPECT_THROW(info.add_all(p, n.topRows(3)), std::invalid_argument);
+  EXPECT_THROW(info.add_all(bad, n), std::invalid_argument);
+  EXPECT_EQ(info.count(), 0);
   // One point: a radius of 1, finite answers.
   EXPECT_TRUE(std::isfinite(PoseStability(p.topRows(1), n.topRows(1)).sensitivity(Vec3(1, 2, 3))));
 }
