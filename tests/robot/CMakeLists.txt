@@ -65,3 +65,9 @@ add_dependencies(robot_fixture_suspect_test vfreg-robot)
 # The scan's speed governor, alone and driving ScanController's raster.
 vfreg_add_test(robot_scan_governor_test SOURCES scan_governor_test.cpp
                LIBS vfreg::robot_teleop vfreg::geometry vfreg_test_support LABELS robot)
+# The adaptive exploration's planner: its region, the surface below, the gain model, the next
+# touch and the stop rule (issue 29 items 2-3).
+vfreg_add_test(robot_explore_planning_test
+               SOURCES explore_region_test.cpp surface_below_test.cpp touch_gain_test.cpp
+                       next_touch_test.cpp explore_stop_test.cpp
+               LIBS vfreg::robot_planning vfreg::robot_model vfreg::geometry LABELS robot)
