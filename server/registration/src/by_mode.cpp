@@ -14,7 +14,8 @@ namespace {
 // The fit check of `r` (T(Y) ≈ X) against `start`'s hypotheses or the check's own, a subset of
 // the model standing for the curve.
 void check_result(const PointSet& X, const PointSet& Y, const GlobalStart& start,
-                  const FitCheckOptions& o, RegistrationResult& r) {
+                  const geometry::Similarity* rigid_part, const FitCheckOptions& o,
+                  RegistrationResult& r) {
   if (!o.enabled || r.stats.termination == Termination::cancelled || r.moved.rows() != Y.size())
     return;
   const Points answer_normals =
@@ -25,6 +26,7 @@ void check_result(const PointSet& X, const PointSet& Y, const GlobalStart& start
   in.answer = &r.moved, in.answer_normals = &answer_normals;
   in.probe = &probe;
   in.hypotheses = &start;
+  in.rigid_part = rigid_part;
   const long long t0 = detail::now_ns();
   r.fit_check = check_fit(in, o);
   r.stats.seconds_total += detail::seconds_since(t0);
@@ -60,7 +62,8 @@ RegistrationResult register_by_mode(const PointSet& X, const PointSet& Y, const 
     o.global_start = a.global_start;
     const DeformableStart start = deformable_start(X, Y, o);
     RegistrationResult r = register_deformable(X, Y, o, start);
-    check_result(X, Y, start.global, a.fit_check, r);
+    const geometry::Similarity rigid_stage = leading_rigid(start.aligned.transform);
+    check_result(X, Y, start.global, &rigid_stage, a.fit_check, r);
     return r;
   }
   CommonOptions c;
@@ -74,13 +77,14 @@ RegistrationResult register_by_mode(const PointSet& X, const PointSet& Y, const 
     const GlobalStart start = global_start(X, Y, a.global_start);
     RegistrationResult r = rigid_from_start(X.points, Y.points, o, start, a.global_start);
     r.stats.seconds_total += start.seconds;
-    check_result(X, Y, start, a.fit_check, r);
+    const geometry::Similarity pose = leading_rigid(r.transform);  // all of it
+    check_result(X, Y, start, &pose, a.fit_check, r);
     return r;
   }
   AffineOptions o;
   static_cast<CommonOptions&>(o) = c;
   RegistrationResult r = register_affine(X.points, Y.points, o);
-  check_result(X, Y, GlobalStart{}, a.fit_check, r);
+  check_result(X, Y, GlobalStart{}, nullptr, a.fit_check, r);
   return r;
 }
 

@@ -57,6 +57,8 @@ void check_input(const FitCheckInput& in) {
       bad(std::string(name) + " has " + std::to_string(p->rows()) + " rows for a model of " +
           std::to_string(m));
   if (in.probe->rows() == 0) bad("an empty probe");
+  if (in.rigid_part && !(in.rigid_part->R.allFinite() && in.rigid_part->t.allFinite()))
+    bad("a NaN or infinite rigid part");
   for (const auto& [p, name] :
        {std::pair{&in.scan->points, "scan"}, std::pair{&in.model->points, "model"},
         std::pair{in.answer, "answer"}, std::pair{in.answer_normals, "answer_normals"},
@@ -108,13 +110,29 @@ api::FitCheck check_fit(const FitCheckInput& in, const FitCheckOptions& o, FitCh
     made = global_start(*in.scan, *in.model, ho);
     gs = &made;
   }
-  const std::vector<PoseHypothesis> candidates =
-      within_prior(gs->hypotheses, geometry::centroid(in.model->points), o.hypotheses);
   const Points yn =
       in.model->has_normals() ? in.model->normals : geometry::estimate_normals(in.model->points);
   const detail::SurfaceScore scorer(in.model->points, yn, xs, o.inlier_mm);
   FitCheckDetail d;
-  d.rigid_part = detail::kabsch(in.model->points, *in.answer);
+  // The answer's rigid part: the rigid optimum the registration found (its rigid stage), or for a
+  // result without one the rigid motion closest to it (Kabsch) refined as the hypotheses were (a
+  // least-squares pose of a deformed answer is no optimum of the score). Where that refinement
+  // leaves the answer's neighbourhood (distinct_mm) the answer's pose stands as it is and where the
+  // refinement went is one more candidate.
+  std::vector<PoseHypothesis> candidates =
+      within_prior(gs->hypotheses, geometry::centroid(in.model->points), o.hypotheses);
+  if (in.rigid_part) {
+    d.rigid_part = *in.rigid_part;
+  } else {
+    GlobalStartOptions ro = o.hypotheses;
+    ro.inlier_mm = o.inlier_mm;
+    const Similarity least_squares = detail::kabsch(in.model->points, *in.answer);
+    const Similarity refined = refine_pose(*in.scan, *in.model, least_squares, ro);
+    const bool stays =
+        rms_apart(refined.apply(*in.probe), least_squares.apply(*in.probe)) <= o.distinct_mm;
+    d.rigid_part = stays ? refined : least_squares;
+    if (!stays) candidates.push_back(PoseHypothesis{refined});
+  }
   const double rigid_score = scorer.score(d.rigid_part).score;
   const Points rigid_probe = d.rigid_part.apply(*in.probe);
   const double margin = std::max(o.score_margin, o.score_ratio * rigid_score);

@@ -217,6 +217,14 @@ RegistrationResult rigid_from_start(const Points& X, const Points& Y, RigidOptio
   return r;
 }
 
+Similarity refine_pose(const PointSet& X, const PointSet& Y, const Similarity& pose,
+                       const GlobalStartOptions& o) {
+  check(X, Y, o);
+  return refine(detail::even_rows(X.points, o.refine_points),
+                detail::even_rows(Y.points, o.refine_points),
+                detail::even_rows(normals_of(Y), o.refine_points), pose, o.refine_iterations, o);
+}
+
 PoseHypothesis score_pose(const PointSet& X, const PointSet& Y, const Similarity& pose,
                           const GlobalStartOptions& o) {
   check(X, Y, o);

@@ -59,6 +59,12 @@ struct FitCheckInput {
   const Points* answer_normals = nullptr;
   const Points* probe = nullptr;
   const GlobalStart* hypotheses = nullptr;  // the registration's own, or null (made here)
+  // The registration's own rigid optimum on this scan (its rigid stage: DReg's start, a rigid
+  // result), the answer's rigid part; null: found here from `answer`. Measured on the phantom
+  // families' partial scans, the rigid part of a bent nonrigid answer, refined, lies 2–3 mm from
+  // its least-squares pose and any pose near it looks "distinct and better": 4 of 14 and 4 of 17
+  // false alarms against 1 and 1 with the rigid stage's pose (perf/RESULTS.md, "Fit check").
+  const geometry::Similarity* rigid_part = nullptr;
 };
 
 // What else the check found: the answer's rigid part and, for a suspect verdict on the runner-up

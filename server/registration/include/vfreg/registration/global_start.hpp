@@ -103,6 +103,13 @@ std::vector<PoseHypothesis> within_prior(std::vector<PoseHypothesis> hypotheses,
                                          const geometry::Vec3& centroid,
                                          const GlobalStartOptions& options);
 
+// One pose refined as the hypotheses are: a short rigid CPD from the coarse σ, point to plane, on
+// refine_points of each set, refine_iterations at most. The fit check refines the answer's rigid
+// part so, to compare it with the hypotheses as an equal. Throws as global_start does.
+geometry::Similarity refine_pose(const PointSet& X, const PointSet& Y,
+                                 const geometry::Similarity& pose,
+                                 const GlobalStartOptions& options);
+
 // The score of one pose (the hypotheses' measure), for the fit check and tests.
 PoseHypothesis score_pose(const PointSet& X, const PointSet& Y, const geometry::Similarity& pose,
                           const GlobalStartOptions& options = {});
