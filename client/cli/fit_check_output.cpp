@@ -18,21 +18,20 @@ std::string format(const char* spec, double v) {
   return text;
 }
 
-// The figures the verdict rests on, those that are known: the runner-up's for a suspect with
-// one (it is the reason), else the residual's and the inliers'.
+// The figures the verdict rests on, those that are known: the residual's and the inliers' always
+// (a suspect verdict may rest on them alone; the reason says which), and a suspect's runner-up.
 std::vector<std::string> figures(const api::FitCheck& f, const std::string& moved) {
   std::vector<std::string> out;
+  if (std::isfinite(f.residual_mm)) out.push_back(format("residual %.2f mm", f.residual_mm));
+  if (std::isfinite(f.inlier_fraction))
+    out.push_back(format("%.0f %% inliers", 100.0 * f.inlier_fraction));
   const api::RunnerUp& r = f.runner_up;
   if (f.suspect() && r.exists()) {
     out.push_back("runner-up " + format("%.3f", std::abs(r.score_gap)) +
                   (r.score_gap < 0 ? " better" : " worse"));
     if (std::isfinite(r.curve_shift_mm))
       out.push_back("moves the " + moved + format(" %.1f mm", r.curve_shift_mm));
-    return out;
   }
-  if (std::isfinite(f.residual_mm)) out.push_back(format("residual %.2f mm", f.residual_mm));
-  if (std::isfinite(f.inlier_fraction))
-    out.push_back(format("%.0f %% inliers", 100.0 * f.inlier_fraction));
   return out;
 }
 

@@ -161,7 +161,8 @@ int watch(const FixtureArgs& a, const GlobalOptions& g) {
       report["command"] = "fixture watch";
       std::cout << report.dump() << std::endl;
     } else if (!g.quiet) {
-      std::cout << version_line(a.name, v) << std::flush;
+      std::cout << version_line(a.name, v) << "  " << fit_check_line(v.fit_check, "curve")
+                << std::flush;
     }
     return a.count == 0 || ++seen < a.count;
   });

@@ -125,20 +125,20 @@ def report(version, args):
 
 
 def fit_check_line(check):
-    """`fit check: ok (residual 0.12 mm, 98 % inliers)`, or `fit check: suspect (runner-up 0.004
-    worse, moves the curve 6.1 mm): <reason>`, as the `vfreg` command line prints it."""
+    """`fit check: ok (residual 0.12 mm, 98 % inliers)`, or `fit check: suspect (residual 0.12 mm,
+    98 % inliers, runner-up 0.004 worse, moves the curve 6.1 mm): <reason>`, as the `vfreg`
+    command line prints it."""
     figures = []
+    if check["residual_mm"] is not None:
+        figures.append(f"residual {check['residual_mm']:.2f} mm")
+    if check["inlier_fraction"] is not None:
+        figures.append(f"{100 * check['inlier_fraction']:.0f} % inliers")
     runner_up = check["runner_up"]
     if check["verdict"] == "suspect" and runner_up and runner_up["score_gap"] is not None:
         gap = runner_up["score_gap"]
         figures.append(f"runner-up {abs(gap):.3f} {'better' if gap < 0 else 'worse'}")
         if runner_up["curve_shift_mm"] is not None:
             figures.append(f"moves the curve {runner_up['curve_shift_mm']:.1f} mm")
-    else:
-        if check["residual_mm"] is not None:
-            figures.append(f"residual {check['residual_mm']:.2f} mm")
-        if check["inlier_fraction"] is not None:
-            figures.append(f"{100 * check['inlier_fraction']:.0f} % inliers")
     line = f"fit check: {check['verdict']}"
     if figures:
         line += f" ({', '.join(figures)})"
