@@ -249,24 +249,23 @@ GlobalStart global_start(const PointSet& X, const PointSet& Y, const GlobalStart
   gs.screened = static_cast<int>(starts.size());
   const Points probe = detail::even_rows(Y.points, 200);
   const Vec3 centroid = geometry::centroid(Y.points);
+  // One pass: each start refined on `points` of each set, those within the prior, distinct, best
+  // first, at most `keep`.
+  auto pass = [&](const std::vector<Similarity>& from, Eigen::Index points, int iterations,
+                  int keep) {
+    return distinct(within_prior(refine_all(from, detail::even_rows(X.points, points),
+                                            detail::even_rows(Y.points, points),
+                                            detail::even_rows(yn, points), iterations, scorer, o),
+                                 centroid, o),
+                    probe, o.distinct_mm, static_cast<std::size_t>(keep));
+  };
   // Screening: a short CPD from each start on few points.
-  std::vector<PoseHypothesis> screened =
-      distinct(within_prior(refine_all(starts, detail::even_rows(X.points, o.screen_points),
-                                       detail::even_rows(Y.points, o.screen_points),
-                                       detail::even_rows(yn, o.screen_points), o.screen_iterations,
-                                       scorer, o),
-                            centroid, o),
-               probe, o.distinct_mm, static_cast<std::size_t>(o.refined));
+  const std::vector<PoseHypothesis> screened =
+      pass(starts, o.screen_points, o.screen_iterations, o.refined);
   // The best refined on more points, from where their screening ended.
   std::vector<Similarity> best;
   for (const PoseHypothesis& h : screened) best.push_back(h.pose);
-  gs.hypotheses =
-      distinct(within_prior(refine_all(best, detail::even_rows(X.points, o.refine_points),
-                                       detail::even_rows(Y.points, o.refine_points),
-                                       detail::even_rows(yn, o.refine_points), o.refine_iterations,
-                                       scorer, o),
-                            centroid, o),
-               probe, o.distinct_mm, static_cast<std::size_t>(o.keep));
+  gs.hypotheses = pass(best, o.refine_points, o.refine_iterations, o.keep);
   gs.seconds = detail::seconds_since(t0);
   return gs;
 }
