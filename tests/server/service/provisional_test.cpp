@@ -7,7 +7,6 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <mutex>
 #include <thread>
 #include <vector>
 
@@ -71,15 +70,6 @@ TEST(ProvisionalFixture, IsMarkedInTheStreamGetWatchAndTheStoreAcrossARestart) {
   const auto dir = testing::fresh_dir("provisional");
   auto s = std::make_unique<TestServer>([](ServerConfig& c) { c.wide_field_mm = 0.0; }, dir);
   create(*s, "m");
-  std::vector<std::pair<int, bool>> watched;
-  std::mutex mutex;
-  std::thread watcher([&] {
-    s->client().watch_fixture("m", 0, [&](const client::FixtureVersion& v) {
-      std::lock_guard lock(mutex);
-      watched.emplace_back(v.version, v.provisional);
-      return watched.size() < 3;
-    });
-  });
   // The robot's link uploads the first batch; the full client the second.
   client::FixtureLink link(s->options());
   const client::FixtureData first =
@@ -89,7 +79,13 @@ TEST(ProvisionalFixture, IsMarkedInTheStreamGetWatchAndTheStoreAcrossARestart) {
   Runs second_runs;
   const client::FixtureVersion second = update(*s, "m", batch(1.0), true, &second_runs);
   const client::FixtureVersion final_version = update(*s, "m", batch(1.0), false);
-  watcher.join();
+  // A watch from the start replays every stored version with its mark (no thread: a failed
+  // call above ends the test with its message, not with a watcher left joinable).
+  std::vector<std::pair<int, bool>> watched;
+  s->client().watch_fixture("m", 0, [&](const client::FixtureVersion& v) {
+    watched.emplace_back(v.version, v.provisional);
+    return watched.size() < 3;
+  });
   EXPECT_EQ(second.version, 2);
   EXPECT_TRUE(second.provisional);
   EXPECT_EQ(second_runs.runs.at(0).first, "rigid, warm");
