@@ -20,20 +20,6 @@
 
 namespace vfreg::perf {
 
-// The exploration's first `share` of raster lines and of its outliers.
-inline geometry::PointSet first_lines(const phantom::Phantom& ph, double share) {
-  const geometry::PointSet& e = ph.exploration;
-  const Eigen::Index in = ph.exploration_inliers, out = e.size() - in;
-  const auto a = static_cast<Eigen::Index>(share * static_cast<double>(in));
-  const auto b = static_cast<Eigen::Index>(share * static_cast<double>(out));
-  geometry::PointSet s;
-  s.points.resize(a + b, 3);
-  s.normals.resize(a + b, 3);
-  s.points << e.points.topRows(a), e.points.middleRows(in, b);
-  s.normals << e.normals.topRows(a), e.normals.middleRows(in, b);
-  return s;
-}
-
 struct Timed {
   std::vector<double> seconds;
   double eps_mm = 0.0;  // ε_o of the last run (eq. 5)
@@ -67,7 +53,7 @@ inline int provisional_time(int reps) {
   const fixture::AprioriModel model = fixture::build_model(ph.model, ph.curve_model, nullptr, {});
   const double shares[] = {0.25, 0.5, 0.75, 1.0};
   std::vector<geometry::PointSet> batches;
-  for (const double share : shares) batches.push_back(first_lines(ph, share));
+  for (const double share : shares) batches.push_back(ph.exploration_share(share));
   std::vector<Timed> batch(4);
   Timed full, cold, unchecked;
   fixture::UpdateOptions no_check;

@@ -7,9 +7,9 @@
 #include <stdexcept>
 #include <vector>
 
+#include "scan_noise.hpp"
 #include "vfreg/geometry/primitives.hpp"
 #include "vfreg/geometry/sampling.hpp"
-#include "scan_noise.hpp"
 
 namespace vfreg::phantom {
 namespace {
@@ -143,8 +143,8 @@ Phantom make_phantom(const PhantomOptions& o) {
     }
   }
   ph.exploration_inliers = static_cast<Eigen::Index>(pts.size());
-  ph.exploration = detail::with_noise_and_outliers(pts, nrm, o.exploration_noise_mm,
-                                                   o.outlier_fraction, rng);
+  ph.exploration =
+      detail::with_noise_and_outliers(pts, nrm, o.exploration_noise_mm, o.outlier_fraction, rng);
   return ph;
 }
 
@@ -156,6 +156,20 @@ PointSet deformed_laser_scan(const Phantom& ph, Eigen::Index count, double noise
       ph.model, {.count = count, .seed = seed, .method = geometry::SamplingMethod::random});
   std::mt19937_64 rng(seed + 1);
   return {gaussian_noise(ph.deform(undeformed.points), noise_mm, rng), {}};
+}
+
+PointSet Phantom::exploration_share(double share) const {
+  const Eigen::Index in = exploration_inliers, out = exploration.size() - in;
+  const auto a = static_cast<Eigen::Index>(share * static_cast<double>(in));
+  const auto b = static_cast<Eigen::Index>(share * static_cast<double>(out));
+  PointSet s;
+  s.points.resize(a + b, 3);
+  s.points << exploration.points.topRows(a), exploration.points.middleRows(in, b);
+  if (exploration.has_normals()) {
+    s.normals.resize(a + b, 3);
+    s.normals << exploration.normals.topRows(a), exploration.normals.middleRows(in, b);
+  }
+  return s;
 }
 
 }  // namespace vfreg::phantom

@@ -30,16 +30,7 @@ const phantom::Phantom& ph() {
 
 // The exploration's first `share` of raster lines (and of its outliers): a batch under way.
 geometry::PointSet batch(double share) {
-  const geometry::PointSet& e = ph().exploration;
-  const Eigen::Index in = ph().exploration_inliers, out = e.size() - in;
-  const auto a = static_cast<Eigen::Index>(share * static_cast<double>(in));
-  const auto b = static_cast<Eigen::Index>(share * static_cast<double>(out));
-  geometry::PointSet s;
-  s.points.resize(a + b, 3);
-  s.normals.resize(a + b, 3);
-  s.points << e.points.topRows(a), e.points.middleRows(in, b);
-  s.normals << e.normals.topRows(a), e.normals.middleRows(in, b);
-  return s;
+  return ph().exploration_share(share);
 }
 
 void create(const TestServer& s, const std::string& name) {

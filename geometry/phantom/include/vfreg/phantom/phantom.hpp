@@ -55,6 +55,10 @@ struct Phantom {
   // residual is ε_gt.
   Points curve_truth_digitized;
 
+  // The exploration's first `share` (0–1) of its raster contacts and of its outliers: a batch of
+  // the scan while it is under way (issue 29's provisional updates).
+  PointSet exploration_share(double share) const;
+
   // The true map from the model frame to the deformed phantom in the robot frame.
   Vec3 deform(const Vec3& model_point) const;
   Points deform(const Points& model_points) const;
