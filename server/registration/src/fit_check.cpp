@@ -102,11 +102,11 @@ api::FitCheck check_fit(const FitCheckInput& in, const FitCheckOptions& o, FitCh
 
   // The candidates within the prior, all scored here under one scorer on the model's own normals
   // (the registration's own were scored on its subsets), against the answer's rigid part.
+  GlobalStartOptions ho = o.hypotheses;  // made and refined under the check's own truncation
+  ho.inlier_mm = o.inlier_mm;
   GlobalStart made;
   const GlobalStart* gs = in.hypotheses;
   if (!gs || gs->hypotheses.empty()) {
-    GlobalStartOptions ho = o.hypotheses;
-    ho.inlier_mm = o.inlier_mm;
     made = global_start(*in.scan, *in.model, ho);
     gs = &made;
   }
@@ -124,10 +124,8 @@ api::FitCheck check_fit(const FitCheckInput& in, const FitCheckOptions& o, FitCh
   if (in.rigid_part) {
     d.rigid_part = *in.rigid_part;
   } else {
-    GlobalStartOptions ro = o.hypotheses;
-    ro.inlier_mm = o.inlier_mm;
     const Similarity least_squares = detail::kabsch(in.model->points, *in.answer);
-    const Similarity refined = refine_pose(*in.scan, *in.model, least_squares, ro);
+    const Similarity refined = refine_pose(*in.scan, *in.model, least_squares, ho);
     const bool stays =
         rms_apart(refined.apply(*in.probe), least_squares.apply(*in.probe)) <= o.distinct_mm;
     d.rigid_part = stays ? refined : least_squares;
