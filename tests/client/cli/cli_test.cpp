@@ -9,7 +9,10 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
+#include <utility>
 
 #include "flat_patch.hpp"
 #include "support/command.hpp"
@@ -17,6 +20,7 @@
 #include "vfreg/geometry/io/io.hpp"
 #include "vfreg/geometry/mesh_closest_point.hpp"
 #include "vfreg/geometry/polyline.hpp"
+#include "vfreg/phantom/family.hpp"
 
 namespace {
 
@@ -346,6 +350,78 @@ TEST_F(Cli, ADirectoryWhereAFileBelongsIsNamed) {
   const std::string msg = vfreg::testing::read_text(err);
   EXPECT_NE(msg.find("some_dir.xyz"), std::string::npos) << msg;
   EXPECT_NE(msg.find("is a directory"), std::string::npos) << msg;
+}
+
+// --family F --member-seed N: the member of that seed (its place in the family from the hundred's
+// first seed, 1001 here), under the single phantom's file names; the half from the seed's parity.
+TEST_F(Cli, PhantomWritesAFamilyMember) {
+  using vfreg::phantom::FamilyKind;
+  for (const auto& [family, seed, kind] :
+       {std::tuple{"dome", 1001, FamilyKind::dome}, std::tuple{"lobes", 1004, FamilyKind::lobes}}) {
+    const fs::path d = dir_ / ("member_" + std::string(family) + std::to_string(seed));
+    ASSERT_EQ(vfreg("phantom --family " + std::string(family) + " --member-seed " +
+                    std::to_string(seed) + " --out-dir " + d.string()),
+              0);
+    for (const char* f :
+         {"model.stl", "model_points.ply", "curve_model.csv", "laser_scan.ply",
+          "curve_digitized.mrk.json", "exploration.ply", "curve_truth.csv",
+          "model_points_truth.ply", "phantom.json", "tissue.stl", "laser_scan_deformed.csv"})
+      EXPECT_TRUE(fs::exists(d / f)) << d / f;
+    EXPECT_FALSE(fs::exists(d / "curve_truth_digitized.csv"));  // a member has no digitized truth
+    const nlohmann::json member = read_json(d / "phantom.json")["member"];
+    const vfreg::phantom::MemberSpec spec =
+        vfreg::phantom::family_specs(6, 1001, kind)[static_cast<std::size_t>(seed - 1001)];
+    EXPECT_EQ(member["family"], family);
+    EXPECT_EQ(member["seed"], seed);
+    EXPECT_EQ(member["half"], seed % 2 == 1 ? "held_out" : "tuning");
+    EXPECT_EQ(member["deformed"], spec.deformed());
+    EXPECT_EQ(member["describe"], spec.describe());  // the spec within the larger family
+    // The true curve lies on the moved tissue, the model's mesh moved (1 mm cells' chords).
+    const vfreg::geometry::TriangleMesh model =
+        vfreg::geometry::read_mesh((d / "model.stl").string());
+    const vfreg::geometry::TriangleMesh tissue_mesh =
+        vfreg::geometry::read_mesh((d / "tissue.stl").string());
+    EXPECT_EQ(tissue_mesh.face_count(), model.face_count());
+    const vfreg::geometry::MeshClosestPoint tissue(tissue_mesh);
+    const vfreg::geometry::Points truth =
+        vfreg::geometry::read_curve((d / "curve_truth.csv").string());
+    ASSERT_GT(truth.rows(), 100);
+    double worst = 0.0;
+    for (Eigen::Index i = 0; i < truth.rows(); ++i)
+      worst = std::max(worst, tissue.closest(truth.row(i).transpose()).distance);
+    EXPECT_LT(worst, 0.1) << family << " " << seed;
+    // The exploration is the member's: on the tissue but for its outliers and noise.
+    const vfreg::geometry::PointSet scan =
+        vfreg::geometry::read_point_set((d / "exploration.ply").string());
+    EXPECT_EQ(scan.size(), read_json(d / "phantom.json")["exploration_points"].get<Eigen::Index>());
+  }
+  // The same seed with another first seed is another member (its categories follow its index).
+  const fs::path a = dir_ / "member_first";
+  ASSERT_EQ(
+      vfreg("phantom --family dome --member-seed 1003 --family-first 1002 --out-dir " + a.string()),
+      0);
+  EXPECT_EQ(read_json(a / "phantom.json")["member"]["describe"],
+            vfreg::phantom::family_specs(2, 1002)[1].describe());
+}
+
+TEST_F(Cli, PhantomFamilyMisuseIsAUsageError) {
+  const std::string out = " --out-dir " + p("member_bad");
+  for (const auto& [args, says] :
+       {std::pair{"--family dome", "--member-seed"},                    // no seed
+        std::pair{"--member-seed 3", "--family"},                       // no family
+        std::pair{"--family cube --member-seed 3", "cube"},             // unknown family
+        std::pair{"--family dome --member-seed 0", "--member-seed"},    // seeds start at 1
+        std::pair{"--family dome --member-seed 3 --bend 2", "--bend"},  // the single phantom's
+        std::pair{"--family lobes --member-seed 3 --seed 3", "--seed"},
+        std::pair{"--family dome --member-seed 3 --family-first 5", "--family-first"}}) {
+    std::string cmd = VFREG_CLI;
+    cmd.append(" phantom ").append(args).append(out);
+    int code = 0;
+    const std::string said = vfreg::testing::run_command(cmd, &code);
+    EXPECT_EQ(code, 2) << args << ": " << said;
+    EXPECT_NE(said.find(says), std::string::npos) << args << ": " << said;
+  }
+  EXPECT_FALSE(fs::exists(p("member_bad")));
 }
 
 }  // namespace
