@@ -6,7 +6,7 @@ target_link_libraries(vfreg_robot_tissue PUBLIC vfreg::robot_model vfreg::robot_
 # vfreg-robot: the robot process. Links geometry, the robot libraries, gRPC and the thin fixture
 # link — never the registration engine, the fixture pipeline, TBB or CHOLMOD (tested).
 add_library(vfreg_robot_app STATIC src/config.cpp src/robot_process.cpp src/recording.cpp
-                                   src/metrics.cpp src/server_link.cpp src/turned_down.cpp src/scenario.cpp src/scenario_steps.cpp
+                                   src/metrics.cpp src/server_link.cpp src/turned_down.cpp src/scenario.cpp src/scenario_steps.cpp src/adaptive_explore.cpp
                                    src/process_options.cpp src/stats_report.cpp src/loop_output.cpp
                                    src/scan_region.cpp src/console.cpp
                                    src/backend.cpp)

@@ -26,11 +26,11 @@ TEST(ExploreStop, AllUnderTheTargetStopsOnTheTargetWithItsP95) {
   const ExploreStop stop;  // 0.5 mm
   const Eigen::VectorXd e = Eigen::VectorXd::LinSpaced(41, 0.0, 0.4e-3);
   const StopDecision d = stop.decide(10.0, e, 1.0);
-  EXPECT_EQ(d.reason, StopReason::target);
+  EXPECT_EQ(d.reason, ExploreStopReason::target);
   EXPECT_TRUE(d.stop());
   EXPECT_NEAR(d.predicted_error_mm, 0.38, 1e-12);
   // The target wins over a spent budget and an exhausted region.
-  EXPECT_EQ(stop.decide(1e6, e, 0.0).reason, StopReason::target);
+  EXPECT_EQ(stop.decide(1e6, e, 0.0).reason, ExploreStopReason::target);
 }
 
 TEST(ExploreStop, ASpentBudgetStopsOnTheBudget) {
@@ -38,32 +38,32 @@ TEST(ExploreStop, ASpentBudgetStopsOnTheBudget) {
   o.budget_s = 60.0;
   const ExploreStop stop(o);
   const Eigen::VectorXd e = Eigen::VectorXd::Constant(20, 2e-3);
-  EXPECT_EQ(stop.decide(59.9, e, 1e-6).reason, StopReason::none);
+  EXPECT_EQ(stop.decide(59.9, e, 1e-6).reason, ExploreStopReason::none);
   const StopDecision d = stop.decide(60.0, e, 1e-6);
-  EXPECT_EQ(d.reason, StopReason::budget);
+  EXPECT_EQ(d.reason, ExploreStopReason::budget);
   EXPECT_NEAR(d.predicted_error_mm, 2.0, 1e-12);
-  EXPECT_EQ(stop.decide(61.0, e, 0.0).reason, StopReason::budget);  // before an exhausted region
+  EXPECT_EQ(stop.decide(61.0, e, 0.0).reason, ExploreStopReason::budget);  // before an exhausted region
 }
 
 TEST(ExploreStop, NoCandidateWorthATouchExhaustsTheRegion) {
   const ExploreStop stop;  // min gain 1e-3 mm² = 1e-9 m²
   const Eigen::VectorXd e = Eigen::VectorXd::Constant(20, 2e-3);
-  EXPECT_EQ(stop.decide(1.0, e, 0.0).reason, StopReason::region_exhausted);
-  EXPECT_EQ(stop.decide(1.0, e, 0.9e-9).reason, StopReason::region_exhausted);
-  EXPECT_EQ(stop.decide(1.0, e, 1.1e-9).reason, StopReason::none);
+  EXPECT_EQ(stop.decide(1.0, e, 0.0).reason, ExploreStopReason::region_exhausted);
+  EXPECT_EQ(stop.decide(1.0, e, 0.9e-9).reason, ExploreStopReason::region_exhausted);
+  EXPECT_EQ(stop.decide(1.0, e, 1.1e-9).reason, ExploreStopReason::none);
   EXPECT_FALSE(stop.decide(1.0, e, 1.1e-9).stop());
   ExploreStopOptions none;
   none.budget_s = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(ExploreStop(none).decide(1e9, e, 1e-6).reason, StopReason::none);
+  EXPECT_EQ(ExploreStop(none).decide(1e9, e, 1e-6).reason, ExploreStopReason::none);
 }
 
 TEST(ExploreStop, TheReportNamesItsReasons) {
-  EXPECT_EQ(to_string(StopReason::target), "target");
-  EXPECT_EQ(to_string(StopReason::budget), "budget");
-  EXPECT_EQ(to_string(StopReason::region_exhausted), "region_exhausted");
-  EXPECT_EQ(to_string(StopReason::none), "continue");
+  EXPECT_EQ(to_string(ExploreStopReason::target), "target");
+  EXPECT_EQ(to_string(ExploreStopReason::budget), "budget");
+  EXPECT_EQ(to_string(ExploreStopReason::region_exhausted), "region_exhausted");
+  EXPECT_EQ(to_string(ExploreStopReason::none), "continue");
   const ExploreReport r;
-  EXPECT_EQ(r.stop_reason, StopReason::none);
+  EXPECT_EQ(r.stop_reason, ExploreStopReason::none);
 }
 
 TEST(ExploreStop, RefusesBadInput) {

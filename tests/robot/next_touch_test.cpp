@@ -197,7 +197,7 @@ TEST(NextTouch, OffTheTissueNothingIsCandidateAndTheRegionIsExhausted) {
   EXPECT_EQ(n.candidates, 0);
   EXPECT_EQ(n.max_gain_m2, 0.0);
   EXPECT_EQ(ExploreStop().decide(5.0, f->curve_error_m, n.max_gain_m2).reason,
-            StopReason::region_exhausted);
+            ExploreStopReason::region_exhausted);
   // And every sample at the floor: candidates, but none gains.
   const auto good = testing::fixture_on(kFlat, curve, Eigen::VectorXd::Constant(41, 0.1));
   const NextTouch m = plan_next_touch(*good, ExploreRegion(testing::square_m(0.02), 0.002), s);

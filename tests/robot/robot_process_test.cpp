@@ -84,6 +84,16 @@ TEST(VfregRobot, BadConfigurationExits2NamingTheValue) {
     EXPECT_EQ(code, 2) << hw << "\n" << out;
     EXPECT_NE(out.find("--clock sim: only with --backend sim"), std::string::npos) << out;
   }
+  // Adaptive exploration plans on the server's provisional versions: no server, no adaptive.
+  out = run(std::string(VFREG_ROBOT) + " --explore adaptive", &code);
+  EXPECT_EQ(code, 2);
+  EXPECT_NE(out.find("--explore adaptive: needs --server"), std::string::npos) << out;
+  for (const std::string bad : {" --explore spiral", " --target-error-mm 0", " --explore-budget-s -1",
+                                " --batch-s -2"}) {
+    out = run(std::string(VFREG_ROBOT) + bad, &code);
+    EXPECT_EQ(code, 2) << bad << "\n" << out;
+    EXPECT_NE(out.find(bad.substr(1, bad.find(' ', 1) - 1)), std::string::npos) << out;
+  }
   std::ofstream(d / "clock.toml") << "backend = \"cartesian\"\nstage = \"127.0.0.1:1\"\nclock = \"sim\"\n";
   out = run(std::string(VFREG_ROBOT) + " --config " + (d / "clock.toml").string() + " --scenario hold", &code);
   EXPECT_EQ(code, 2) << out;
@@ -291,6 +301,113 @@ TEST(VfregRobot, FullScenarioSwapsInTheServersUpdateWhileRunningAndTracesIt) {
   EXPECT_LT(std::sqrt(sq / scan.points.rows()), 0.3);
   if (HasFailure()) {  // what the run said, for a failure seen once in many
     std::printf("report: %s\nstats: %s\n%s\n", r.dump().c_str(), s.dump().c_str(), out.c_str());
+    return;
+  }
+  fs::remove_all(d);
+}
+
+// The fixture versions the loops rendered, in the order they came (from the recording; -1: none yet).
+std::vector<int> rendered_versions(const fs::path& recording) {
+  std::vector<int> v;
+  for (const RecordSample& r : read_recording(recording.string()))
+    if (r.fixture_version >= 0 && (v.empty() || v.back() != r.fixture_version))
+      v.push_back(r.fixture_version);
+  return v;
+}
+
+// `full --explore adaptive` against the real server (issue 29): a seed cross, then touches chosen
+// on the provisional versions the server warm-starts from each batch, until the stop rule; then
+// the final update from every contact, swapped in and traced. The provisional versions are marked
+// so on the server and are never rendered: the loops go from the a-priori model straight to the
+// final version. Each touch reached the loops through start_scan, with no allocation in a cycle.
+TEST(VfregRobot, AdaptiveExplorationPlansOnProvisionalVersionsAndRendersOnlyTheFinalOne) {
+  const fs::path d = temp_dir("robot", "adaptive");
+  service::testing::ServerProcess server(d / "data");
+  ASSERT_GT(server.port(), 0);
+  const phantom::Phantom ph = phantom::make_phantom();
+  client::ClientOptions co;
+  co.target = server.target();
+  client::Client cl(co);
+  cl.create_model("phantom", ph.model, ph.curve_digitized, &ph.laser_scan, {});
+  int code = 0;
+  const std::string out =
+      run(std::string(VFREG_ROBOT) + " --clock sim --slave stage --scenario full --server " +
+              server.target() + " --model phantom --explore adaptive --explore-budget-s 60" +
+              " --scan-speed 10 --operator-speed 10 --duration-s 300 --out-scan " +
+              (d / "scan.ply").string() + " --stats " + (d / "stats.json").string() +
+              " --report " + (d / "report.json").string() + " --record " + (d / "rec.csv").string(),
+          &code);
+  ASSERT_EQ(code, 0) << out;
+  const nlohmann::json r = read_json(d / "report.json"), s = read_json(d / "stats.json");
+  const nlohmann::json& e = r["explore"];
+  EXPECT_EQ(e["method"], "adaptive");
+  EXPECT_GE(e["touches"].get<int>(), 3);  // the seed cross and at least one planned touch
+  const std::string why = e["stop_reason"];
+  EXPECT_TRUE(why == "target" || why == "budget" || why == "region_exhausted") << why;
+  EXPECT_LE(e["seconds"].get<double>(), 60.0 + 1e-6);  // no touch started past the budget
+  EXPECT_GT(e["path_mm"].get<double>(), 40.0);
+  EXPECT_GT(e["predicted_error_mm"].get<double>(), 0.0);
+  if (why == "target") {
+    EXPECT_LE(e["predicted_error_mm"].get<double>(), 0.5);
+  }
+  ASSERT_GE(e["provisional"].size(), 2u);
+  int last = 0;
+  for (const auto& row : e["provisional"]) {
+    const int v = row["version"].get<int>();
+    EXPECT_GT(v, last);
+    last = v;
+    EXPECT_TRUE(cl.get_fixture("phantom", v).provisional) << v;
+    EXPECT_GE(row["settled_error_mm"].get<double>(), row["predicted_error_mm"].get<double>());
+    EXPECT_GT(row["true_error_mm"].get<double>(), 0.0);
+  }
+  const int final_version = r["full"]["uploaded_version"].get<int>();
+  EXPECT_EQ(r["full"]["update"], "done");
+  EXPECT_GT(final_version, last);
+  EXPECT_FALSE(cl.get_fixture("phantom", final_version).provisional);
+  EXPECT_EQ(r["trace"]["fixture_version"].get<int>(), final_version);
+  EXPECT_EQ(rendered_versions(d / "rec.csv"), (std::vector<int>{0, final_version}));
+  expect_no_allocation_or_lock_in_cycles(s);
+  EXPECT_EQ(s["watchdog_trips"].get<long>(), 0);
+  const geometry::PointSet scan = geometry::read_point_set((d / "scan.ply").string());
+  EXPECT_EQ(scan.points.rows(), e["contacts"].get<int>());
+  if (HasFailure()) {
+    std::printf("report: %s\n%s\n", r.dump().c_str(), out.c_str());
+    return;
+  }
+  fs::remove_all(d);
+}
+
+// The raster with --batch-s streams its contacts as provisional batches while it scans (on the
+// simulated clock the loops run on meanwhile, so how many come depends on the machine): each
+// provisional, none rendered, the exploration's final version the only update the loops see.
+TEST(VfregRobot, RasterStreamsProvisionalBatchesWhileItScans) {
+  const fs::path d = temp_dir("robot", "batches");
+  service::testing::ServerProcess server(d / "data");
+  ASSERT_GT(server.port(), 0);
+  const phantom::Phantom ph = phantom::make_phantom();
+  client::ClientOptions co;
+  co.target = server.target();
+  client::Client cl(co);
+  cl.create_model("phantom", ph.model, ph.curve_digitized, &ph.laser_scan, {});
+  int code = 0;
+  const std::string out =
+      run(std::string(VFREG_ROBOT) + " --clock sim --slave stage --scenario full --server " +
+              server.target() + " --model phantom --scan-spacing 10 --scan-speed 25 --batch-s 2" +
+              " --operator-speed 10 --duration-s 150 --stats " + (d / "stats.json").string() +
+              " --report " + (d / "report.json").string() + " --record " + (d / "rec.csv").string(),
+          &code);
+  ASSERT_EQ(code, 0) << out;
+  const nlohmann::json r = read_json(d / "report.json"), s = read_json(d / "stats.json");
+  EXPECT_EQ(r["explore"]["method"], "raster");
+  EXPECT_GE(r["explore"]["batches"].get<int>(), 1);
+  const int final_version = r["full"]["uploaded_version"].get<int>();
+  EXPECT_EQ(final_version, r["explore"]["batches"].get<int>() + 1);  // each batch made one
+  for (int v = 1; v < final_version; ++v) EXPECT_TRUE(cl.get_fixture("phantom", v).provisional);
+  EXPECT_FALSE(cl.get_fixture("phantom", final_version).provisional);
+  EXPECT_EQ(rendered_versions(d / "rec.csv"), (std::vector<int>{0, final_version}));
+  expect_no_allocation_or_lock_in_cycles(s);
+  if (HasFailure()) {
+    std::printf("report: %s\n%s\n", r.dump().c_str(), out.c_str());
     return;
   }
   fs::remove_all(d);

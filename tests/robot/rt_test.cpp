@@ -13,6 +13,7 @@
 #include "vfreg/robot/model/fixture_slot.hpp"
 #include "vfreg/robot/rt/cycle_guard.hpp"
 #include "vfreg/robot/rt/executive.hpp"
+#include "vfreg/robot/rt/handoff.hpp"
 #include "vfreg/robot/rt/latest_value.hpp"
 #include "vfreg/robot/rt/rt_thread.hpp"
 #include "vfreg/robot/rt/spsc_queue.hpp"
@@ -371,6 +372,79 @@ TEST(FixtureSlot, SwapsThousandsOfTimesUnderAReaderWithNoTornSnapshot) {
   EXPECT_EQ(slot.swaps(), 3000u);
   EXPECT_EQ(slot.reclaim(), 1u);  // only the current one is left: no leak
   EXPECT_EQ(slot.current_shared()->version, 3000);
+  if (rt::hooks_installed()) {
+    EXPECT_EQ(allocations.load(), 0u);
+  }
+}
+
+// Counts its live instances: the hand-over must free every object exactly once.
+struct Counted {
+  static inline std::atomic<int> live{0};
+  int id;
+  explicit Counted(int i) : id(i) { ++live; }
+  ~Counted() { --live; }
+};
+
+TEST(Handoff, OffersOneAtATimeRetiresThePreviousAndFreesEachOnce) {
+  {
+    rt::Handoff<Counted> h;
+    EXPECT_EQ(h.take(), nullptr);  // nothing offered
+    EXPECT_TRUE(h.offer(std::make_unique<Counted>(1)));
+    EXPECT_FALSE(h.offer(std::make_unique<Counted>(2)));  // the first is not taken yet: refused
+    EXPECT_EQ(Counted::live.load(), 1);                   // and the refused one freed
+    Counted* a = h.take();
+    ASSERT_NE(a, nullptr);
+    EXPECT_EQ(a->id, 1);
+    EXPECT_EQ(h.active(), a);
+    EXPECT_FALSE(h.pending());
+    EXPECT_TRUE(h.offer(std::make_unique<Counted>(3)));
+    EXPECT_EQ(h.take()->id, 3);  // 1 retired, still alive until reclaimed
+    EXPECT_EQ(Counted::live.load(), 2);
+    EXPECT_TRUE(h.offer(std::make_unique<Counted>(4)));  // offer reclaims 1 first
+    EXPECT_EQ(Counted::live.load(), 2);
+    EXPECT_EQ(h.take()->id, 4);
+    h.reclaim();  // 3 freed: only the active one is left
+    EXPECT_EQ(Counted::live.load(), 1);
+    EXPECT_TRUE(h.offer(std::make_unique<Counted>(5)));
+  }
+  EXPECT_EQ(Counted::live.load(), 0);  // the destructor freed the active and the retired one
+}
+
+TEST(Handoff, ThousandsOfOffersUnderARealTimeTakerAllocateNothingInItsCycles) {
+  rt::Handoff<Counted> h;
+  std::atomic<bool> done{false};
+  std::atomic<long> taken{0}, out_of_order{0};
+  std::atomic<std::uint64_t> allocations{0};
+  std::thread taker([&] {
+    int last = 0;
+    while (!done.load()) {
+      const std::uint64_t before = rt::cycle_counts().allocations;
+      {
+        rt::CycleScope cycle;
+        if (Counted* c = h.take()) {
+          if (c->id <= last) ++out_of_order;
+          last = c->id;
+          ++taken;
+        }
+      }
+      allocations += rt::cycle_counts().allocations - before;
+    }
+  });
+  int offered = 0;
+  for (int i = 1; offered < 2000; ++i) {
+    if (h.offer(std::make_unique<Counted>(i))) ++offered;
+    std::this_thread::yield();
+  }
+  while (h.pending()) {  // the last one taken too
+    h.reclaim();
+    std::this_thread::yield();
+  }
+  done = true;
+  taker.join();
+  EXPECT_EQ(taken.load(), 2000);
+  EXPECT_EQ(out_of_order.load(), 0);
+  h.reclaim();
+  EXPECT_EQ(Counted::live.load(), 1);  // the active one only: none leaked
   if (rt::hooks_installed()) {
     EXPECT_EQ(allocations.load(), 0u);
   }

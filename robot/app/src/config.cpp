@@ -108,6 +108,18 @@ config::KeyTable robot_keys(RobotConfig& c) {
       .add(c.true_curve, {.toml = "true_curve", .help = "the path the operator aims at (mm)"})
       .add(c.scan_spacing_mm, {.toml = "scan_spacing", .help = "raster line spacing, mm"})
       .add(c.scan_speed_mm_s, {.toml = "scan_speed", .help = "scan speed, mm/s"})
+      .add(c.exploration.method,
+           {.toml = "explore", .help = "raster (Fig. 12a) | adaptive (touches chosen from the "
+                                       "provisional versions' confidence; needs --server)"})
+      .add(c.exploration.target_error_mm,
+           {.toml = "target_error_mm",
+            .help = "adaptive: stop at this predicted curve error (p95 of its confidence), mm"})
+      .add(c.exploration.budget_s,
+           {.toml = "explore_budget_s", .help = "adaptive: exploration time at most, s"})
+      .add(c.exploration.batch_s,
+           {.toml = "batch_s",
+            .help = "raster with --server: send the contacts as a provisional batch this often, "
+                    "s (0: none)"})
       .add(c.governor.on, {.toml = "scan_governor",
                            .help = "slow the scan's reference where the force or tracking error "
                                    "grows (off: constant speed)",
@@ -248,6 +260,13 @@ void validate(const RobotConfig& c) {
   positive(c.scan_speed_mm_s, "--scan-speed");
   if (c.scan_speed_mm_s > 50.0) throw ConfigError("--scan-speed: at most 50 mm/s");
   non_negative(c.scan_margin_mm, "scan_margin");
+  if (c.exploration.method != "raster" && c.exploration.method != "adaptive")
+    throw ConfigError("--explore: '" + c.exploration.method + "' is not one of raster, adaptive");
+  positive(c.exploration.target_error_mm, "--target-error-mm");
+  positive(c.exploration.budget_s, "--explore-budget-s");
+  non_negative(c.exploration.batch_s, "--batch-s");
+  if (c.exploration.method == "adaptive" && (c.server.empty() || c.model.empty()))
+    throw ConfigError("--explore adaptive: needs --server and --model (the provisional versions)");
   positive(c.governor.force_N, "--scan-governor-force");
   positive(c.governor.tracking_mm, "--scan-governor-tracking");
   positive(c.governor.min_speed, "--scan-governor-min-speed");

@@ -34,6 +34,16 @@ struct ScanGovernorConfig {
   double speed_up_rate_1_s = 5.0;   // and rises by at most this per second
 };
 
+// How `explore` (and `full`) explore (issue 29): the raster of Fig. 12a, or touches chosen from the
+// provisional versions' confidence until the curve's predicted error reaches the target.
+struct ExploreConfig {
+  std::string method = "raster";  // raster | adaptive (adaptive: needs --server and --model)
+  double target_error_mm = 0.5;   // adaptive: stop once the curve's p95 confidence is this
+  double budget_s = 300.0;        // adaptive: exploration time at most (loop time)
+  double batch_s = 0.0;           // raster: send the contacts so far as a provisional batch this
+                                  // often (loop time; 0: none). Adaptive sends one per touch
+};
+
 struct RobotConfig {
   std::string backend = "sim";  // sim | dvrk | cartesian
   std::string slave;            // psm | stage; empty: the backend's (cartesian: stage, else psm)
@@ -45,6 +55,7 @@ struct RobotConfig {
   std::array<double, 4> scan_region_mm{0, 0, 0, 0};  // x0 y0 x1 y1 (phantom frame); 0s: bounds
   double scan_margin_mm = 5.0;                       // kept clear of the tissue's edge
   ScanGovernorConfig governor;
+  ExploreConfig exploration;
   double duration_s = 0.0;  // stop after this much loop time; 0: when the scenario ends
   std::string out_scan, out_plan, record, report, stats;
   std::string server, model, token_file, tls_ca;

@@ -155,6 +155,15 @@ struct RobotProcess::TeleOpTask final : rt::CycleTask {
     while (p.commands_.try_pop(cmd)) {
       if (cmd.kind == Command::Kind::hold_at) {
         p.teleop_.hold_at(cmd.point);
+      } else if (cmd.kind == Command::Kind::scan_next) {
+        // Never in the middle of a scan: start_scan() asks only between them.
+        if (p.teleop_.behavior() != Behavior::scan)
+          if (ScanController* next = p.scan_next_.take()) {
+            p.scan_active_ = next;
+            ++p.scan_serial_;
+            p.teleop_.set_scan(next);
+            p.teleop_.request(Behavior::scan);
+          }
       } else {
         p.teleop_.request(cmd.behavior);
       }
@@ -187,16 +196,17 @@ struct RobotProcess::TeleOpTask final : rt::CycleTask {
     p.records_.try_push(r);
     TeleOpStatus st;
     st.behavior = out.behavior;
-    st.scan_phase = p.scan_ ? p.scan_->phase() : ScanPhase::idle;
+    st.scan_phase = p.scan_active_ ? p.scan_active_->phase() : ScanPhase::idle;
     st.fixture_version = out.fixture_version;
     st.slave_p = in.slave.p;
     st.in_contact = in.slave.contact.in_contact;
-    st.stiffness_N_m = p.scan_ ? p.scan_->stiffness_N_m() : 0.0;
-    st.stiffness_estimated = p.scan_ && p.scan_->stiffness_estimated();
-    st.stiffness_fit_r2 = p.scan_ ? p.scan_->fit_r2() : 0.0;
-    st.scan_missed_tissue = p.scan_ && p.scan_->missed_tissue();
-    st.scan_raster_s = p.scan_ ? p.scan_->raster_s() : 0.0;
-    st.scan_speed_fraction = p.scan_ ? p.scan_->speed_fraction() : 1.0;
+    st.stiffness_N_m = p.scan_active_ ? p.scan_active_->stiffness_N_m() : 0.0;
+    st.stiffness_estimated = p.scan_active_ && p.scan_active_->stiffness_estimated();
+    st.stiffness_fit_r2 = p.scan_active_ ? p.scan_active_->fit_r2() : 0.0;
+    st.scan_missed_tissue = p.scan_active_ && p.scan_active_->missed_tissue();
+    st.scan_raster_s = p.scan_active_ ? p.scan_active_->raster_s() : 0.0;
+    st.scan_serial = p.scan_serial_;
+    st.scan_speed_fraction = p.scan_active_ ? p.scan_active_->speed_fraction() : 1.0;
     st.time = c.time_s;
     p.status_.write(st);
   }
@@ -279,6 +289,7 @@ RobotProcess::RobotProcess(ProcessOptions options)
   if (o_.plan) {
     scan_ = std::make_unique<ScanController>(*o_.plan, o_.tissue_top_z_m, o_.scan);
     teleop_.set_scan(scan_.get());
+    scan_active_ = scan_.get();
   }
   if (master_ == &mtm_) {  // a real master runs its own LLC
     tasks_.push_back(std::make_unique<MasterLlc>(*this));
@@ -322,6 +333,16 @@ void RobotProcess::stop() {
 
 void RobotProcess::advance(double dt_s) {
   executive_.advance(dt_s);
+}
+
+bool RobotProcess::start_scan(std::unique_ptr<ScanController> next) {
+  scan_next_.reclaim();
+  if (!supervisor_.allows(Behavior::scan)) {
+    refused_.fetch_add(1);
+    return false;
+  }
+  if (status().behavior == Behavior::scan || !scan_next_.offer(std::move(next))) return false;
+  return commands_.try_push({Command::Kind::scan_next, Behavior::scan, Vec3::Zero()});
 }
 
 bool RobotProcess::send(const Command& c) {

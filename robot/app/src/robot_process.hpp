@@ -17,6 +17,7 @@
 #include "vfreg/robot/model/fixture_slot.hpp"
 #include "vfreg/robot/rt/executive.hpp"
 #include "vfreg/robot/rt/fault.hpp"
+#include "vfreg/robot/rt/handoff.hpp"
 #include "vfreg/robot/rt/latest_value.hpp"
 #include "vfreg/robot/rt/rt_thread.hpp"
 #include "vfreg/robot/rt/spsc_queue.hpp"
@@ -73,11 +74,13 @@ struct TeleOpStatus {
   bool scan_missed_tissue = false;  // the approach found nothing above the floor
   double scan_raster_s = 0.0;        // loop time in the raster so far
   double scan_speed_fraction = 1.0;  // the governor's g (scan_governor.hpp)
+  int scan_serial = 0;               // scans started by start_scan() so far (0: the configured one)
   double time = 0.0;
 };
 
 struct Command {
-  enum class Kind : std::uint8_t { behavior, hold_at } kind = Kind::behavior;
+  // scan_next: run the scan start_scan() offered (its `behavior` is ignored).
+  enum class Kind : std::uint8_t { behavior, hold_at, scan_next } kind = Kind::behavior;
   Behavior behavior = Behavior::hold;
   Vec3 point = Vec3::Zero();
 };
@@ -117,6 +120,12 @@ class RobotProcess {
   bool operator_finished() const;
   FixtureSlot& fixtures() { return fixtures_; }
   bool can_scan() const { return scan_ != nullptr; }  // a scan plan was given
+  // Runs `next` (one segment of an adaptive exploration, built here off the loops) in place of
+  // the scan that ran before: TeleOp takes it at its next cycle and starts it, and the one it
+  // replaces is freed here later, never on a loop's thread. False while the slave is still
+  // scanning, while an earlier one waits to be taken, or when the supervisor refuses scanning;
+  // status().scan_serial counts the ones started.
+  bool start_scan(std::unique_ptr<ScanController> next);
   rt::FaultLatch& fault() { return fault_; }
   // Seconds of loop time so far: the nominal time (CycleContext::time_s) of the master MLC's last
   // cycle, the clock of the records and of the operator, deadlines a stall skipped included.
@@ -173,7 +182,10 @@ class RobotProcess {
   std::atomic<double> loop_time_{0.0};
   std::atomic<bool> operator_done_{false};
   // Control.
-  std::unique_ptr<ScanController> scan_;
+  std::unique_ptr<ScanController> scan_;  // the configured plan's
+  rt::Handoff<ScanController> scan_next_;   // start_scan()'s
+  ScanController* scan_active_ = nullptr;   // TeleOp's (slave thread only)
+  int scan_serial_ = 0;                     // slave thread only
   TeleOp teleop_;
   std::unique_ptr<SlaveMlc> mlc_;
   ContactEstimator estimator_;

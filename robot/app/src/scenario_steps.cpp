@@ -6,8 +6,11 @@
 #include <iostream>
 #include <thread>
 
+#include "adaptive_explore.hpp"
 #include "console.hpp"
 #include "metrics.hpp"
+#include "vfreg/geometry/polyline.hpp"
+#include "vfreg/robot/planning/explore_stop.hpp"
 #include "vfreg/robot/safety/stop_signals.hpp"
 
 namespace vfreg::robot::app {
@@ -52,15 +55,83 @@ geometry::PointSet Scene::scan_set() const {
   return s;
 }
 
-void explore(Scene& s) {
+namespace {
+
+// ε_o of eq. 5: the RMS distance from the curve's samples to the true curve (task frame), mm.
+double true_error_mm(const geometry::Points& curve, const geometry::Points& truth) {
+  double sq = 0.0;
+  for (Eigen::Index i = 0; i < curve.rows(); ++i) {
+    const double d = geometry::closest_point_on_polyline(truth, curve.row(i).transpose()).distance;
+    sq += d * d;
+  }
+  return curve.rows() ? std::sqrt(sq / static_cast<double>(curve.rows())) * 1e3 : 0.0;
+}
+
+// The raster; with --batch-s and a server, the contacts so far go up as a provisional batch
+// every batch_s of loop time while it runs (one at a time: none while the last is under way).
+void explore_raster(Scene& s) {
+  const double t0 = s.robot.loop_time();
+  const double every = s.link ? s.c.exploration.batch_s : 0.0;
+  double next_batch = t0 + every;
+  int batches = 0, last_version = -1;
+  nlohmann::json versions = nlohmann::json::array();
   s.robot.send({Command::Kind::behavior, Behavior::scan, Vec3::Zero()});
-  s.run_until(s.c.duration_s,
-              [&] { return s.faulted() || s.robot.status().scan_phase == ScanPhase::done; });
+  s.run_until(s.c.duration_s, [&] {
+    if (every > 0.0) {
+      const ServerLink::Provisional pv = s.link->provisional();
+      if (pv.geometry && pv.geometry->version != last_version) {
+        last_version = pv.geometry->version;
+        versions.push_back(provisional_row(s, pv, t0));
+      }
+      if (s.robot.loop_time() >= next_batch &&
+          s.link->upload_state() != ServerLink::Upload::running && s.out.contacts().size() >= 10) {
+        s.link->upload(s.scan_set(), {.provisional = true});
+        ++batches;
+        next_batch = s.robot.loop_time() + every;
+      }
+    }
+    return s.faulted() || s.robot.status().scan_phase == ScanPhase::done;
+  });
   const TeleOpStatus st = s.robot.status();
   if (st.scan_missed_tissue)
     spdlog::error(
         "explore: no tissue under the scan's start (the approach reached the floor); "
         "check --scan-region and the placement");
+  s.report["explore"] = {
+      {"method", "raster"},
+      {"seconds", s.robot.loop_time() - t0},
+      {"scan_governor", s.c.governor.on},
+      {"raster_s", st.scan_raster_s},  // the governor's cost: against plan_s at constant speed
+      {"plan_s", s.robot.options().plan ? s.robot.options().plan->duration() : 0.0},
+      {"completed", st.scan_phase == ScanPhase::done && !st.scan_missed_tissue},
+      {"missed_tissue", st.scan_missed_tissue}};
+  if (every > 0.0) {
+    s.report["explore"]["batches"] = batches;
+    s.report["explore"]["provisional"] = versions;
+  }
+}
+
+}  // namespace
+
+nlohmann::json provisional_row(const Scene& s, const ServerLink::Provisional& p, double t0_s) {
+  const FixtureGeometry& g = *p.geometry;
+  nlohmann::json row = {
+      {"version", g.version},
+      {"seconds", s.robot.loop_time() - t0_s},
+      {"contacts", s.out.contacts().size()},
+      {"predicted_error_mm", g.curve_error_m.size() ? predicted_error_mm(g.curve_error_m) : -1.0},
+      {"fit_check", api::to_string(p.fit_check.verdict)}};
+  if (s.curve_task.rows() >= 2) row["true_error_mm"] = true_error_mm(g.curve, s.curve_task);
+  return row;
+}
+
+void explore(Scene& s) {
+  if (s.c.exploration.method == "adaptive") {
+    explore_adaptive(s);
+  } else {
+    explore_raster(s);
+  }
+  const TeleOpStatus st = s.robot.status();
   std::vector<double> forces;
   double sq = 0.0;
   for (const ContactSample& k : s.out.contacts()) {
@@ -70,19 +141,14 @@ void explore(Scene& s) {
   }
   const std::size_t n = s.out.contacts().size();
   const MeanSd f = mean_sd(forces);
-  s.report["explore"] = {
-      {"contacts", n},
-      {"contact_force_mean_N", f.mean},
-      {"contact_force_sd_N", f.sd},
-      {"surface_rms_mm", n == 0 ? 0.0 : std::sqrt(sq / static_cast<double>(n)) * 1e3},
-      {"stiffness_N_m", st.stiffness_N_m},
-      {"stiffness_estimated", st.stiffness_estimated},
-      {"stiffness_fit_r2", st.stiffness_fit_r2},
-      {"scan_governor", s.c.governor.on},
-      {"raster_s", st.scan_raster_s},  // the governor's cost: against plan_s at constant speed
-      {"plan_s", s.robot.options().plan ? s.robot.options().plan->duration() : 0.0},
-      {"completed", st.scan_phase == ScanPhase::done && !st.scan_missed_tissue},
-      {"missed_tissue", st.scan_missed_tissue}};
+  nlohmann::json& e = s.report["explore"];
+  e["contacts"] = n;
+  e["contact_force_mean_N"] = f.mean;
+  e["contact_force_sd_N"] = f.sd;
+  e["surface_rms_mm"] = n == 0 ? 0.0 : std::sqrt(sq / static_cast<double>(n)) * 1e3;
+  e["stiffness_N_m"] = st.stiffness_N_m;
+  e["stiffness_estimated"] = st.stiffness_estimated;
+  e["stiffness_fit_r2"] = st.stiffness_fit_r2;
 }
 
 void trace(Scene& s) {

@@ -74,7 +74,13 @@ bool Scene::await_external(double timeout_s, Done&& done) {
   }
 }
 
+// The raster (Fig. 12a; with --batch-s, its contacts streamed as provisional batches meanwhile)
+// or the adaptive exploration (adaptive_explore.hpp), by --explore; report["explore"] either way.
 void explore(Scene& s);
+// A provisional version's row of report["explore"]["provisional"]: its version, the exploration
+// time and contacts it came at, its predicted error (p95 of the curve's confidence), fit check,
+// and, with the true curve, its true ε_o (eq. 5).
+nlohmann::json provisional_row(const Scene& s, const ServerLink::Provisional& p, double t0_s);
 void trace(Scene& s);
 bool full(Scene& s);  // false when the update did not come (the report says why)
 void hold(Scene& s);

@@ -49,6 +49,10 @@ bool ServerLink::publish(client::FixtureData&& f) {
   // (counted and logged the first time).
   if (version != 0 && version == latest_.load()) return true;
   if (version != 0 && turned_down_.contains(version)) return false;
+  if (f.provisional) {  // an exploration's batch: for its planner, never for the loops
+    keep_provisional(std::move(f));
+    return false;
+  }
   // A registration the data do not pin is not rendered as a firm fixture (issue 33).
   if (f.fit_check.suspect()) {
     const std::string reason =
@@ -83,6 +87,32 @@ bool ServerLink::publish(client::FixtureData&& f) {
   if (version > 0) versions_seen_.fetch_add(1);
   spdlog::info("fixture version {} of '{}' swapped in", version, c_.model);
   return true;
+}
+
+void ServerLink::keep_provisional(client::FixtureData&& f) {
+  const int version = f.version;
+  if (provisional_.geometry && provisional_.geometry->version >= version) return;  // seen
+  if (const std::string why = FixtureGeometry::check(f.mesh, f.curve, f.curve_confidence_mm);
+      !why.empty()) {
+    refuse(version, why);
+    return;
+  }
+  try {
+    provisional_.geometry = FixtureGeometry::build(version, std::move(f.mesh), f.curve,
+                                                   f.curve_confidence_mm, placement_);
+  } catch (const std::exception& e) {
+    refuse(version, e.what());
+    return;
+  }
+  provisional_.fit_check = f.fit_check;
+  provisional_count_.fetch_add(1);
+  spdlog::debug("provisional version {} of '{}' ({}): for the exploration, not rendered", version,
+                c_.model, api::to_string(f.fit_check.verdict));
+}
+
+ServerLink::Provisional ServerLink::provisional() const {
+  std::lock_guard<std::mutex> lock(publish_mutex_);
+  return provisional_;
 }
 
 void ServerLink::refuse(int version, const std::string& why) {
@@ -222,7 +252,7 @@ void ServerLink::run() {
   }
 }
 
-void ServerLink::upload(geometry::PointSet scan_mm) {
+void ServerLink::upload(geometry::PointSet scan_mm, const client::UpdateFixtureOptions& options) {
   if (uploader_.joinable()) uploader_.join();
   // This upload's outcome alone: nothing of the previous one's (exploration uploads batches).
   upload_accepted_.store(false);
@@ -235,10 +265,10 @@ void ServerLink::upload(geometry::PointSet scan_mm) {
     upload_error_.clear();
   }
   upload_.store(Upload::running);
-  uploader_ = std::thread([this, scan = std::move(scan_mm)] {
+  uploader_ = std::thread([this, options, scan = std::move(scan_mm)] {
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      client::FixtureData f = link_.update_fixture(c_.model, scan, {}, &stop_);  // stop() cancels
+      client::FixtureData f = link_.update_fixture(c_.model, scan, {}, &stop_, options);  // stop() cancels
       update_seconds_.store(
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       uploaded_version_.store(f.version);

@@ -6,7 +6,9 @@
 // published to the loops. A version the data do not pin (fit check suspect) is not rendered, nor
 // one that cannot be decoded or fails the fixture check: the one in force stays (at the start,
 // the newest earlier version that renders, looking back kLookBack versions at most, else the
-// a-priori model). Uploads run on another thread.
+// a-priori model). A provisional version (a batch of an exploration under way, issue 29) is never
+// rendered either: it is kept apart, as the exploration's planner reads it. Uploads run on
+// another thread.
 
 #include <atomic>
 #include <mutex>
@@ -34,7 +36,8 @@ class ServerLink {
   void stop();
 
   // Returns at once; see upload_state(). What the upload_*() say is this upload's alone.
-  void upload(geometry::PointSet scan_mm);
+  // options.provisional: a batch (its version goes to provisional(), not to the loops).
+  void upload(geometry::PointSet scan_mm, const client::UpdateFixtureOptions& options = {});
   enum class Upload { none, running, done, failed };
   Upload upload_state() const { return upload_.load(); }
   double update_seconds() const { return update_seconds_.load(); }
@@ -46,6 +49,15 @@ class ServerLink {
   std::string upload_error() const;
   // Its deadline (update_timeout) passed.
   bool upload_timed_out() const { return timed_out_.load(); }
+
+  // The newest provisional version, task frame (null before the first), with its fit check;
+  // a suspect one too (its confidence says how little it knows).
+  struct Provisional {
+    std::shared_ptr<const FixtureGeometry> geometry;
+    api::FitCheck fit_check;
+  };
+  Provisional provisional() const;
+  int provisional_versions() const { return provisional_count_.load(); }
 
   int versions_seen() const { return versions_seen_.load(); }  // published from the server
   int latest_version() const { return latest_.load(); }
@@ -82,6 +94,8 @@ class ServerLink {
   // The a-priori model as version 0, when the server has no version fit to render; false (after
   // give_up) when there is none either.
   bool start_on_model();
+  // Keeps a provisional version for provisional() (the newest one only); under publish_mutex_.
+  void keep_provisional(client::FixtureData&& f);
   void run();
   void give_up(const std::string& why);
 
@@ -95,7 +109,8 @@ class ServerLink {
   std::atomic<Upload> upload_{Upload::none};
   std::atomic<double> update_seconds_{0.0};
   std::atomic<int> uploaded_version_{0}, versions_seen_{0}, latest_{-1}, disconnects_{0},
-      refused_{0}, suspect_count_{0};
+      refused_{0}, suspect_count_{0}, provisional_count_{0};
+  Provisional provisional_;  // under publish_mutex_
   TurnedDown turned_down_;            // under publish_mutex_: each is counted and logged once
   mutable std::mutex publish_mutex_;  // the watch and the upload both publish
   mutable std::mutex error_mutex_;

@@ -9,15 +9,15 @@
 
 namespace vfreg::robot {
 
-std::string_view to_string(StopReason r) {
+std::string_view to_string(ExploreStopReason r) {
   switch (r) {
-    case StopReason::none:
+    case ExploreStopReason::none:
       return "continue";
-    case StopReason::target:
+    case ExploreStopReason::target:
       return "target";
-    case StopReason::budget:
+    case ExploreStopReason::budget:
       return "budget";
-    case StopReason::region_exhausted:
+    case ExploreStopReason::region_exhausted:
       return "region_exhausted";
   }
   return "continue";
@@ -50,11 +50,11 @@ StopDecision ExploreStop::decide(double elapsed_s, const Eigen::VectorXd& curve_
   StopDecision d;
   d.predicted_error_mm = predicted_error_mm(curve_error_m);
   if (d.predicted_error_mm <= o_.target_error_mm) {
-    d.reason = StopReason::target;
+    d.reason = ExploreStopReason::target;
   } else if (elapsed_s >= o_.budget_s) {
-    d.reason = StopReason::budget;
+    d.reason = ExploreStopReason::budget;
   } else if (!(max_gain_m2 * 1e6 > o_.min_gain_mm2)) {
-    d.reason = StopReason::region_exhausted;
+    d.reason = ExploreStopReason::region_exhausted;
   }
   return d;
 }

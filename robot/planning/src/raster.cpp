@@ -106,6 +106,21 @@ RasterPlan plan_raster(const geometry::Points& refs, const RasterOptions& o) {
   return plan;
 }
 
+RasterPlan plan_segment(const V2& a, const V2& b, double speed_m_s, Points2 polygon) {
+  if (!a.allFinite() || !b.allFinite())
+    throw std::invalid_argument("plan_segment: an end is NaN or Inf");
+  if (!(speed_m_s > 0.0)) throw std::invalid_argument("plan_segment: speed must be > 0");
+  RasterPlan plan;
+  plan.P_xy.resize(2, 2);
+  plan.P_xy.row(0) = a.transpose();
+  plan.P_xy.row(1) = b.transpose();
+  plan.times.resize(2);
+  plan.times << 0.0, (b - a).norm() / speed_m_s;
+  plan.polygon = std::move(polygon);
+  plan.speed_m_s = speed_m_s;
+  return plan;
+}
+
 Eigen::Vector2d RasterPlan::at(double t) const {
   if (P_xy.rows() == 0) return V2::Zero();
   if (t <= 0.0) return P_xy.row(0).transpose();

@@ -80,6 +80,7 @@ SlaveCommand ScanController::update(const SlaveState& s, double t, ContactSample
       // Once touching, the force target rises slowly (a small indentation probe), so the
       // indentation follows the force quasi-statically while the stiffness is fitted.
       if (e.in_contact && touched_ < 0.0) touched_ = t;
+      if (touched_ < 0.0) c.x_dot_ff = Vec3(0.0, 0.0, -o_.approach_speed_m_s);
       if (touched_ >= 0.0)
         c.force_N = std::min(o_.force_N, 0.15 + (o_.force_N - 0.15) * (t - touched_) / o_.indent_s);
       const double f = s.force.norm();

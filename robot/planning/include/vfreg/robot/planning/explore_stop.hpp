@@ -11,10 +11,10 @@
 
 namespace vfreg::robot {
 
-enum class StopReason { none, target, budget, region_exhausted };  // none: go on
+enum class ExploreStopReason { none, target, budget, region_exhausted };  // none: go on
 
 // "continue", "target", "budget", "region_exhausted".
-std::string_view to_string(StopReason reason);
+std::string_view to_string(ExploreStopReason reason);
 
 struct ExploreStopOptions {
   double target_error_mm = 0.5;  // the curve's predicted error (p95) to stop at
@@ -23,10 +23,10 @@ struct ExploreStopOptions {
 };
 
 struct StopDecision {
-  StopReason reason = StopReason::none;
+  ExploreStopReason reason = ExploreStopReason::none;
   double predicted_error_mm = 0.0;  // p95 of the curve's confidence
 
-  bool stop() const { return reason != StopReason::none; }
+  bool stop() const { return reason != ExploreStopReason::none; }
 };
 
 // The 95th percentile of the samples' errors (linear between order statistics), in mm.
@@ -56,7 +56,7 @@ struct ExploreReport {
   int contacts = 0;                 // recorded
   double path_mm = 0.0;             // the probe's path in contact
   double predicted_error_mm = 0.0;  // at the stop
-  StopReason stop_reason = StopReason::none;
+  ExploreStopReason stop_reason = ExploreStopReason::none;
 };
 
 }  // namespace vfreg::robot

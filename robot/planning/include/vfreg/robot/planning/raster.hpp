@@ -35,6 +35,12 @@ struct RasterPlan {
 // Throws std::invalid_argument for fewer than 3 non-collinear points, a spacing or speed ≤ 0.
 RasterPlan plan_raster(const geometry::Points& reference_points, const RasterOptions& options = {});
 
+// One straight scan segment from a to b (an adaptive exploration's touch, next_touch.hpp; a == b:
+// a single touch) as a plan the scan runs like a raster's. polygon: the region it lies in.
+// Throws std::invalid_argument for NaN/Inf ends or a speed ≤ 0.
+RasterPlan plan_segment(const Eigen::Vector2d& a_m, const Eigen::Vector2d& b_m, double speed_m_s,
+                        Points2 polygon = {});
+
 // The convex hull of 2-D points (Andrew's monotone chain), counter-clockwise.
 Points2 convex_hull(const Points2& points);
 

@@ -28,6 +28,10 @@ struct ScanOptions {
   double floor_z_m = -1.0;                // never go below this (task z) hunting for contact
   double lift_m = 0.01;
   double indent_s = 1.0;         // on first contact the force rises to its target over this long
+  // Descent speed added to the force loop's admittance until the first touch. Without it a
+  // velocity loop with no integral (the stage's) balances the tissue's first ~0.13 N on a slope
+  // and stalls just under the contact threshold, for minutes.
+  double approach_speed_m_s = 0.002;
   double min_fit_r2 = 0.9;       // the stiffness fit is trusted above this R²
   ScanGovernorOptions governor;  // the raster reference's speed
   // Governed, the reference waits at each turn point of P_XY (a line's end, the plan's end) until
