@@ -45,8 +45,9 @@ geometry::PointSet thinned(const std::vector<ContactSample>& contacts, double sp
   return s;
 }
 
-// The seed: two segments through the region's middle along its principal axes, end to end of
-// the region. Before the first batch there is no version of the tissue here to plan on.
+// The seed without a coarse raster: two segments through the region's middle along its
+// principal axes, end to end of the region. Before the first batch there is no version of the
+// tissue here to plan on.
 std::vector<std::pair<V2, V2>> seed_cross(const ExploreRegion& region) {
   const Points2& poly = region.polygon();
   const V2 c = poly.colwise().mean().transpose();
@@ -160,7 +161,16 @@ void explore_adaptive(Scene& s) {
   const std::shared_ptr<const FixtureGeometry> apriori = robot.fixtures().current_shared();
   std::shared_ptr<const FixtureGeometry> latest;  // the newest provisional one, error settled
 
-  std::vector<std::pair<V2, V2>> seeds = seed_cross(region);
+  std::vector<RasterPlan> seeds;
+  if (ec.seed_spacing_mm > 0.0) {  // one coarse raster over the region: one approach, one lift
+    geometry::Points refs = geometry::Points::Zero(region.polygon().rows(), 3);
+    refs.leftCols(2) = region.polygon();
+    seeds.push_back(plan_raster(refs, {.line_spacing_m = ec.seed_spacing_mm * 1e-3,
+                                       .speed_m_s = nto.scan_speed_m_s}));
+  } else {
+    for (const auto& [a, b] : seed_cross(region))
+      seeds.push_back(plan_segment(a, b, nto.scan_speed_m_s, region.polygon()));
+  }
   std::size_t next_seed = 0;
   while (true) {
     if (s.faulted() || stop_signal() != 0) {
@@ -170,8 +180,7 @@ void explore_adaptive(Scene& s) {
     const double elapsed = robot.loop_time() - t0;
     std::optional<RasterPlan> plan;
     if (next_seed < seeds.size()) {
-      const auto& [a, b] = seeds[next_seed++];
-      plan = plan_segment(a, b, nto.scan_speed_m_s, region.polygon());
+      plan = seeds[next_seed++];
     } else {
       if (!latest || latest->curve_error_m.size() == 0) {
         stop_reason = "no_version";  // the server gave no provisional version to plan on

@@ -1,12 +1,14 @@
 // Updates while scanning (issue 29) through the real server in process: a provisional version is
 // marked so in the stream, GetFixture (latest and by number), WatchFixture and the store across a
 // restart; the next provisional batch warm-starts from it (its first run "rigid, warm", in fewer
-// rigid iterations than a cold start on the same scan); the final update is cold and equals a
-// cold update of a twin model; a provisional request still queued is superseded by a newer one.
+// rigid iterations than a cold start on the same scan), and so does the final update, with the full
+// options, landing where a twin model's cold update does; a provisional request still queued is
+// superseded by a newer one.
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <thread>
 #include <vector>
 
@@ -107,9 +109,11 @@ TEST(ProvisionalFixture, IsMarkedInTheStreamGetWatchAndTheStoreAcrossARestart) {
   std::filesystem::remove_all(dir);
 }
 
-// One registration thread, so that both models' sums run in one order: a final update after
-// the batches equals, to the last digits, the twin model's cold update on the same scan.
-TEST(ProvisionalFixture, TheFinalUpdateIsColdAndTheBatchWarmStartsInFewerRigidIterations) {
+// One registration thread, so that both models' sums run in one order. The final update after the
+// batches starts from the last batch's pose too (a cold start on an adaptive exploration's touches
+// found another basin, issue 29) and runs every stage of a full update; on the whole phantom it
+// lands where the twin model's cold update on the same scan does (0.12 mm RMS apart: two starts).
+TEST(ProvisionalFixture, TheFinalUpdateWarmStartsFromTheLastBatchWithTheFullOptions) {
   TestServer s([](ServerConfig& c) { c.threads = 1; });
   create(s, "a");
   create(s, "b");
@@ -120,18 +124,22 @@ TEST(ProvisionalFixture, TheFinalUpdateIsColdAndTheBatchWarmStartsInFewerRigidIt
   const client::FixtureVersion twin = update(s, "b", batch(1.0), false, &twin_runs);
   EXPECT_EQ(cold_batch.runs.at(0).first, "rigid");
   ASSERT_EQ(warm_batch.runs.at(0).first, "rigid, warm");
-  ASSERT_EQ(final_runs.runs.at(0).first, "rigid");
+  ASSERT_EQ(final_runs.runs.at(0).first, "rigid, warm");
+  ASSERT_EQ(twin_runs.runs.at(0).first, "rigid");
   // Warm: the previous batch's pose is near this scan's; cold: from the model's own pose.
-  EXPECT_LT(warm_batch.runs[0].second, final_runs.runs[0].second);
-  // The batch is lighter: one field only (the final update also runs the wide one).
-  EXPECT_LT(warm_batch.runs.size(), final_runs.runs.size());
+  EXPECT_LT(warm_batch.runs[0].second, twin_runs.runs[0].second);
+  EXPECT_LT(final_runs.runs[0].second, twin_runs.runs[0].second);
+  // The batch is lighter: its field capped at ProvisionalOptions::max_iterations; the final
+  // update runs the same stages as a cold one.
+  EXPECT_LE(warm.stats.iterations, final_a.stats.iterations);
+  ASSERT_EQ(final_runs.runs.size(), twin_runs.runs.size());
+  for (std::size_t i = 1; i < final_runs.runs.size(); ++i)
+    EXPECT_EQ(final_runs.runs[i].first, twin_runs.runs[i].first);
   EXPECT_TRUE(warm.provisional);
   EXPECT_FALSE(final_a.provisional);
-  EXPECT_EQ(final_runs.runs, twin_runs.runs);
-  EXPECT_EQ(final_a.stats.iterations, twin.stats.iterations);
   ASSERT_EQ(final_a.curve.rows(), twin.curve.rows());
-  EXPECT_LT((final_a.curve - twin.curve).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT((final_a.mesh.vertices - twin.mesh.vertices).cwiseAbs().maxCoeff(), 1e-9);
+  const double rms = std::sqrt((final_a.curve - twin.curve).rowwise().squaredNorm().mean());
+  EXPECT_LT(rms, 0.25) << "mm between the warm final update's curve and the cold twin's";
 }
 
 // One job slot held by a long registration: of two provisional updates queued behind it the
