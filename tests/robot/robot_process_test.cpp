@@ -315,7 +315,7 @@ std::vector<int> rendered_versions(const fs::path& recording) {
   return v;
 }
 
-// `full --explore adaptive` against the real server (issue 29): a seed cross, then touches chosen
+// `full --explore adaptive` against the real server (issue 29): a coarse seed raster, then touches chosen
 // on the provisional versions the server warm-starts from each batch, until the stop rule; then
 // the final update from every contact, swapped in and traced. The provisional versions are marked
 // so on the server and are never rendered: the loops go from the a-priori model straight to the
@@ -332,7 +332,7 @@ TEST(VfregRobot, AdaptiveExplorationPlansOnProvisionalVersionsAndRendersOnlyTheF
   int code = 0;
   const std::string out =
       run(std::string(VFREG_ROBOT) + " --clock sim --slave stage --scenario full --server " +
-              server.target() + " --model phantom --explore adaptive --explore-budget-s 60" +
+              server.target() + " --model phantom --explore adaptive --explore-budget-s 90" +
               " --scan-speed 10 --operator-speed 10 --duration-s 300 --out-scan " +
               (d / "scan.ply").string() + " --stats " + (d / "stats.json").string() +
               " --report " + (d / "report.json").string() + " --record " + (d / "rec.csv").string(),
@@ -341,10 +341,10 @@ TEST(VfregRobot, AdaptiveExplorationPlansOnProvisionalVersionsAndRendersOnlyTheF
   const nlohmann::json r = read_json(d / "report.json"), s = read_json(d / "stats.json");
   const nlohmann::json& e = r["explore"];
   EXPECT_EQ(e["method"], "adaptive");
-  EXPECT_GE(e["touches"].get<int>(), 3);  // the seed cross and at least one planned touch
+  EXPECT_GE(e["touches"].get<int>(), 2);  // the coarse seed raster and at least one planned touch
   const std::string why = e["stop_reason"];
   EXPECT_TRUE(why == "target" || why == "budget" || why == "region_exhausted") << why;
-  EXPECT_LE(e["seconds"].get<double>(), 60.0 + 1e-6);  // no touch started past the budget
+  EXPECT_LE(e["seconds"].get<double>(), 90.0 + 1e-6);  // no touch started past the budget
   EXPECT_GT(e["path_mm"].get<double>(), 40.0);
   EXPECT_GT(e["predicted_error_mm"].get<double>(), 0.0);
   if (why == "target") {

@@ -5,7 +5,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <unordered_set>
 
 #include "vfreg/geometry/polyline.hpp"
 #include "vfreg/robot/planning/explore_stop.hpp"
@@ -23,18 +22,10 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The recorded contacts, task frame, thinned to one a cell of `spacing` (the planner's pose term
-// counts contacts: 0.5 mm samples along a line would weigh it twice over).
+// The recorded contacts, task frame, thinned to about `spacing` (the planner's pose term counts
+// contacts: 0.5 mm samples along a line would weigh it twice over).
 geometry::PointSet thinned(const std::vector<ContactSample>& contacts, double spacing) {
-  std::unordered_set<std::uint64_t> cells;
-  std::vector<const ContactSample*> kept;
-  for (const ContactSample& k : contacts) {
-    const auto cell = [&](int i) {
-      return static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(k.point[i] / spacing)) &
-                                        0x1fffff);
-    };
-    if (cells.insert(cell(0) | cell(1) << 21 | cell(2) << 42).second) kept.push_back(&k);
-  }
+  const std::vector<const ContactSample*> kept = thin_contacts(contacts, spacing);
   geometry::PointSet s;
   s.points.resize(static_cast<Eigen::Index>(kept.size()), 3);
   s.normals.resize(s.points.rows(), 3);
@@ -227,7 +218,7 @@ void explore_adaptive(Scene& s) {
     if (t.contacts == 0 || s.out.contacts().size() < 10) continue;  // nothing new to register
     // The contacts so far as a provisional batch (item 1); the server warm-starts it from the
     // previous batch's version.
-    link.upload(s.scan_set(), {.provisional = true});
+    link.upload(s.scan_set(ec.upload_spacing_mm), {.provisional = true});
     s.await_external(c.update_timeout_s, [&] {
       const ServerLink::Upload u = link.upload_state();
       return s.faulted() || u == ServerLink::Upload::done || u == ServerLink::Upload::failed;
@@ -251,6 +242,17 @@ void explore_adaptive(Scene& s) {
       versions.push_back(row);
       latest = std::move(g);
     }
+  }
+  // Touches lift only kClearance above the surface they expect: up to the raster's safe height
+  // over the whole tissue before anything else moves the probe across it.
+  const Vec3 p = robot.status().slave_p;
+  const Vec3 safe(p.x(), p.y(),
+                  std::max(p.z(), robot.options().tissue_top_z_m + robot.options().scan.clearance_m));
+  if (!s.faulted() && stop_signal() == 0 && robot.send({Command::Kind::hold_at, Behavior::hold, safe})) {
+    const double until = robot.loop_time() + 10.0;
+    s.run_until(cap, [&] {
+      return s.faulted() || (robot.status().slave_p - safe).norm() < 1e-3 || robot.loop_time() > until;
+    });
   }
   spdlog::info("explore adaptive: {} touches, {} contacts, {:.1f} s, stop: {}", touches,
                s.out.contacts().size(), robot.loop_time() - t0, stop_reason);

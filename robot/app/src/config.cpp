@@ -116,6 +116,9 @@ config::KeyTable robot_keys(RobotConfig& c) {
             .help = "adaptive: stop at this predicted curve error (p95 of its confidence), mm"})
       .add(c.exploration.budget_s,
            {.toml = "explore_budget_s", .help = "adaptive: exploration time at most, s"})
+      .add(c.exploration.upload_spacing_mm,
+           {.toml = "upload_spacing_mm",
+            .help = "adaptive: send the contacts thinned to one per cube of this side, mm (0: all)"})
       .add(c.exploration.seed_spacing_mm,
            {.toml = "seed_spacing_mm",
             .help = "adaptive: first a raster this coarse over the region, mm (0: a cross)"})
@@ -269,6 +272,7 @@ void validate(const RobotConfig& c) {
   positive(c.exploration.budget_s, "--explore-budget-s");
   non_negative(c.exploration.batch_s, "--batch-s");
   non_negative(c.exploration.seed_spacing_mm, "--seed-spacing-mm");
+  non_negative(c.exploration.upload_spacing_mm, "--upload-spacing-mm");
   if (c.exploration.method == "adaptive" && (c.server.empty() || c.model.empty()))
     throw ConfigError("--explore adaptive: needs --server and --model (the provisional versions)");
   positive(c.governor.force_N, "--scan-governor-force");

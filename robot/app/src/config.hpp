@@ -42,6 +42,7 @@ struct ExploreConfig {
   double budget_s = 300.0;        // adaptive: exploration time at most (loop time)
   double batch_s = 0.0;           // raster: send the contacts so far as a provisional batch this
                                   // often (loop time; 0: none). Adaptive sends one per touch
+  double upload_spacing_mm = 0.0;  // adaptive: contacts sent thinned to this density (0: all)
   double seed_spacing_mm = 15.0;  // adaptive: first a raster this coarse over the region, for
                                   // the pose; 0: a cross through its middle instead
 };

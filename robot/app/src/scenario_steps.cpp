@@ -5,6 +5,7 @@
 #include <chrono>
 #include <iostream>
 #include <thread>
+#include <unordered_set>
 
 #include "adaptive_explore.hpp"
 #include "console.hpp"
@@ -27,6 +28,9 @@ geometry::Points probe_path(const geometry::Points& curve_task, const geometry::
   return p;
 }
 
+constexpr double kReachStartS = 20.0;     // loop time for the slave to get above the curve's start
+constexpr double kStartToleranceM = 0.003;  // and how close it must be then
+
 OperatorOptions operator_options(const RobotConfig& c) {
   OperatorOptions o;
   // The operator's lengths are the master's, in mm; the speed is the slave's (mapped by the scale).
@@ -42,13 +46,33 @@ OperatorOptions operator_options(const RobotConfig& c) {
 
 }  // namespace
 
-geometry::PointSet Scene::scan_set() const {
-  const std::vector<ContactSample>& contacts = out.contacts();
+std::vector<const ContactSample*> thin_contacts(const std::vector<ContactSample>& contacts,
+                                                double spacing_m) {
+  std::vector<const ContactSample*> kept;
+  kept.reserve(contacts.size());
+  std::unordered_set<std::uint64_t> cells;
+  for (const ContactSample& k : contacts) {
+    if (!(spacing_m > 0.0)) {
+      kept.push_back(&k);
+      continue;
+    }
+    std::uint64_t key = 0;
+    for (int i = 0; i < 3; ++i)
+      key |= (static_cast<std::uint64_t>(static_cast<std::int64_t>(std::floor(k.point[i] / spacing_m))) &
+              0x1fffff)
+             << (21 * i);
+    if (cells.insert(key).second) kept.push_back(&k);
+  }
+  return kept;
+}
+
+geometry::PointSet Scene::scan_set(double spacing_mm) const {
+  const std::vector<const ContactSample*> kept = thin_contacts(out.contacts(), spacing_mm * 1e-3);
   geometry::PointSet s;
-  s.points.resize(static_cast<Eigen::Index>(contacts.size()), 3);
+  s.points.resize(static_cast<Eigen::Index>(kept.size()), 3);
   s.normals.resize(s.points.rows(), 3);
   for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
-    const ContactSample& k = contacts[static_cast<std::size_t>(i)];
+    const ContactSample& k = *kept[static_cast<std::size_t>(i)];
     s.points.row(i) = placement.to_file(k.point).transpose();
     s.normals.row(i) = (placement.R.transpose() * k.normal).transpose();
   }
@@ -159,7 +183,29 @@ void trace(Scene& s) {
   // Go above the curve's start and press onto it, then hand over to the operator.
   const Vec3 above = path.row(0).transpose() + Vec3(0, 0, 0.003);
   robot.send({Command::Kind::hold_at, Behavior::hold, above});
-  s.run_until(cap, [&] { return s.faulted() || (robot.status().slave_p - above).norm() < 5e-4; });
+  // Bounded: a start the slave cannot reach (its workspace, a joint limit) ends the trace here,
+  // said so, instead of holding for ever on the simulated clock without --duration-s.
+  const double reach_by = robot.loop_time() + kReachStartS;
+  s.run_until(cap, [&] {
+    return s.faulted() || (robot.status().slave_p - above).norm() < 5e-4 ||
+           robot.loop_time() > reach_by;
+  });
+  // A PSM holding near its workspace's edge may settle a millimetre off: close enough to start.
+  const double off_m = (robot.status().slave_p - above).norm();
+  if (off_m >= 5e-4 && off_m < kStartToleranceM)
+    spdlog::warn("trace: the slave settled {:.1f} mm from the curve's start; starting there",
+                 off_m * 1e3);
+  if (off_m >= kStartToleranceM) {
+    spdlog::error("trace: the slave did not reach the curve's start within {} s ({:.1f} mm off)",
+                  kReachStartS, off_m * 1e3);
+    s.report["trace"] = {{"completed", false},
+                         {"completion_time_s", -1.0},
+                         {"vf", c.vf},
+                         {"error", "the slave did not reach the curve's start"},
+                         {"fixture_version", robot.status().fixture_version}};
+    robot.send({Command::Kind::behavior, Behavior::hold, Vec3::Zero()});
+    return;
+  }
   robot.send({Command::Kind::behavior, Behavior::vf, Vec3::Zero()});
   s.run_until(robot.loop_time() + 0.3, [] { return false; });  // settle onto the tissue
   const TeleOpStatus st = robot.status();
@@ -205,7 +251,9 @@ bool full(Scene& s) {
   if (stop_signal() != 0) {
     update = "not sent (signal)";
   } else if (!s.faulted() && !s.out.contacts().empty()) {
-    link.upload(s.scan_set());
+    // Adaptive touches cluster: their upload is thinned to an even density (--upload-spacing-mm).
+    link.upload(s.scan_set(s.c.exploration.method == "adaptive" ? s.c.exploration.upload_spacing_mm
+                                                                 : 0.0));
     // The loops hold while the server updates the fixture (on the wall clock they run on). The
     // update is the version UpdateFixture returns, not whatever the watch brings meanwhile.
     const double cap = s.c.duration_s;

@@ -45,8 +45,9 @@ struct Scene {
   // depends on the machine, on either clock.
   template <class Done>
   bool await_external(double timeout_s, Done&& done);
-  // The contacts so far as the exploration set, in the tissue's own frame, mm.
-  geometry::PointSet scan_set() const;
+  // The contacts so far as the exploration set, in the tissue's own frame, mm; thinned to about
+  // spacing_mm (thin_contacts) where it is > 0.
+  geometry::PointSet scan_set(double spacing_mm = 0.0) const;
 };
 
 template <class Done>
@@ -77,6 +78,10 @@ bool Scene::await_external(double timeout_s, Done&& done) {
 // The raster (Fig. 12a; with --batch-s, its contacts streamed as provisional batches meanwhile)
 // or the adaptive exploration (adaptive_explore.hpp), by --explore; report["explore"] either way.
 void explore(Scene& s);
+// The first contact in each cube of side spacing_m (task frame), in the order recorded: an even
+// density, so that where the probe went often does not outweigh the rest in the registration.
+std::vector<const ContactSample*> thin_contacts(const std::vector<ContactSample>& contacts,
+                                                double spacing_m);
 // A provisional version's row of report["explore"]["provisional"]: its version, the exploration
 // time and contacts it came at, its predicted error (p95 of the curve's confidence), fit check,
 // and, with the true curve, its true ε_o (eq. 5).

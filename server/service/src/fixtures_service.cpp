@@ -197,17 +197,28 @@ grpc::Status FixturesService::UpdateFixture(grpc::ServerContext* context,
   auto work = [this, st, name](Job& job) {
     fixture::UpdateOptions o;
     o.wide_beta_mm = wide_field_mm_;
-    // The latest version when the job starts: a batch queued behind another warms from its result.
-    const std::optional<fixture::WarmStart> warm =
-        st->in.provisional ? warm_start(name) : std::nullopt;
-    o.dreg.progress = [&job, warm = warm.has_value()](registration::IterationInfo i) {
-      if (warm && i.stage == "rigid") i.stage = "rigid, warm";  // from the last batch's pose
+    // The latest version when the job starts: a batch queued behind another warms from its
+    // result; the exploration's final update tries it beside its cold start.
+    const std::optional<fixture::WarmStart> warm = warm_start(name);
+    bool warm_run = false;  // the run under way starts from `warm`
+    o.dreg.progress = [&job, &warm_run](registration::IterationInfo i) {
+      if (warm_run && i.stage == "rigid") i.stage = "rigid, warm";  // from the last batch's pose
       job.report(i);
       return !job.cancelled();
     };
-    st->version = st->in.provisional
-                      ? fixture::update_provisional(st->model, st->in.scan, 0, o, warm)
-                      : fixture::update_fixture(st->model, st->in.scan, 0, o);
+    if (st->in.provisional) {
+      warm_run = warm.has_value();
+      st->version = fixture::update_provisional(st->model, st->in.scan, 0, o, warm);
+    } else {
+      st->version = fixture::update_fixture(st->model, st->in.scan, 0, o);
+      // After an exploration's batches, the final update from their pose too, and the better of
+      // the two (fixture::better_final): either start alone lost on some exploration (issue 29).
+      warm_run = true;
+      if (warm && !job.cancelled())
+        st->version = fixture::better_final(
+            std::move(st->version),
+            fixture::update_fixture(st->model, st->in.scan, 0, fixture::final_options(o, warm)));
+    }
     if (!job.commit()) return;  // from here the call answers OK: watchers get this version
     // Stored whole, so that GetFixture and WatchFixture give the version streamed here.
     st->version.stats.seconds_queued = job.seconds_queued();

@@ -1,9 +1,9 @@
 // Updates while scanning (issue 29) through the real server in process: a provisional version is
 // marked so in the stream, GetFixture (latest and by number), WatchFixture and the store across a
 // restart; the next provisional batch warm-starts from it (its first run "rigid, warm", in fewer
-// rigid iterations than a cold start on the same scan), and so does the final update, with the full
-// options, landing where a twin model's cold update does; a provisional request still queued is
-// superseded by a newer one.
+// rigid iterations than a cold start on the same scan); the final update runs cold and warm with
+// the full options and keeps the better; a provisional request still queued is superseded by a
+// newer one.
 
 #include <gtest/gtest.h>
 
@@ -110,10 +110,11 @@ TEST(ProvisionalFixture, IsMarkedInTheStreamGetWatchAndTheStoreAcrossARestart) {
 }
 
 // One registration thread, so that both models' sums run in one order. The final update after the
-// batches starts from the last batch's pose too (a cold start on an adaptive exploration's touches
-// found another basin, issue 29) and runs every stage of a full update; on the whole phantom it
-// lands where the twin model's cold update on the same scan does (0.12 mm RMS apart: two starts).
-TEST(ProvisionalFixture, TheFinalUpdateWarmStartsFromTheLastBatchWithTheFullOptions) {
+// batches runs twice, from a cold start and from the last batch's pose (either alone lost on some
+// exploration, issue 29), every stage of a full update each time, and keeps the better
+// (fixture::better_final); on the whole phantom that lands where the twin model's cold update on
+// the same scan does.
+TEST(ProvisionalFixture, TheFinalUpdateAfterBatchesRunsColdAndWarmAndKeepsTheBetter) {
   TestServer s([](ServerConfig& c) { c.threads = 1; });
   create(s, "a");
   create(s, "b");
@@ -124,22 +125,22 @@ TEST(ProvisionalFixture, TheFinalUpdateWarmStartsFromTheLastBatchWithTheFullOpti
   const client::FixtureVersion twin = update(s, "b", batch(1.0), false, &twin_runs);
   EXPECT_EQ(cold_batch.runs.at(0).first, "rigid");
   ASSERT_EQ(warm_batch.runs.at(0).first, "rigid, warm");
-  ASSERT_EQ(final_runs.runs.at(0).first, "rigid, warm");
   ASSERT_EQ(twin_runs.runs.at(0).first, "rigid");
+  // The final update: the twin's runs, then the same again from the warm start.
+  ASSERT_EQ(final_runs.runs.size(), 2 * twin_runs.runs.size());
+  const std::size_t n = twin_runs.runs.size();
+  for (std::size_t i = 0; i < n; ++i) EXPECT_EQ(final_runs.runs[i], twin_runs.runs[i]);
+  EXPECT_EQ(final_runs.runs[n].first, "rigid, warm");
+  for (std::size_t i = 1; i < n; ++i) EXPECT_EQ(final_runs.runs[n + i].first, twin_runs.runs[i].first);
   // Warm: the previous batch's pose is near this scan's; cold: from the model's own pose.
   EXPECT_LT(warm_batch.runs[0].second, twin_runs.runs[0].second);
-  EXPECT_LT(final_runs.runs[0].second, twin_runs.runs[0].second);
-  // The batch is lighter: its field capped at ProvisionalOptions::max_iterations; the final
-  // update runs the same stages as a cold one.
-  EXPECT_LE(warm.stats.iterations, final_a.stats.iterations);
-  ASSERT_EQ(final_runs.runs.size(), twin_runs.runs.size());
-  for (std::size_t i = 1; i < final_runs.runs.size(); ++i)
-    EXPECT_EQ(final_runs.runs[i].first, twin_runs.runs[i].first);
+  EXPECT_LT(final_runs.runs[n].second, twin_runs.runs[0].second);
   EXPECT_TRUE(warm.provisional);
   EXPECT_FALSE(final_a.provisional);
+  EXPECT_LE(final_a.fit_check.residual_mm, twin.fit_check.residual_mm);  // the better kept
   ASSERT_EQ(final_a.curve.rows(), twin.curve.rows());
   const double rms = std::sqrt((final_a.curve - twin.curve).rowwise().squaredNorm().mean());
-  EXPECT_LT(rms, 0.25) << "mm between the warm final update's curve and the cold twin's";
+  EXPECT_LT(rms, 0.25) << "mm between the final update's curve and the cold twin's";
 }
 
 // One job slot held by a long registration: of two provisional updates queued behind it the
