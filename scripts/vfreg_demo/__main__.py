@@ -1,10 +1,11 @@
 """The end-to-end demo: python3 -m vfreg_demo --build-dir B [--report-dir D] [--work-dir W] [--short].
 
 Starts vfreg-server on loopback, generates the phantom, builds the a-priori models, runs vfreg-robot
-in simulation (the Cartesian stage and the PSM explore under force control, upload, the server
-updates the fixture, the robot swaps it in while its loops run), the Table 1 baselines, Fig. 16's
-sequence and the user trials with and without the VF; writes report.json, index.html and the
-figures. Exits non-zero naming the step that failed; no process it started outlives it."""
+in simulation (the Cartesian stage and the PSM explore under force control, by raster and
+adaptively, upload, the server updates the fixture, the robot swaps it in while its loops run), the
+Table 1 baselines, Fig. 16's sequence and the user trials with and without the VF; writes
+report.json, index.html and the figures. Exits non-zero naming the step that failed; no process it
+started outlives it."""
 
 import argparse
 import os
@@ -67,8 +68,13 @@ def summary(report, report_dir):
     print()
     print("Table 1 (eps_o, mm):")
     for r in report["table1"]["rows"]:
-        print(f"  {r['data']:<30} update {r['eps_o_mm']:.3f}   rigid only {r['rigid_only_eps_o_mm']:.3f}"
-              f"   no update {r['no_update_eps_o_mm']:.2f}")
+        line = (f"  {r['data']:<30} update {r['eps_o_mm']:.3f}   rigid only "
+                f"{r['rigid_only_eps_o_mm']:.3f}   no update {r['no_update_eps_o_mm']:.2f}")
+        if r["explore_seconds"] is not None:
+            line += f"   explored {r['explore_seconds']:.1f} s"
+        if r["stop_reason"] is not None:
+            line += f" (stop: {r['stop_reason']}, predicted {r['predicted_error_mm']:.3f} mm)"
+        print(line)
     print(f"  eps_gt of the digitized ground truth: {report['table1']['eps_gt_mm']:.3f} mm")
     print("User trials (mean without -> with VF):")
     for u in report["user_study"]["users"]:

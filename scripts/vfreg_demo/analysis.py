@@ -9,7 +9,7 @@ import shutil
 import numpy as np
 from scipy import stats as scipy_stats
 
-from .settings import OPERATORS
+from .settings import EXPLORATIONS, OPERATORS
 
 
 def read_csv(path):
@@ -44,28 +44,79 @@ def write_json(path, obj):
         json.dump(obj, f, indent=2, allow_nan=False)
 
 
+# Table 1's rows: the paper's three data sets, then the adaptive explorations (issue 29).
+TABLE1 = {"stage": "Cartesian stage exploration", "psm": "PSM exploration",
+          "laser": "dense laser scan", "stage_adaptive": "Cartesian stage, adaptive",
+          "psm_adaptive": "PSM, adaptive"}
+
+
+def exploration_columns(report):
+    """An exploration row's own columns: its method and exploration seconds (the report's
+    explore.seconds, loop time); for an adaptive one also why it stopped, the predicted error the
+    stop rule saw then, and the wall time the server and the planner took between touches (its loop
+    time, on the simulated clock, stood still meanwhile). None where the data set is no exploration."""
+    e = report["explore"] if report else {}
+    adaptive = e.get("method") == "adaptive"
+    return {"explore_method": e.get("method"), "explore_seconds": e.get("seconds"),
+            "stop_reason": e.get("stop_reason") if adaptive else None,
+            "predicted_error_mm": e.get("predicted_error_mm") if adaptive else None,
+            "explore_server_s": e.get("server_s") if adaptive else None,
+            "explore_planning_s": e.get("planning_s") if adaptive else None}
+
+
 def table1(s, out):
     """ε_o (eq. 5) for each data set after the update, after rigid registration alone, and with no
     update; ε_gt of the digitized ground truth."""
     ev = out["evals"]
-    names = {"stage": "Cartesian stage exploration", "psm": "PSM exploration",
-             "laser": "dense laser scan"}
-    points = {"stage": out["stage_report"]["explore"]["contacts"],
-              "psm": out["psm_report"]["explore"]["contacts"],
-              "laser": int(out["phantom"]["options"]["laser_points"])}
-    seconds = {"stage": out["stage_report"]["full"]["update_seconds"],
-               "psm": out["psm_report"]["full"]["update_seconds"],
-               "laser": out["laser_update"].get("seconds")}
     rows = []
-    for key in ("stage", "psm", "laser"):
-        rows.append({"data": names[key], "key": key, "points": points[key],
+    for key, name in TABLE1.items():
+        report = out.get(f"{key}_report")
+        points = report["explore"]["contacts"] if report else \
+            int(out["phantom"]["options"]["laser_points"])
+        seconds = report["full"]["update_seconds"] if report else out["laser_update"].get("seconds")
+        rows.append({"data": name, "key": key, "points": points,
                      "eps_o_mm": ev[key]["eps_o_mm"], "max_mm": ev[key]["max_mm"],
                      "rigid_only_eps_o_mm": ev["rigid_" + key]["eps_o_mm"],
                      "no_update_eps_o_mm": ev["no_update"]["eps_o_mm"],
                      "eps_gt_mm": out["eps_gt"]["eps_gt_mm"],
-                     "update_seconds": seconds[key]})
+                     "update_seconds": seconds, **exploration_columns(report)})
     return {"rows": rows, "eps_gt_mm": out["eps_gt"]["eps_gt_mm"],
             "eps_gt_points": out["eps_gt"]["samples"]}
+
+
+def adaptive_progress(out, slave):
+    """The adaptive run's exploration as its provisional versions came in (loop seconds, contacts,
+    the true ε_o of each in simulation, its predicted and its settled error), the final version's
+    ε_o at the stop, and the raster run's final ε_o at its own exploration seconds, for reference:
+    how fast the fixture got good, and whether the stop rule's estimate was honest."""
+    rep, raster = out[f"{slave}_adaptive_report"], out[f"{slave}_report"]
+    e, st = rep["explore"], out[f"{slave}_adaptive_stats"]
+    ev = out["evals"]
+    keep = ("stop_reason", "seconds", "contacts", "touches", "path_mm", "predicted_error_mm",
+            "target_error_mm", "budget_s", "server_s", "planning_s")
+    return {**{k: e.get(k) for k in keep},
+            "clock": st.get("clock", "wall"),
+            "allocations_in_cycles": st.get("allocations_in_cycles"),
+            "locks_in_cycles": st.get("locks_in_cycles"),
+            "provisional": e.get("provisional", []),
+            "final": {"version": rep["full"]["uploaded_version"], "seconds": e["seconds"],
+                      "contacts": e["contacts"], "eps_o_mm": ev[f"{slave}_adaptive"]["eps_o_mm"]},
+            "raster": {"seconds": raster["explore"]["seconds"],
+                       "contacts": raster["explore"]["contacts"], "eps_o_mm": ev[slave]["eps_o_mm"]}}
+
+
+def contact_versions(contacts, progress):
+    """For each contact of an adaptive run (in the order it was collected), the first version made
+    with it: the provisional versions hold the contacts so far, so the first holds the seed's and
+    each later one a touch's; contacts no provisional version holds went into the final one."""
+    counts = [row["contacts"] for row in progress["provisional"]]
+    versions = [row["version"] for row in progress["provisional"]]
+    out = np.full(contacts, progress["final"]["version"], dtype=int)
+    start = 0
+    for n, v in zip(counts, versions):
+        out[start:n] = v
+        start = max(start, n)
+    return out
 
 
 def paired(off, on):
@@ -183,6 +234,16 @@ def write_plot_data(s, out, records):
                                       "tracking_rms_mm", "overruns", "baseline_overruns")})
 
 
+def write_adaptive_data(s, progress):
+    """The adaptive figures' data: each run's contacts with the version that first held them, and
+    the provisional versions' errors over exploration time with the final and the raster's."""
+    for slave, p in progress.items():
+        c = read_csv(s.work(f"{slave}_adaptive_scan.csv"))
+        c["version"] = contact_versions(len(c["x"]), p)
+        write_csv(s.data(f"contacts_{slave}_adaptive.csv"), c)
+    write_json(s.data("explore_progress.json"), progress)
+
+
 def build_report(s, out):
     table = table1(s, out)
     study = user_study(out["trials"])
@@ -190,11 +251,13 @@ def build_report(s, out):
     report = {
         "phantom": out["phantom"],
         "settings": {"short": s.short, "scan_spacing_mm": s.scan_spacing_mm,
-                     "scan_speed_mm_s": s.scan_speed_mm_s, "trials_per_user": s.trials,
+                     "scan_speed_mm_s": s.scan_speed_mm_s, "target_error_mm": s.target_error_mm,
+                     "explore_budget_s": s.explore_budget_s, "trials_per_user": s.trials,
                      "trial_processes_at_once": s.workers, "operator_speed_factor": s.speed_factor,
                      "force_N": s.force_N},
         "table1": table,
-        "exploration": {k: out[f"{k}_report"]["explore"] for k in ("stage", "psm")},
+        "exploration": {k: out[f"{k}_report"]["explore"] for k in EXPLORATIONS},
+        "adaptive": {k: adaptive_progress(out, k) for k in ("stage", "psm")},
         "first_trace_after_swap": {k: out[f"{k}_report"]["trace"] for k in ("stage", "psm")},
         "registration_sequence": out["sequence"],
         "user_study": study,
@@ -202,4 +265,5 @@ def build_report(s, out):
         "swap": {k: swap(records[k], out[f"{k}_report"], out[f"{k}_stats"]) for k in ("stage", "psm")},
     }
     write_plot_data(s, out, records)
+    write_adaptive_data(s, report["adaptive"])
     return report

@@ -8,6 +8,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.ticker import MaxNLocator  # noqa: E402
 
 from .analysis import read_csv  # noqa: E402
 
@@ -93,6 +94,73 @@ def scan_pattern(data, path):
     save(fig, path)
 
 
+def adaptive_touches(data, path):
+    """Fig. 12's view of the adaptive explorations: the raster run's contacts faint, the adaptive
+    run's on top (its coarse seed in one colour, each later touch by the version it went into), and
+    the true curve: where the confidence sent the probe, against covering the whole footprint."""
+    truth = xyz(read_csv(os.path.join(data, "curve_truth.csv")))
+    fig, axes = plt.subplots(1, 2, figsize=(14, 5.5))
+    for ax, (key, name) in zip(axes, SLAVES.items()):
+        raster = xyz(read_csv(os.path.join(data, f"contacts_{key}.csv")))
+        c = read_csv(os.path.join(data, f"contacts_{key}_adaptive.csv"))
+        pts, version = xyz(c), c["version"].astype(int)
+        seed = version == version.min()
+        ax.scatter(raster[:, 0], raster[:, 1], s=3, c="0.8",
+                   label=f"raster run, {len(raster)} contacts")
+        ax.scatter(pts[seed, 0], pts[seed, 1], s=4, c="tab:blue",
+                   label=f"adaptive: coarse seed, {int(seed.sum())}")
+        if (~seed).any():
+            sc = ax.scatter(pts[~seed, 0], pts[~seed, 1], s=9, c=version[~seed], cmap="autumn",
+                            label=f"adaptive: touches, {int((~seed).sum())}")
+            bar = fig.colorbar(sc, ax=ax, label="first version made with the touch")
+            bar.locator = MaxNLocator(integer=True)
+            bar.update_ticks()
+        ax.plot(truth[:, 0], truth[:, 1], c="k", lw=1.5, label="true VF curve")
+        ax.set_aspect("equal")
+        ax.set_xlabel("x [mm]"), ax.set_ylabel("y [mm]")
+        ax.set_title(f"{name}: adaptive touches over the raster")
+        ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.14), ncol=2)
+    save(fig, path)
+
+
+def explore_progress(data, path):
+    """ε_o and the predicted error against exploration time while the provisional versions come
+    in: the true error of each (known in simulation), the confidence's p95 and the settled error
+    the stop rule used, the target, the final version's ε_o at the stop and the raster run's at its
+    own exploration time. Log scale: the first settled error counts the move from the a-priori
+    model (centimetres) beside sub-millimetre errors."""
+    progress = json.load(open(os.path.join(data, "explore_progress.json")))
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.8), sharey=True)
+    for ax, (key, name) in zip(axes, SLAVES.items()):
+        p = progress[key]
+        rows = p["provisional"]
+        t = [r["seconds"] for r in rows]
+        if rows:  # the first version comes after the whole seed raster
+            ax.axvspan(0, t[0], color="0.92", label="coarse seed raster")
+        ax.plot(t, [r["true_error_mm"] for r in rows], "o-", c="tab:green",
+                label="true ε_o of the provisional version")
+        ax.plot(t, [r["predicted_error_mm"] for r in rows], "s-", c="tab:orange", ms=4,
+                label="predicted error (p95 of its confidence)")
+        ax.plot(t, [r["settled_error_mm"] for r in rows], "^--", c="tab:red", ms=4,
+                label="settled error (the stop rule's)")
+        ax.axhline(p["target_error_mm"], c="k", ls=":", lw=1,
+                   label=f"target {p['target_error_mm']} mm")
+        f, r = p["final"], p["raster"]
+        ax.scatter([f["seconds"]], [f["eps_o_mm"]], marker="*", s=160, c="tab:green",
+                   edgecolors="k", zorder=4,
+                   label=f"final version: ε_o {f['eps_o_mm']:.3f} mm ({p['stop_reason']})")
+        ax.scatter([r["seconds"]], [r["eps_o_mm"]], marker="D", s=50, c="tab:purple", zorder=4,
+                   label=f"raster run: ε_o {r['eps_o_mm']:.3f} mm at {r['seconds']:.0f} s")
+        ax.set_yscale("log")
+        ax.set_xlim(0, 1.04 * max(f["seconds"], r["seconds"]))
+        ax.set_xlabel("exploration time [s] (loop time)")
+        ax.set_title(f"{name}: adaptive exploration, {p['touches']} touches")
+        ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=7)
+    axes[0].set_ylabel("curve error [mm]")
+    save(fig, path)
+
+
 def contact_force(data, path, force_N):
     fig, axes = plt.subplots(2, 1, figsize=(11, 6), sharex=False)
     for ax, (key, name) in zip(axes, SLAVES.items()):
@@ -166,6 +234,10 @@ def draw_all(report_dir, report):
         ("fig17_curve_error.png", "Per-sample VF curve error (Fig. 17)", lambda p: curve_error(data, p)),
         ("fig12_scan_pattern.png", "Scan pattern and collected contact points (Fig. 12)",
          lambda p: scan_pattern(data, p)),
+        ("fig12_adaptive_touches.png", "Adaptive touches over the raster's contacts, top view "
+         "(Fig. 12's)", lambda p: adaptive_touches(data, p)),
+        ("explore_progress.png", "ε_o and the predicted error against exploration time as the "
+         "adaptive runs' provisional versions came in", lambda p: explore_progress(data, p)),
         ("contact_force.png", "Contact force during the explorations",
          lambda p: contact_force(data, p, report["settings"]["force_N"])),
         ("fig19_trials.png", "User trials with and without the VF (Fig. 19)",

@@ -57,12 +57,39 @@ def trial_clock(report):
             f"of {study['cycles']} cycles (their baseline loops: {study['baseline_overruns']}).")
 
 
+def stop_cell(row):
+    """An adaptive row's stop: the reason and the predicted error the stop rule saw then."""
+    if row.get("stop_reason") is None:
+        return "–"
+    return f"{html.escape(row['stop_reason'])} ({cell(row['predicted_error_mm'])} mm)"
+
+
+def adaptive_note(report):
+    """What the adaptive rows' seconds are, and the wall time they leave out."""
+    parts = []
+    for slave, p in report["adaptive"].items():
+        parts.append(f"{'PSM' if slave == 'psm' else 'stage'} {p['touches']} touches (the seed "
+                     f"raster the first), {len(p['provisional'])} provisional versions, "
+                     f"{p['server_s']:.1f} s waiting on the server for them and {p['planning_s']:.1f} s "
+                     f"choosing touches")
+    s = report["settings"]
+    return (f"The adaptive runs (issue 29) scan a coarse raster first, then touch where the provisional "
+            f"versions' confidence predicts the most reduction of the curve's error per second of "
+            f"motion, until the predicted error is at most {s['target_error_mm']} mm or "
+            f"{s['explore_budget_s']:.0f} s run out. They run on the simulated clock, whose loops stand "
+            f"still while the server and the planner work, so their exploration seconds are the "
+            f"probe's motion, as the raster runs' are (wall clock, one upload at the end). Wall time "
+            f"on top (on this machine, the server shared by all four runs): " + "; ".join(parts) +
+            ". No exploration's seconds include the final update.")
+
+
 def write_page(path, report):
     t1 = report["table1"]
     study = report["user_study"]
     rows1 = [[html.escape(r["data"]), str(r["points"]), cell(r["eps_o_mm"]), cell(r["max_mm"]),
               cell(r["rigid_only_eps_o_mm"]), cell(r["no_update_eps_o_mm"]), cell(r["eps_gt_mm"]),
-              cell(r["update_seconds"], 2)] for r in t1["rows"]]
+              cell(r["update_seconds"], 2), cell(r["explore_seconds"], 1), stop_cell(r)]
+             for r in t1["rows"]]
     swap_rows = []
     for key, s in report["swap"].items():
         loops = ", ".join(f"{l['name']} {l['overruns']}" for l in s["loops"])
@@ -72,7 +99,8 @@ def write_page(path, report):
                           cell(max(l["lateness_us"]["p99"] for l in s["loops"]), 0) + " / " +
                           cell(s["baseline"]["lateness_us"]["p99"], 0),
                           cell(s["allocations_in_cycles"]), str(s["watchdog_trips"])])
-    explore_rows = [[k, str(e["contacts"]), cell(e["contact_force_mean_N"]), cell(e["contact_force_sd_N"]),
+    explore_rows = [[k, html.escape(e["method"]), cell(e["seconds"], 1), str(e["contacts"]),
+                     cell(e["contact_force_mean_N"]), cell(e["contact_force_sd_N"]),
                      cell(e["surface_rms_mm"]), cell(e["stiffness_N_m"], 1), cell(e["stiffness_fit_r2"])]
                     for k, e in report["exploration"].items()]
     figures = "".join(f'<figure><img src="{html.escape(f["file"])}" alt="{html.escape(f["caption"])}">'
@@ -91,11 +119,12 @@ Exploration raster {report['settings']['scan_spacing_mm']} mm at {report['settin
 contact force {report['settings']['force_N']} N. Total run {report['total_seconds']:.0f} s ({steps}).</p>
 <h2>Table 1: VF curve registration error</h2>
 {table(["data", "points", "ε_o [mm]", "max [mm]", "rigid only ε_o [mm]", "no update ε_o [mm]",
-        "ε_gt [mm]", "update [s]"], rows1)}
+        "ε_gt [mm]", "update [s]", "exploration [s]", "stop (predicted error)"], rows1)}
 <p>ε_o of eq. 5 against the true moved curve; ε_gt is the residual of a degree-10 Bernstein fit to the
 ground truth as a digitizer touched it ({t1['eps_gt_points']} points).</p>
+<p>{html.escape(adaptive_note(report))}</p>
 <h2>Explorations</h2>
-{table(["slave", "contacts", "force mean [N]", "force sd [N]", "contacts to surface RMS [mm]",
+{table(["run", "method", "exploration [s]", "contacts", "force mean [N]", "force sd [N]", "contacts to surface RMS [mm]",
         "fitted stiffness [N/m]", "fit R²"], explore_rows)}
 <h2>Table 2: completion time [s]</h2>
 {study_table(study, "time")}

@@ -16,7 +16,14 @@ OPERATORS = [
 
 # The server's models, one per data set (the same a-priori model each time), so that each robot
 # swaps in the version made from its own exploration.
-MODELS = {"stage": "phantom-stage", "psm": "phantom-psm", "laser": "phantom-laser"}
+MODELS = {"stage": "phantom-stage", "psm": "phantom-psm", "laser": "phantom-laser",
+          "stage_adaptive": "phantom-stage-adaptive", "psm_adaptive": "phantom-psm-adaptive"}
+
+# The robots' explorations (`vfreg-robot --scenario full`), by key: the slave and the method.
+# The raster runs are the paper's (Fig. 12a); the adaptive ones are issue 29's (a coarse raster
+# seed, then touches chosen from the provisional versions' confidence until the stop rule).
+EXPLORATIONS = {"stage": ("stage", "raster"), "psm": ("psm", "raster"),
+                "stage_adaptive": ("stage", "adaptive"), "psm_adaptive": ("psm", "adaptive")}
 
 # Fig. 16's iterations of the deformable registration.
 SNAPSHOT_ITERATIONS = [1, 3, 5, 10, 20, 50, 100]
@@ -36,6 +43,8 @@ class Settings:
     workers: int = 4  # trial processes at once (each runs its loops on the last core)
     speed_factor: float = 1.0
     force_N: float = 0.7  # the contact force the slave holds (section 5: 0.7 N)
+    target_error_mm: float = 0.5    # adaptive: stop at this predicted curve error (the robot's default)
+    explore_budget_s: float = 300.0  # adaptive: exploration loop time at most (the robot's default)
     phantom_args: list = field(default_factory=list)
     quiet: bool = False
 
@@ -47,6 +56,7 @@ class Settings:
             s.phantom_args = ["--cell", "2", "--laser-points", "4000", "--model-spacing", "2"]
             s.scan_spacing_mm, s.scan_speed_mm_s = 15.0, 12.0
             s.trials, s.speed_factor = 2, 1.6
+            s.explore_budget_s = 120.0
         return s
 
     def program(self, name):

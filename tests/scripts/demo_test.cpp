@@ -1,10 +1,12 @@
 // The end-to-end demo (scripts/vfreg_demo) on its short settings: the same code path as
-// scripts/demo (server, phantom, models, both robots' full runs, baselines, Fig. 16's sequence,
-// the user trials, the report), checked against the run's own outputs; and a failing step is
-// named, exits non-zero and leaves no process behind.
+// scripts/demo (server, phantom, models, both robots' full runs by raster and adaptively,
+// baselines, Fig. 16's sequence, the user trials, the report), checked against the run's own
+// outputs; and a failing step (a robot that fails at once, an adaptive run that fails) is named,
+// exits non-zero and leaves no process behind.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -70,11 +72,25 @@ TEST(Demo, ShortRunWritesAReportThatAgreesWithItsOwnOutputs) {
   const fs::path report_dir = dir / "report", work = dir / "work";
   const nlohmann::json r = read_json(report_dir / "report.json");
 
-  // Table 1: each ε_o is what `vfreg eval` says of the curve the run wrote.
+  // Table 1: each ε_o is what `vfreg eval` says of the curve the run wrote; the paper's three data
+  // sets, then the stage's and the PSM's adaptive explorations.
   const fs::path truth = work / "phantom" / "curve_truth.csv";
-  ASSERT_EQ(r["table1"]["rows"].size(), 3u);
+  ASSERT_EQ(r["table1"]["rows"].size(), 5u);
+  EXPECT_EQ(r["table1"]["rows"][3]["data"], "Cartesian stage, adaptive");
+  EXPECT_EQ(r["table1"]["rows"][4]["data"], "PSM, adaptive");
   for (const auto& row : r["table1"]["rows"]) {
     const std::string key = row["key"];
+    // Every exploration's row has its exploration seconds, as its robot report says; the laser
+    // scan is no exploration.
+    if (key == "laser") {
+      EXPECT_TRUE(row["explore_seconds"].is_null());
+    } else {
+      const nlohmann::json rep = read_json(work / (key + "_report.json"));
+      EXPECT_EQ(row["explore_seconds"], rep["explore"]["seconds"]) << key;
+      EXPECT_GT(row["explore_seconds"].get<double>(), 10.0) << key;
+      EXPECT_EQ(row["explore_method"], rep["explore"]["method"]) << key;
+      EXPECT_EQ(row["update_seconds"], rep["full"]["update_seconds"]) << key;
+    }
     EXPECT_NEAR(row["eps_o_mm"].get<double>(), eval_eps_o(work / (key + "_curve.csv"), truth), 1e-9)
         << key;
     EXPECT_NEAR(row["rigid_only_eps_o_mm"].get<double>(),
@@ -97,13 +113,75 @@ TEST(Demo, ShortRunWritesAReportThatAgreesWithItsOwnOutputs) {
     EXPECT_GE(sw["fixture_swaps"].get<int>(), 1) << slave;
     EXPECT_EQ(sw["watchdog_trips"].get<int>(), 0) << slave;
     EXPECT_EQ(r["exploration"][slave]["contacts"], rep["explore"]["contacts"]) << slave;
-    EXPECT_EQ(r["first_trace_after_swap"][slave]["fixture_version"], rep["full"]["uploaded_version"]);
+    EXPECT_EQ(r["first_trace_after_swap"][slave]["fixture_version"],
+              rep["full"]["uploaded_version"]);
     // On the wall clock, under the load of the server and the other robot: the loops ran through
     // the swap (the a-priori model right before it, TeleOp's cycles on both sides of it; a VM
     // stall may drop a few: 2 s hold 1,000 cycles at 500 Hz).
     EXPECT_EQ(sw["version_before"], 0) << slave;
     EXPECT_GT(sw["teleop_cycles_in_window"].get<int>(), 600) << slave;
   }
+
+  // The adaptive runs: each ended on its stop rule, with the predicted error it stopped at; on its
+  // target, honestly (the true ε_o of the final version within 1.5 x the target, issue 29's bar).
+  // The provisional versions came in over the exploration, each made with more contacts, and the
+  // version the robot swapped in is the final one, made after them.
+  const std::set<std::string> stops = {"target", "budget", "region_exhausted"};
+  for (const char* slave : {"stage", "psm"}) {
+    const std::string key = std::string(slave) + "_adaptive";
+    const nlohmann::json rep = read_json(work / (key + "_report.json"));
+    const auto& e = rep["explore"];
+    const auto& row = r["table1"]["rows"][std::string(slave) == "stage" ? 3 : 4];
+    ASSERT_EQ(row["key"], key);
+    EXPECT_EQ(e["method"], "adaptive") << key;
+    EXPECT_EQ(row["stop_reason"], e["stop_reason"]) << key;
+    EXPECT_TRUE(stops.count(row["stop_reason"].get<std::string>()))
+        << key << ": " << row["stop_reason"];
+    EXPECT_EQ(row["predicted_error_mm"], e["predicted_error_mm"]) << key;
+    const double target = e["target_error_mm"];
+    if (row["stop_reason"] == "target") {
+      EXPECT_LE(row["predicted_error_mm"].get<double>(), target) << key;
+      EXPECT_LE(row["eps_o_mm"].get<double>(), 1.5 * target) << key;
+    }
+    const auto& rows = e["provisional"];
+    ASSERT_GE(rows.size(), 1u) << key;
+    double t = 0.0;
+    int contacts = 0, version = 0;
+    for (const auto& v : rows) {
+      EXPECT_GT(v["seconds"].get<double>(), t) << key;
+      EXPECT_GE(v["contacts"].get<int>(), contacts) << key;
+      EXPECT_GT(v["version"].get<int>(), version) << key;
+      EXPECT_GT(v["true_error_mm"].get<double>(), 0.0) << key;
+      t = v["seconds"], contacts = v["contacts"], version = v["version"];
+    }
+    EXPECT_LE(t, e["seconds"].get<double>()) << key;
+    EXPECT_LE(contacts, e["contacts"].get<int>()) << key;
+    EXPECT_GT(rep["full"]["uploaded_version"].get<int>(), version) << key;
+    EXPECT_EQ(rep["trace"]["fixture_version"], rep["full"]["uploaded_version"]) << key;
+    // The figure's numbers: the run's own rows, its final ε_o and the raster run's beside it.
+    const auto& p = r["adaptive"][slave];
+    EXPECT_EQ(p["provisional"], rows) << key;
+    EXPECT_EQ(p["final"]["eps_o_mm"], row["eps_o_mm"]) << key;
+    EXPECT_EQ(p["raster"]["eps_o_mm"],
+              r["table1"]["rows"][std::string(slave) == "stage" ? 0 : 1]["eps_o_mm"]);
+    EXPECT_EQ(p["raster"]["seconds"],
+              read_json(work / (std::string(slave) + "_report.json"))["explore"]["seconds"]);
+    EXPECT_EQ(p["clock"], "sim") << key;
+    if (!p["allocations_in_cycles"].is_null()) {  // (null in sanitizer builds)
+      EXPECT_EQ(p["allocations_in_cycles"], 0) << key;
+    }
+    EXPECT_EQ(read_json(report_dir / "data" / "explore_progress.json")[slave], p) << key;
+    // Its contacts under report/data, each with the first version made with it.
+    const std::string contacts_csv =
+        vfreg::testing::read_text(report_dir / "data" / ("contacts_" + key + ".csv"));
+    EXPECT_EQ(contacts_csv.rfind("x,y,z,nx,ny,nz,version\r\n", 0), 0u) << key;  // (csv's CRLF)
+    EXPECT_EQ(std::count(contacts_csv.begin(), contacts_csv.end(), '\n'),
+              e["contacts"].get<int>() + 1)
+        << key;
+  }
+  // The terminal summary shows the adaptive rows with their seconds and stop.
+  EXPECT_NE(out.find("PSM, adaptive"), std::string::npos) << out;
+  EXPECT_NE(out.find("(stop: "), std::string::npos) << out;
 
   // The user study: 3 users x 2 trials x VF off / on, each as its robot report says, with
   // t-tests computed from them.
@@ -137,15 +215,22 @@ TEST(Demo, ShortRunWritesAReportThatAgreesWithItsOwnOutputs) {
 
   // The page shows every figure; each is a PNG with its data beside it.
   const std::string html = vfreg::testing::read_text(report_dir / "index.html");
-  ASSERT_EQ(r["figures"].size(), 6u);
+  EXPECT_NE(html.find("PSM, adaptive"), std::string::npos);
+  EXPECT_NE(html.find("exploration [s]"), std::string::npos);
+  ASSERT_EQ(r["figures"].size(), 8u);
+  std::set<std::string> files;
   for (const auto& f : r["figures"]) {
     const std::string file = f["file"];
     EXPECT_TRUE(is_png(report_dir / file)) << file;
     EXPECT_NE(html.find(file), std::string::npos) << file;
+    files.insert(file);
   }
-  for (const char* data : {"curve_error.csv", "trials.csv", "contacts_psm.csv", "scan_plan_stage.csv",
-                           "contact_force_stage.csv", "lateness_psm.json",
-                           "registration/sequence.json"})
+  EXPECT_TRUE(files.count("fig12_adaptive_touches.png"));
+  EXPECT_TRUE(files.count("explore_progress.png"));
+  for (const char* data :
+       {"curve_error.csv", "trials.csv", "contacts_psm.csv", "scan_plan_stage.csv",
+        "contact_force_stage.csv", "lateness_psm.json", "registration/sequence.json",
+        "contacts_stage_adaptive.csv", "contacts_psm_adaptive.csv", "explore_progress.json"})
     EXPECT_TRUE(fs::exists(report_dir / "data" / data)) << data;
   fs::remove_all(dir);
 }
@@ -154,11 +239,40 @@ TEST(Demo, AFailingStepIsNamedAndLeavesNoProcessBehind) {
   const fs::path dir = temp_dir("demo", "failing");
   int code = 0;
   // The robot "crashes" at once: the explorations step fails after the server has started.
-  const std::string out = run_command(demo_command(dir, "VFREG_DEMO_VFREG_ROBOT=/bin/false"), &code);
+  const std::string out =
+      run_command(demo_command(dir, "VFREG_DEMO_VFREG_ROBOT=/bin/false"), &code);
   EXPECT_NE(code, 0) << out;
   EXPECT_NE(out.find("step 'explorations"), std::string::npos) << out;
   EXPECT_NE(out.find("robot-stage exited 1"), std::string::npos) << out;
   EXPECT_TRUE(processes_naming(dir.string()).empty()) << "the server outlived the failed demo";
+  EXPECT_FALSE(fs::exists(dir / "report" / "report.json"));
+  fs::remove_all(dir);
+}
+
+TEST(Demo, AFailedAdaptiveRunFailsItsStepAtOnceAndLeavesNoProcessBehind) {
+  const fs::path dir = temp_dir("demo", "adaptive_fails");
+  // The adaptive runs "crash" as they start; the raster runs are the real robot's, on the
+  // simulated clock (faster than real time: this test is about the step after theirs).
+  const fs::path robot = dir / "robot.sh";
+  std::ofstream(robot) << "#!/bin/sh\ncase \" $* \" in *\" --explore adaptive \"*)\n"
+                       << "  echo 'adaptive run: simulated crash' >&2; exit 3;;\nesac\n"
+                       << "exec " << VFREG_ROBOT << " \"$@\" --clock sim\n";
+  fs::permissions(robot, fs::perms::owner_all);
+  int code = 0;
+  const std::string out =
+      run_command(demo_command(dir, "VFREG_DEMO_VFREG_ROBOT=" + robot.string()), &code);
+  EXPECT_NE(code, 0) << out;
+  EXPECT_NE(out.find("step 'adaptive explorations"), std::string::npos) << out;
+  EXPECT_NE(out.find("robot-stage-adaptive exited 3"), std::string::npos) << out;
+  EXPECT_NE(out.find("simulated crash"), std::string::npos) << out;  // the log's tail
+  EXPECT_TRUE(fs::exists(dir / "work" / "stage_report.json"));  // (the raster runs' step passed)
+  // The step ended when the adaptive run failed, not after the user trials it runs beside: of the
+  // 12 trials (each leaves a log when it starts) the first few at most had started.
+  int trials = 0;
+  for (const auto& e : fs::directory_iterator(dir / "work" / "logs"))
+    trials += e.path().filename().string().rfind("trial_", 0) == 0 ? 1 : 0;
+  EXPECT_LT(trials, 12) << out;
+  EXPECT_TRUE(processes_naming(dir.string()).empty()) << "a process outlived the failed demo";
   EXPECT_FALSE(fs::exists(dir / "report" / "report.json"));
   fs::remove_all(dir);
 }
