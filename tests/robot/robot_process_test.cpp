@@ -322,7 +322,8 @@ std::vector<int> rendered_versions(const fs::path& recording) {
 // final version. Each touch reached the loops through start_scan, with no allocation in a cycle.
 TEST(VfregRobot, AdaptiveExplorationPlansOnProvisionalVersionsAndRendersOnlyTheFinalOne) {
   const fs::path d = temp_dir("robot", "adaptive");
-  service::testing::ServerProcess server(d / "data");
+  // One registration thread: the sums, and so the planner's choices, in one order on any machine.
+  service::testing::ServerProcess server(d / "data", {"--threads", "1"});
   ASSERT_GT(server.port(), 0);
   const phantom::Phantom ph = phantom::make_phantom();
   client::ClientOptions co;

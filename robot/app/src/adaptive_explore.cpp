@@ -76,20 +76,24 @@ Eigen::VectorXd settled_error(const FixtureGeometry& now, const FixtureGeometry&
 
 constexpr double kSegment_m = 0.02;     // a planned touch's scan segment
 constexpr double kClearance_m = 0.004;  // a touch's travel above the surface it expects
+// A touch is given this many times its scan at constant speed (the governor slows it where the
+// errors grow), and kTouchBoundS more (travel, approach, settle, lift), before it is taken to
+// have stalled.
+constexpr double kTouchBoundFactor = 3.0;
+constexpr double kTouchBoundS = 30.0;
 
 struct Touch {
   bool started = false, missed = false;
+  bool stalled = false;  // not done within its own time bound: stopped and lifted
   double path_m = 0.0;
   int contacts = 0;
 };
 
-// How high a touch travels: kClearance above the highest surface the version predicts under its
-// segment and under the straight path to it from the probe (off the version's mesh there is no
-// tissue of the organ to meet); above the whole tissue, as the raster, where it predicts none.
-// The version is a guess either way: the approach finds the surface under force control.
-double travel_top_z(const FixtureGeometry* f, const RasterPlan& plan, const Vec3& probe,
-                    double tissue_top_z) {
-  if (!f) return tissue_top_z;
+// The highest surface the version predicts under a touch's segment and under the straight path to
+// it from the probe (off the version's mesh there is no tissue of the organ to meet), or none
+// where it predicts none there.
+std::optional<double> predicted_top_z(const FixtureGeometry& f, const RasterPlan& plan,
+                                      const Vec3& probe, double tissue_top_z) {
   SurfaceBelowOptions any_slope;
   any_slope.max_slope_deg = 90.0;
   double top = -std::numeric_limits<double>::infinity();
@@ -97,181 +101,265 @@ double travel_top_z(const FixtureGeometry* f, const RasterPlan& plan, const Vec3
   for (const auto& [p, q] : {std::pair{a, b}, std::pair{b, c}})
     for (int k = 0; k <= 40; ++k)
       if (const auto m =
-              surface_below(f->surface, p + (q - p) * (k / 40.0), tissue_top_z + 0.05, any_slope))
+              surface_below(f.surface, p + (q - p) * (k / 40.0), tissue_top_z + 0.05, any_slope))
         top = std::max(top, m->point.z());
-  return std::isfinite(top) ? std::min(tissue_top_z, top + kClearance_m) : tissue_top_z;
+  if (!std::isfinite(top)) return std::nullopt;
+  return top;
 }
 
-// One segment under force control, from wherever the probe is; until it has lifted off again,
-// a fault, a signal or the loop-time cap.
-Touch run_touch(Scene& s, const RasterPlan& plan, const FixtureGeometry* f, double cap_s) {
-  RobotProcess& robot = s.robot;
-  Touch t;
-  const int serial = robot.status().scan_serial;
-  const std::size_t before = s.out.contacts().size();
-  ScanOptions so = robot.options().scan;
-  so.lift_m = kClearance_m;
-  const double top = travel_top_z(f, plan, robot.status().slave_p, robot.options().tissue_top_z_m);
-  if (!robot.start_scan(std::make_unique<ScanController>(plan, top, so))) return t;
-  const double asked = robot.loop_time();
-  s.run_until(cap_s, [&] {
-    const TeleOpStatus st = robot.status();
-    if (st.scan_serial == serial) return s.faulted() || robot.loop_time() > asked + 0.5;
-    return s.faulted() || (st.scan_phase == ScanPhase::done && st.behavior != Behavior::scan);
-  });
-  const TeleOpStatus st = robot.status();
-  t.started = st.scan_serial > serial;
-  t.missed = t.started && st.scan_missed_tissue;
-  const std::vector<ContactSample>& k = s.out.contacts();
-  t.contacts = static_cast<int>(k.size() - before);
-  for (std::size_t i = before + 1; i < k.size(); ++i) t.path_m += (k[i].point - k[i - 1].point).norm();
-  return t;
-}
+class AdaptiveExploration {
+ public:
+  explicit AdaptiveExploration(Scene& s)
+      : s_(s),
+        robot_(s.robot),
+        link_(*s.link),
+        ec_(s.c.exploration),
+        region_(s.robot.options().plan->polygon, 0.0),
+        stop_({.target_error_mm = ec_.target_error_mm, .budget_s = ec_.budget_s}),
+        apriori_(s.robot.fixtures().current_shared()),
+        t0_(s.robot.loop_time()) {
+    nto_ = s.c.slave == "psm" ? NextTouchOptions::psm() : NextTouchOptions::cartesian();
+    nto_.scan_speed_m_s = s.c.scan_speed_mm_s * 1e-3;
+    nto_.travel_speed_m_s = robot_.options().scan.travel_speed_m_s;
+    nto_.segment_length_m = kSegment_m;
+    if (ec_.seed_spacing_mm > 0.0) {  // one coarse raster over the region: one approach, one lift
+      geometry::Points refs = geometry::Points::Zero(region_.polygon().rows(), 3);
+      refs.leftCols(2) = region_.polygon();
+      seeds_.push_back(plan_raster(refs, {.line_spacing_m = ec_.seed_spacing_mm * 1e-3,
+                                          .speed_m_s = nto_.scan_speed_m_s}));
+    } else {
+      for (const auto& [a, b] : seed_cross(region_))
+        seeds_.push_back(plan_segment(a, b, nto_.scan_speed_m_s, region_.polygon()));
+    }
+  }
+
+  void run() {
+    while (stop_reason_.empty()) {
+      if (s_.faulted() || stop_signal() != 0) {
+        stop_reason_ = s_.faulted() ? "fault" : "signal";
+        break;
+      }
+      std::optional<RasterPlan> plan = next_plan();
+      if (!plan) break;  // stop_reason_ says why
+      const Touch t = run_touch(*plan);
+      if (!t.started) {
+        if (++refused_ >= kTries) stop_reason_ = "refused";  // start_scan refused them all
+        continue;
+      }
+      ++touches_;
+      path_m_ += t.path_m;
+      // A touch that found nothing (no tissue, no contact, or stalled) counts towards giving up;
+      // the next plan, on the same version and contacts, would likely choose it again.
+      const bool nothing = t.missed || t.stalled || t.contacts == 0;
+      missed_in_a_row_ = nothing ? missed_in_a_row_ + 1 : 0;
+      missed_ += t.missed ? 1 : 0;
+      stalled_ += t.stalled ? 1 : 0;
+      if (elapsed() >= ec_.budget_s) {
+        stop_reason_ = std::string(to_string(ExploreStopReason::budget));
+        break;
+      }
+      if (t.contacts >= kMinNewContacts && s_.out.contacts().size() >= 10) send_batch();
+    }
+    seconds_ = elapsed();
+    if (latest_) predicted_ = predicted_error_mm(latest_->curve_error_m);  // at the stop
+    lift_to_safe_height();
+    report();
+  }
+
+ private:
+  double elapsed() const { return robot_.loop_time() - t0_; }
+
+  // The next touch: a seed, or the planner's choice on the latest version, or none (and why).
+  std::optional<RasterPlan> next_plan() {
+    if (next_seed_ < seeds_.size()) return seeds_[next_seed_++];
+    if (!latest_) {
+      stop_reason_ = "no_version";  // the server made no provisional version to plan on
+      spdlog::error("explore adaptive: no provisional version with a confidence to plan on");
+      return std::nullopt;
+    }
+    const auto p0 = Clock::now();
+    TouchState state{thinned(s_.out.contacts(), nto_.contact_spacing_m), robot_.status().slave_p};
+    const NextTouch nt = plan_next_touch(*latest_, region_, state, nto_);
+    planning_s_ += since(p0);
+    const StopDecision d = stop_.decide(elapsed(), latest_->curve_error_m, nt.max_gain_m2);
+    // A suspect version's error is not evidence enough to stop on: the data do not pin it.
+    if (d.stop() && !(d.reason == ExploreStopReason::target && latest_suspect_)) {
+      stop_reason_ = std::string(to_string(d.reason));
+      return std::nullopt;
+    }
+    if (missed_in_a_row_ >= kTries) {
+      stop_reason_ = "touches_found_nothing";
+      return std::nullopt;
+    }
+    if (!nt.best) {
+      stop_reason_ = std::string(to_string(ExploreStopReason::region_exhausted));
+      return std::nullopt;
+    }
+    if (elapsed() + nt.best->seconds() > ec_.budget_s) {  // the best touch would not finish
+      stop_reason_ = std::string(to_string(ExploreStopReason::budget));
+      return std::nullopt;
+    }
+    return plan_segment(nt.best->start_xy_m, nt.best->end_xy_m, nto_.scan_speed_m_s,
+                        region_.polygon());
+  }
+
+  // Moves the probe to `p` in free space and waits, at most `limit_s` of loop time (its own
+  // bound: not the budget's cap, which may have passed). False if it did not get there.
+  bool hold_at(const Vec3& p, double limit_s) {
+    if (s_.faulted() || stop_signal() != 0) return false;
+    if (!robot_.send({Command::Kind::hold_at, Behavior::hold, p})) return false;
+    const double until = robot_.loop_time() + limit_s;
+    s_.run_until(0.0, [&] {
+      return s_.faulted() || (robot_.status().slave_p - p).norm() < kArrive_m ||
+             robot_.loop_time() > until;
+    });
+    return (robot_.status().slave_p - p).norm() < kArrive_m;
+  }
+
+  // The height a touch travels at, above the highest surface its version predicts on the way
+  // (predicted_top_z) by kClearance and the version's own p95 error: above the whole tissue, as
+  // the raster, without a version, with a suspect one, or where it predicts no surface.
+  double travel_z(const RasterPlan& plan) const {
+    const double tissue_top = robot_.options().tissue_top_z_m;
+    const double whole = tissue_top + robot_.options().scan.clearance_m;
+    if (!latest_ || latest_suspect_) return whole;
+    const auto top = predicted_top_z(*latest_, plan, robot_.status().slave_p, tissue_top);
+    if (!top) return whole;
+    const double margin = kClearance_m + std::min(predicted_error_mm(latest_->curve_error_m) * 1e-3,
+                                                  robot_.options().scan.clearance_m);
+    return std::min(whole, *top + margin);
+  }
+
+  // One touch under force control. First straight up to its travel height (the scan's travel
+  // is a straight line from where the probe is: from low over the tissue it could cut through a
+  // ridge), then the ScanController's travel, approach, segment and lift. Until it has lifted off
+  // again, a fault, a signal, the budget's cap, or its own bound: a touch not done by then (an
+  // approach that never reaches its force, a wait at a turn point) is stopped, lifted straight up
+  // and reported stalled, instead of holding the exploration until its budget ends.
+  Touch run_touch(const RasterPlan& plan) {
+    Touch t;
+    const double z = travel_z(plan);
+    ScanOptions so = robot_.options().scan;
+    so.lift_m = kClearance_m;
+    so.clearance_m = 0.0;  // the travel height is z itself
+    const Vec3 p = robot_.status().slave_p;
+    if (p.z() < z - kArrive_m) hold_at(Vec3(p.x(), p.y(), z), kMoveLimitS);
+    const int serial = robot_.status().scan_serial;
+    const std::size_t before = s_.out.contacts().size();
+    if (!robot_.start_scan(std::make_unique<ScanController>(plan, z, so))) return t;
+    const double asked = robot_.loop_time();
+    const double bound = asked + kTouchBoundFactor * plan.duration() + kTouchBoundS;
+    s_.run_until(std::min(t0_ + ec_.budget_s, bound), [&] {
+      const TeleOpStatus st = robot_.status();
+      if (st.scan_serial == serial) return s_.faulted() || robot_.loop_time() > asked + kTakeS;
+      return s_.faulted() || (st.scan_phase == ScanPhase::done && st.behavior != Behavior::scan);
+    });
+    const TeleOpStatus st = robot_.status();
+    t.started = st.scan_serial > serial;
+    if (t.started && st.behavior == Behavior::scan && robot_.loop_time() >= bound) {
+      t.stalled = true;
+      spdlog::warn("explore adaptive: a touch was not done in {:.0f} s (scan phase {}); lifting off",
+                   bound - asked, static_cast<int>(st.scan_phase));
+      hold_at(st.slave_p + Vec3(0.0, 0.0, kClearance_m), kMoveLimitS);
+    }
+    t.missed = t.started && st.scan_missed_tissue;
+    const std::vector<ContactSample>& k = s_.out.contacts();
+    t.contacts = static_cast<int>(k.size() - before);
+    for (std::size_t i = before + 1; i < k.size(); ++i) t.path_m += (k[i].point - k[i - 1].point).norm();
+    return t;
+  }
+
+  // The contacts so far as a provisional batch (item 1); the server warm-starts it from the
+  // previous batch's version. Loop time stands still meanwhile on the simulated clock.
+  void send_batch() {
+    if (link_.upload_state() == ServerLink::Upload::running) return;  // an earlier one timed out
+    link_.upload(s_.scan_set(ec_.upload_spacing_mm), {.provisional = true});
+    s_.await_external(s_.c.update_timeout_s, [&] {
+      const ServerLink::Upload u = link_.upload_state();
+      return s_.faulted() || u == ServerLink::Upload::done || u == ServerLink::Upload::failed;
+    });
+    if (link_.upload_state() != ServerLink::Upload::done) {
+      spdlog::warn("explore adaptive: provisional batch not made ({}); planning on version {}",
+                   link_.upload_error(), latest_ ? latest_->version : -1);
+      return;
+    }
+    server_s_ += link_.update_seconds();
+    const ServerLink::Provisional pv = link_.provisional();
+    const FixtureGeometry* g = pv.geometry.get();
+    if (!g || (latest_ && g->version <= latest_->version) || g->curve_error_m.size() == 0 ||
+        g->curve_error_m.size() != g->curve.rows())
+      return;
+    // The planner's and the stop rule's copy, its error settled against the one before.
+    auto settled = std::make_shared<FixtureGeometry>(*g);
+    settled->curve_error_m = settled_error(*g, latest_ ? *latest_ : apriori_ ? *apriori_ : *g);
+    nlohmann::json row = provisional_row(s_, pv, t0_);
+    row["settled_error_mm"] = predicted_error_mm(settled->curve_error_m);
+    versions_.push_back(row);
+    latest_ = std::move(settled);
+    latest_suspect_ = pv.fit_check.suspect();
+  }
+
+  // Touches lift only kClearance above the surface they expect: up to the raster's safe height
+  // over the whole tissue, straight up, before anything else moves the probe across it.
+  void lift_to_safe_height() {
+    const Vec3 p = robot_.status().slave_p;
+    const double z = robot_.options().tissue_top_z_m + robot_.options().scan.clearance_m;
+    if (p.z() < z - kArrive_m && !hold_at(Vec3(p.x(), p.y(), z), kMoveLimitS))
+      spdlog::error("explore adaptive: the probe did not reach the safe height above the tissue");
+  }
+
+  void report() const {
+    spdlog::info("explore adaptive: {} touches, {} contacts, {:.1f} s, stop: {}", touches_,
+                 s_.out.contacts().size(), seconds_, stop_reason_);
+    nlohmann::json& e = s_.report["explore"];
+    e["method"] = "adaptive";
+    e["seconds"] = seconds_;  // to the stop, before the lift to the safe height
+    e["path_mm"] = path_m_ * 1e3;
+    e["predicted_error_mm"] = predicted_;  // the latest version's settled p95 at the stop
+    e["stop_reason"] = stop_reason_;
+    e["touches"] = touches_;
+    e["missed_touches"] = missed_;
+    e["stalled_touches"] = stalled_;
+    e["target_error_mm"] = ec_.target_error_mm;
+    e["budget_s"] = ec_.budget_s;
+    e["server_s"] = server_s_;      // wall time of the provisional updates (loop time stood
+                                    // still on the simulated clock)
+    e["planning_s"] = planning_s_;  // wall time choosing touches
+    e["provisional"] = versions_;
+    e["completed"] = stop_reason_ == "target" || stop_reason_ == "budget" ||
+                     stop_reason_ == "region_exhausted";
+  }
+
+  static constexpr int kTries = 3;            // refused starts, or touches finding nothing
+  static constexpr int kMinNewContacts = 5;   // a touch adding fewer sends no batch
+  static constexpr double kArrive_m = 1e-3;   // free-space moves: there within this
+  static constexpr double kMoveLimitS = 10.0; // and within this much loop time
+  static constexpr double kTakeS = 0.5;       // TeleOp takes a started scan within this
+
+  Scene& s_;
+  RobotProcess& robot_;
+  ServerLink& link_;
+  const ExploreConfig& ec_;
+  ExploreRegion region_;
+  NextTouchOptions nto_;
+  ExploreStop stop_;
+  std::vector<RasterPlan> seeds_;
+  std::size_t next_seed_ = 0;
+  // The version before the first batch: the a-priori model the link started on.
+  std::shared_ptr<const FixtureGeometry> apriori_;
+  std::shared_ptr<const FixtureGeometry> latest_;  // the newest provisional one, error settled
+  bool latest_suspect_ = false;
+  double t0_ = 0.0, seconds_ = 0.0, path_m_ = 0.0, server_s_ = 0.0, planning_s_ = 0.0;
+  double predicted_ = -1.0;
+  int touches_ = 0, missed_in_a_row_ = 0, missed_ = 0, stalled_ = 0, refused_ = 0;
+  std::string stop_reason_;
+  nlohmann::json versions_ = nlohmann::json::array();
+};
 
 }  // namespace
 
 void explore_adaptive(Scene& s) {
-  const RobotConfig& c = s.c;
-  RobotProcess& robot = s.robot;
-  ServerLink& link = *s.link;
-  const ExploreConfig& ec = c.exploration;
-  const ExploreRegion region(robot.options().plan->polygon, 0.0);
-  NextTouchOptions nto = c.slave == "psm" ? NextTouchOptions::psm() : NextTouchOptions::cartesian();
-  nto.scan_speed_m_s = c.scan_speed_mm_s * 1e-3;
-  nto.travel_speed_m_s = robot.options().scan.travel_speed_m_s;
-  nto.segment_length_m = kSegment_m;
-  const ExploreStop stop({.target_error_mm = ec.target_error_mm, .budget_s = ec.budget_s});
-  const double t0 = robot.loop_time();
-  const double cap = c.duration_s > 0.0 ? c.duration_s : t0 + ec.budget_s;
-  double path_m = 0.0, server_s = 0.0, planning_s = 0.0, predicted = -1.0;
-  int touches = 0, missed_in_a_row = 0, missed = 0, refused = 0;
-  std::string stop_reason;
-  nlohmann::json versions = nlohmann::json::array();
-  int last_version = -1;
-  // The version before the first batch: the a-priori model the link started on.
-  const std::shared_ptr<const FixtureGeometry> apriori = robot.fixtures().current_shared();
-  std::shared_ptr<const FixtureGeometry> latest;  // the newest provisional one, error settled
-
-  std::vector<RasterPlan> seeds;
-  if (ec.seed_spacing_mm > 0.0) {  // one coarse raster over the region: one approach, one lift
-    geometry::Points refs = geometry::Points::Zero(region.polygon().rows(), 3);
-    refs.leftCols(2) = region.polygon();
-    seeds.push_back(plan_raster(refs, {.line_spacing_m = ec.seed_spacing_mm * 1e-3,
-                                       .speed_m_s = nto.scan_speed_m_s}));
-  } else {
-    for (const auto& [a, b] : seed_cross(region))
-      seeds.push_back(plan_segment(a, b, nto.scan_speed_m_s, region.polygon()));
-  }
-  std::size_t next_seed = 0;
-  while (true) {
-    if (s.faulted() || stop_signal() != 0) {
-      stop_reason = s.faulted() ? "fault" : "signal";
-      break;
-    }
-    const double elapsed = robot.loop_time() - t0;
-    std::optional<RasterPlan> plan;
-    if (next_seed < seeds.size()) {
-      plan = seeds[next_seed++];
-    } else {
-      if (!latest || latest->curve_error_m.size() == 0) {
-        stop_reason = "no_version";  // the server gave no provisional version to plan on
-        spdlog::error("explore adaptive: no provisional version with a confidence to plan on");
-        break;
-      }
-      const auto p0 = Clock::now();
-      TouchState state{thinned(s.out.contacts(), nto.contact_spacing_m), robot.status().slave_p};
-      const NextTouch nt = plan_next_touch(*latest, region, state, nto);
-      planning_s += since(p0);
-      const StopDecision d = stop.decide(elapsed, latest->curve_error_m, nt.max_gain_m2);
-      predicted = d.predicted_error_mm;
-      if (d.stop()) {
-        stop_reason = std::string(to_string(d.reason));
-        break;
-      }
-      if (!nt.best || missed_in_a_row >= 3) {
-        stop_reason = std::string(to_string(ExploreStopReason::region_exhausted));
-        break;
-      }
-      if (elapsed + nt.best->seconds() > ec.budget_s) {  // a touch the budget cannot finish
-        stop_reason = std::string(to_string(ExploreStopReason::budget));
-        break;
-      }
-      plan = plan_segment(nt.best->start_xy_m, nt.best->end_xy_m, nto.scan_speed_m_s,
-                          region.polygon());
-    }
-    const Touch t = run_touch(s, *plan, latest.get(), std::min(cap, t0 + ec.budget_s));
-    if (!t.started) {
-      if (++refused >= 3 || s.faulted()) {
-        stop_reason = s.faulted() ? "fault" : "refused";
-        break;
-      }
-      continue;
-    }
-    ++touches;
-    path_m += t.path_m;
-    missed_in_a_row = t.missed ? missed_in_a_row + 1 : 0;
-    missed += t.missed ? 1 : 0;
-    if (robot.loop_time() - t0 >= ec.budget_s) {
-      stop_reason = std::string(to_string(ExploreStopReason::budget));
-      break;
-    }
-    if (t.contacts == 0 || s.out.contacts().size() < 10) continue;  // nothing new to register
-    // The contacts so far as a provisional batch (item 1); the server warm-starts it from the
-    // previous batch's version.
-    link.upload(s.scan_set(ec.upload_spacing_mm), {.provisional = true});
-    s.await_external(c.update_timeout_s, [&] {
-      const ServerLink::Upload u = link.upload_state();
-      return s.faulted() || u == ServerLink::Upload::done || u == ServerLink::Upload::failed;
-    });
-    if (link.upload_state() == ServerLink::Upload::done) {
-      server_s += link.update_seconds();
-    } else {
-      spdlog::warn("explore adaptive: provisional batch not made ({}); planning on version {}",
-                   link.upload_error(), last_version);
-    }
-    const ServerLink::Provisional pv = link.provisional();
-    if (pv.geometry && pv.geometry->version != last_version && pv.geometry->curve_error_m.size() &&
-        pv.geometry->curve_error_m.size() == pv.geometry->curve.rows()) {
-      last_version = pv.geometry->version;
-      // The planner's and the stop rule's copy, its error settled against the one before.
-      auto g = std::make_shared<FixtureGeometry>(*pv.geometry);
-      g->curve_error_m =
-          settled_error(*pv.geometry, latest ? *latest : apriori ? *apriori : *pv.geometry);
-      nlohmann::json row = provisional_row(s, pv, t0);
-      row["settled_error_mm"] = predicted_error_mm(g->curve_error_m);
-      versions.push_back(row);
-      latest = std::move(g);
-    }
-  }
-  // Touches lift only kClearance above the surface they expect: up to the raster's safe height
-  // over the whole tissue before anything else moves the probe across it.
-  const Vec3 p = robot.status().slave_p;
-  const Vec3 safe(p.x(), p.y(),
-                  std::max(p.z(), robot.options().tissue_top_z_m + robot.options().scan.clearance_m));
-  if (!s.faulted() && stop_signal() == 0 && robot.send({Command::Kind::hold_at, Behavior::hold, safe})) {
-    const double until = robot.loop_time() + 10.0;
-    s.run_until(cap, [&] {
-      return s.faulted() || (robot.status().slave_p - safe).norm() < 1e-3 || robot.loop_time() > until;
-    });
-  }
-  spdlog::info("explore adaptive: {} touches, {} contacts, {:.1f} s, stop: {}", touches,
-               s.out.contacts().size(), robot.loop_time() - t0, stop_reason);
-  nlohmann::json& e = s.report["explore"];
-  e["method"] = "adaptive";
-  e["seconds"] = robot.loop_time() - t0;
-  e["path_mm"] = path_m * 1e3;
-  e["predicted_error_mm"] = predicted;
-  e["stop_reason"] = stop_reason;
-  e["touches"] = touches;
-  e["missed_touches"] = missed;
-  e["target_error_mm"] = ec.target_error_mm;
-  e["budget_s"] = ec.budget_s;
-  e["server_s"] = server_s;    // wall time of the provisional updates (loop time stood still on
-                               // the simulated clock)
-  e["planning_s"] = planning_s;  // wall time choosing touches
-  e["provisional"] = versions;
-  e["completed"] = stop_reason == "target" || stop_reason == "budget" ||
-                   stop_reason == "region_exhausted";
+  AdaptiveExploration(s).run();
 }
 
 }  // namespace vfreg::robot::app

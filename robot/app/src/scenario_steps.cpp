@@ -251,6 +251,10 @@ bool full(Scene& s) {
   if (stop_signal() != 0) {
     update = "not sent (signal)";
   } else if (!s.faulted() && !s.out.contacts().empty()) {
+    // A raster's last batch may still be under way: upload() would wait for it on this thread.
+    s.await_external(s.c.update_timeout_s, [&] {
+      return s.faulted() || link.upload_state() != ServerLink::Upload::running;
+    });
     // Adaptive touches cluster: their upload is thinned to an even density (--upload-spacing-mm).
     link.upload(s.scan_set(s.c.exploration.method == "adaptive" ? s.c.exploration.upload_spacing_mm
                                                                  : 0.0));

@@ -49,10 +49,9 @@ bool ServerLink::publish(client::FixtureData&& f) {
   // (counted and logged the first time).
   if (version != 0 && version == latest_.load()) return true;
   if (version != 0 && turned_down_.contains(version)) return false;
-  if (f.provisional) {  // an exploration's batch: for its planner, never for the loops
-    keep_provisional(std::move(f));
-    return false;
-  }
+  // An exploration's batch is never rendered; its planner reads the ones its own uploads made
+  // (upload()), not a version the watch brings from an earlier run or another client.
+  if (f.provisional) return false;
   // A registration the data do not pin is not rendered as a firm fixture (issue 33).
   if (f.fit_check.suspect()) {
     const std::string reason =
@@ -174,11 +173,17 @@ bool ServerLink::start_fixture(int& latest) {
 
 bool ServerLink::start_on_earlier(int latest) {
   // "It keeps the previous version": the newest earlier one fit to render.
-  const int oldest = std::max(1, latest - kLookBack);
-  for (int v = latest - 1; v >= oldest; --v) {
+  // Provisional versions (an exploration's batches) are passed over without counting: one
+  // adaptive exploration makes one a touch.
+  int looked = 0, oldest = latest;
+  for (int v = latest - 1; v >= 1 && looked < kLookBack; --v) {
     if (stop_.load()) return false;
+    oldest = v;
     try {
-      if (publish(link_.get_fixture(c_.model, v))) {
+      client::FixtureData f = link_.get_fixture(c_.model, v);
+      if (f.provisional) continue;
+      ++looked;
+      if (publish(std::move(f))) {
         spdlog::warn(
             "fixture of '{}': the latest version ({}) is not rendered; starting on version {}, "
             "the newest earlier one that renders",
@@ -273,7 +278,12 @@ void ServerLink::upload(geometry::PointSet scan_mm, const client::UpdateFixtureO
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
       uploaded_version_.store(f.version);
       upload_suspect_.store(f.fit_check.suspect());
-      upload_accepted_.store(publish(std::move(f)));  // if the watch has not brought it already
+      if (f.provisional) {
+        std::lock_guard<std::mutex> lock(publish_mutex_);
+        keep_provisional(std::move(f));
+      } else {
+        upload_accepted_.store(publish(std::move(f)));  // if the watch has not brought it already
+      }
       upload_.store(Upload::done);
     } catch (const std::exception& e) {
       std::lock_guard<std::mutex> lock(error_mutex_);

@@ -7,8 +7,8 @@
 // one that cannot be decoded or fails the fixture check: the one in force stays (at the start,
 // the newest earlier version that renders, looking back kLookBack versions at most, else the
 // a-priori model). A provisional version (a batch of an exploration under way, issue 29) is never
-// rendered either: it is kept apart, as the exploration's planner reads it. Uploads run on
-// another thread.
+// rendered either; one this link's own upload made is kept apart for the exploration's planner.
+// Uploads run on another thread.
 
 #include <atomic>
 #include <mutex>
@@ -50,8 +50,8 @@ class ServerLink {
   // Its deadline (update_timeout) passed.
   bool upload_timed_out() const { return timed_out_.load(); }
 
-  // The newest provisional version, task frame (null before the first), with its fit check;
-  // a suspect one too (its confidence says how little it knows).
+  // The newest provisional version this link's uploads made, task frame (null before the first),
+  // with its fit check; a suspect one too (its confidence says how little it knows).
   struct Provisional {
     std::shared_ptr<const FixtureGeometry> geometry;
     api::FitCheck fit_check;

@@ -66,7 +66,10 @@ SlaveCommand ScanController::update(const SlaveState& s, double t, ContactSample
       const double a = travel_s_ > 0.0 ? std::min(1.0, tau / travel_s_) : 1.0;
       c.x_des = travel_from_ + a * (start_ - travel_from_);
       c.x_dot_ff = a < 1.0 ? Vec3((start_ - travel_from_) / travel_s_) : Vec3::Zero();
-      if (a >= 1.0 && (s.p - start_).norm() < 1e-3) {
+      // Arrived; or, a second after the reference did, near enough: a PSM near its workspace's
+      // edge settles a millimetre off its goal, and would wait there for ever.
+      const double off = (s.p - start_).norm();
+      if (a >= 1.0 && (off < 1e-3 || (off < o_.travel_tolerance_m && tau > travel_s_ + 1.0))) {
         phase_ = ScanPhase::approach;
         phase_t0_ = t;
       }
@@ -99,6 +102,7 @@ SlaveCommand ScanController::update(const SlaveState& s, double t, ContactSample
       }
       if (s.p.z() < o_.floor_z_m) {  // no tissue where it should be: stop hunting
         c.n = Vec3::Zero();
+        c.x_dot_ff = Vec3::Zero();  // held at the floor, not pushed past it
         c.x_des.z() = o_.floor_z_m;
         if (floor_t_ < 0.0) floor_t_ = t;
         if (touched_ < 0.0 && t - floor_t_ > 1.0) {  // a second at the floor, nothing touched

@@ -19,6 +19,7 @@ namespace vfreg::robot {
 struct ScanOptions {
   double force_N = 0.7;
   double travel_speed_m_s = 0.02;         // free motion to the start
+  double travel_tolerance_m = 0.003;      // arrived there within this, a second after the reference
   double clearance_m = 0.01;              // travel this far above the highest tissue point
   double sample_spacing_m = 0.0005;       // record a contact each time the probe moved this far
   double settle_s = 0.3;                  // in contact and on force this long before the raster
