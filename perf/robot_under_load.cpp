@@ -3,9 +3,11 @@
 // share of its period, for an `explore` run alone and one while 20k × 20k nonrigid registrations
 // run back to back through vfreg-server on the same machine. Then the `full` scenario against the
 // server (the whole phantom explored, the update swapped in, the operator tracing it) with the
-// VF on and off, the same operator seed.
+// VF on and off, the same operator seed; and with streaming=1 (issue 29 item 1) `full` while the
+// exploration streams: the raster sending its contacts as a provisional batch every 2 s, and the
+// adaptive exploration (a batch and a plan after every touch), both with the VF on.
 //
-//   robot_under_load [slave=stage] [explore_seconds=40] [full=1]
+//   robot_under_load [slave=stage] [explore_seconds=40] [full=1] [streaming=1]
 
 #include <sys/wait.h>
 
@@ -17,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "support/server_process.hpp"
 #include "vfreg/client/client.hpp"
@@ -69,6 +72,7 @@ int main(int argc, char** argv) {
   const std::string slave = argc > 1 ? argv[1] : "stage";
   const double explore_s = argc > 2 ? std::atof(argv[2]) : 40.0;
   const bool full = argc > 3 ? std::atoi(argv[3]) != 0 : true;
+  const bool streaming = argc > 4 ? std::atoi(argv[4]) != 0 : true;
   const fs::path dir = fs::temp_directory_path() / ("vfreg_rload_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   service::testing::ServerProcess server(dir / "data");
@@ -128,26 +132,45 @@ int main(int argc, char** argv) {
     const phantom::Phantom ph = phantom::make_phantom();
     client::ClientOptions co;
     co.target = server.target();
-    client::Client(co).create_model("phantom", ph.model, ph.curve_digitized, &ph.laser_scan,
-                                    api::ModelOptions{});
     std::printf("\nfull (whole phantom, 5 mm lines at 10 mm/s, against the server):\n");
-    for (const char* vf : {"on", "off"}) {
-      const fs::path rep = dir / (std::string("full_") + vf + ".json");
-      const fs::path st = dir / (std::string("full_stats_") + vf + ".json");
-      failures += run(robot + " --scenario full --server " + server.target() +
-                      " --model phantom --vf " + vf + " --report " + rep.string() + " --stats " +
+    struct FullRun {
+      const char* name;
+      const char* vf;
+      const char* flags;
+    };
+    std::vector<FullRun> runs = {{"vf on", "on", ""}, {"vf off", "off", ""}};
+    if (streaming) {
+      runs.push_back({"batches 2 s", "on", " --batch-s 2"});
+      runs.push_back({"adaptive", "on", " --explore adaptive"});
+    }
+    for (const FullRun& fr : runs) {
+      const char* vf = fr.vf;
+      std::string tag = fr.name;
+      for (char& ch : tag)
+        if (ch == ' ') ch = '_';
+      const fs::path rep = dir / ("full_" + tag + ".json");
+      const fs::path st = dir / ("full_stats_" + tag + ".json");
+      // Each run its own model: a batch warm-starts from the model's latest provisional version.
+      client::Client(co).create_model("phantom_" + tag, ph.model, ph.curve_digitized,
+                                      &ph.laser_scan, api::ModelOptions{});
+      failures += run(robot + " --scenario full --server " + server.target() + " --model phantom_" +
+                      tag + " --vf " + vf + fr.flags + " --report " + rep.string() + " --stats " +
                       st.string()) != 0;
       const json r = read_json(rep), s = read_json(st);
-      std::printf("  vf %-3s: contacts %d, surface RMS %.3f mm, k %.0f N/m (R² %.2f), update %.2f s,"
+      std::printf("  %-11s: explore %.1f s (%s), provisional %zu, contacts %d, surface RMS %.3f mm,"
+                  " k %.0f N/m (R² %.2f), update %.2f s,"
                   " versions seen %d, trace RMS %.3f mm, completion %.2f s\n",
-                  vf, r["explore"]["contacts"].get<int>(), r["explore"]["surface_rms_mm"].get<double>(),
+                  fr.name, r["explore"]["seconds"].get<double>(),
+                  r["explore"]["method"].get<std::string>().c_str(),
+                  r["explore"].value("provisional", json::array()).size(),
+                  r["explore"]["contacts"].get<int>(), r["explore"]["surface_rms_mm"].get<double>(),
                   r["explore"]["stiffness_N_m"].get<double>(),
                   r["explore"]["stiffness_fit_r2"].get<double>(),
                   r["full"]["update_seconds"].get<double>(),
                   r["full"]["fixture_versions_seen"].get<int>(),
                   r["trace"]["tracking_rms_mm"].get<double>(),
                   r["trace"]["completion_time_s"].get<double>());
-      print_loops((std::string("  full vf ") + vf).c_str(), s);
+      print_loops(("  full " + std::string(fr.name)).c_str(), s);
     }
   }
   server.stop(SIGTERM);

@@ -156,18 +156,21 @@ struct RobotProcess::TeleOpTask final : rt::CycleTask {
       if (cmd.kind == Command::Kind::hold_at) {
         p.teleop_.hold_at(cmd.point);
       } else if (cmd.kind == Command::Kind::scan_next) {
-        // Never in the middle of a scan: start_scan() asks only between them.
-        if (p.teleop_.behavior() != Behavior::scan)
-          if (ScanController* next = p.scan_next_.take()) {
-            p.scan_active_ = next;
-            ++p.scan_serial_;
-            p.teleop_.set_scan(next);
-            p.teleop_.request(Behavior::scan);
-          }
+        p.scan_next_wanted_ = true;
       } else {
         p.teleop_.request(cmd.behavior);
       }
     }
+    // The scan start_scan() offered: never in the middle of a scan (a request that came during
+    // one waits for its end), and only once it is there to take.
+    if (p.scan_next_wanted_ && p.teleop_.behavior() != Behavior::scan)
+      if (ScanController* next = p.scan_next_.take()) {
+        p.scan_next_wanted_ = false;
+        p.scan_active_ = next;
+        ++p.scan_serial_;
+        p.teleop_.set_scan(next);
+        p.teleop_.request(Behavior::scan);
+      }
     TeleOpInput in;
     in.t = c.time_s;
     in.dt = c.dt_s;

@@ -186,6 +186,7 @@ class RobotProcess {
   rt::Handoff<ScanController> scan_next_;   // start_scan()'s
   ScanController* scan_active_ = nullptr;   // TeleOp's (slave thread only)
   int scan_serial_ = 0;                     // slave thread only
+  bool scan_next_wanted_ = false;           // a scan_next command came (slave thread only)
   TeleOp teleop_;
   std::unique_ptr<SlaveMlc> mlc_;
   ContactEstimator estimator_;
