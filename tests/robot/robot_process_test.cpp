@@ -244,6 +244,24 @@ TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
   fs::remove_all(d);
 }
 
+// The real server on an ephemeral loopback port with a model "phantom" of the phantom vfreg-robot
+// touches by default, and a client of it: what the `full` tests run vfreg-robot against.
+struct PhantomServer {
+  explicit PhantomServer(const fs::path& dir, std::vector<std::string> server_args = {})
+      : server(dir / "data", std::move(server_args)), client(options(server)) {
+    if (server.port() > 0)
+      client.create_model("phantom", ph.model, ph.curve_digitized, &ph.laser_scan, {});
+  }
+  static client::ClientOptions options(const service::testing::ServerProcess& s) {
+    client::ClientOptions o;
+    o.target = s.target();
+    return o;
+  }
+  service::testing::ServerProcess server;
+  phantom::Phantom ph = phantom::make_phantom();
+  client::Client client;
+};
+
 // `full` against the real server on an ephemeral loopback port, on the simulated clock: explore
 // (the whole phantom on lines 10 mm apart, to keep the test short), upload, the server's update
 // swapped in between two cycles, a trace on it. Counts and flags are asserted; the accuracy figures
@@ -251,13 +269,11 @@ TEST(VfregRobot, PausesOfTheWholeMachineAreNotALoopStopping) {
 // (tests/scripts), under the load of the server and three robots.
 TEST(VfregRobot, FullScenarioSwapsInTheServersUpdateWhileRunningAndTracesIt) {
   const fs::path d = temp_dir("robot", "full");
-  service::testing::ServerProcess server(d / "data");
-  ASSERT_GT(server.port(), 0);
-  const phantom::Phantom ph = phantom::make_phantom();  // the one vfreg-robot touches by default
-  client::ClientOptions co;
-  co.target = server.target();
-  client::Client cl(co);
-  cl.create_model("phantom", ph.model, ph.curve_digitized, &ph.laser_scan, {});
+  PhantomServer ps(d);
+  ASSERT_GT(ps.server.port(), 0);
+  const phantom::Phantom& ph = ps.ph;
+  const service::testing::ServerProcess& server = ps.server;
+  client::Client& cl = ps.client;
   int code = 0;
   const std::string out =
       run(std::string(VFREG_ROBOT) + " --clock sim --slave stage --scenario full --server " + server.target() +
@@ -323,13 +339,10 @@ std::vector<int> rendered_versions(const fs::path& recording) {
 TEST(VfregRobot, AdaptiveExplorationPlansOnProvisionalVersionsAndRendersOnlyTheFinalOne) {
   const fs::path d = temp_dir("robot", "adaptive");
   // One registration thread: the sums, and so the planner's choices, in one order on any machine.
-  service::testing::ServerProcess server(d / "data", {"--threads", "1"});
-  ASSERT_GT(server.port(), 0);
-  const phantom::Phantom ph = phantom::make_phantom();
-  client::ClientOptions co;
-  co.target = server.target();
-  client::Client cl(co);
-  cl.create_model("phantom", ph.model, ph.curve_digitized, &ph.laser_scan, {});
+  PhantomServer ps(d, {"--threads", "1"});
+  ASSERT_GT(ps.server.port(), 0);
+  const service::testing::ServerProcess& server = ps.server;
+  client::Client& cl = ps.client;
   int code = 0;
   const std::string out =
       run(std::string(VFREG_ROBOT) + " --clock sim --slave stage --scenario full --server " +
@@ -383,13 +396,10 @@ TEST(VfregRobot, AdaptiveExplorationPlansOnProvisionalVersionsAndRendersOnlyTheF
 // provisional, none rendered, the exploration's final version the only update the loops see.
 TEST(VfregRobot, RasterStreamsProvisionalBatchesWhileItScans) {
   const fs::path d = temp_dir("robot", "batches");
-  service::testing::ServerProcess server(d / "data");
-  ASSERT_GT(server.port(), 0);
-  const phantom::Phantom ph = phantom::make_phantom();
-  client::ClientOptions co;
-  co.target = server.target();
-  client::Client cl(co);
-  cl.create_model("phantom", ph.model, ph.curve_digitized, &ph.laser_scan, {});
+  PhantomServer ps(d);
+  ASSERT_GT(ps.server.port(), 0);
+  const service::testing::ServerProcess& server = ps.server;
+  client::Client& cl = ps.client;
   int code = 0;
   const std::string out =
       run(std::string(VFREG_ROBOT) + " --clock sim --slave stage --scenario full --server " +
