@@ -12,7 +12,7 @@ using Run = std::function<int()>;
 
 // vfreg register --fixed X --moving Y [--mode rigid|affine|nonrigid] ... --out MOVED
 Run add_register(CLI::App& app, const GlobalOptions& global);
-// vfreg phantom --out-dir D [--seed S] [...]
+// vfreg phantom --out-dir D [--seed S] [...] | --family dome|lobes --member-seed N
 Run add_phantom(CLI::App& app, const GlobalOptions& global);
 // vfreg eval curve --curve C --truth GT
 Run add_eval(CLI::App& app, const GlobalOptions& global);

@@ -212,12 +212,21 @@ grpc::Status FixturesService::UpdateFixture(grpc::ServerContext* context,
     } else {
       st->version = fixture::update_fixture(st->model, st->in.scan, 0, o);
       // After an exploration's batches, the final update from their pose too, and the better of
-      // the two (fixture::better_final): either start alone lost on some exploration (issue 29).
-      warm_run = true;
-      if (warm && !job.cancelled())
-        st->version = fixture::better_final(
-            std::move(st->version),
-            fixture::update_fixture(st->model, st->in.scan, 0, fixture::final_options(o, warm)));
+      // the two (fixture::warm_is_better, logged): either start alone lost on some exploration
+      // (issue 29).
+      if (warm && !job.cancelled()) {
+        warm_run = true;
+        fixture::FixtureVersion from_warm =
+            fixture::update_fixture(st->model, st->in.scan, 0, fixture::final_options(o, warm));
+        const api::FitCheck cold = st->version.fit_check, hot = from_warm.fit_check;
+        const bool kept_warm = fixture::warm_is_better(cold, hot);
+        if (kept_warm) st->version = std::move(from_warm);
+        spdlog::info("final update of '{}' after batches: kept the {} start (cold: {}, inliers {:.3f}, "
+                     "residual {:.3f} mm; warm: {}, inliers {:.3f}, residual {:.3f} mm)",
+                     name, kept_warm ? "warm" : "cold", api::to_string(cold.verdict),
+                     cold.inlier_fraction, cold.residual_mm, api::to_string(hot.verdict),
+                     hot.inlier_fraction, hot.residual_mm);
+      }
     }
     if (!job.commit()) return;  // from here the call answers OK: watchers get this version
     // Stored whole, so that GetFixture and WatchFixture give the version streamed here.
