@@ -22,20 +22,6 @@ double since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// The recorded contacts, task frame, thinned to about `spacing` (the planner's pose term counts
-// contacts: 0.5 mm samples along a line would weigh it twice over).
-geometry::PointSet thinned(const std::vector<ContactSample>& contacts, double spacing) {
-  const std::vector<const ContactSample*> kept = thin_contacts(contacts, spacing);
-  geometry::PointSet s;
-  s.points.resize(static_cast<Eigen::Index>(kept.size()), 3);
-  s.normals.resize(s.points.rows(), 3);
-  for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
-    s.points.row(i) = kept[static_cast<std::size_t>(i)]->point.transpose();
-    s.normals.row(i) = kept[static_cast<std::size_t>(i)]->normal.transpose();
-  }
-  return s;
-}
-
 // The seed without a coarse raster: two segments through the region's middle along its
 // principal axes, end to end of the region. Before the first batch there is no version of the
 // tissue here to plan on.
@@ -178,7 +164,9 @@ class AdaptiveExploration {
       return std::nullopt;
     }
     const auto p0 = Clock::now();
-    TouchState state{thinned(s_.out.contacts(), nto_.contact_spacing_m), robot_.status().slave_p};
+    // Thinned: the pose term counts contacts, and 0.5 mm samples along a line would weigh it
+    // twice over.
+    TouchState state{s_.contact_set(nto_.contact_spacing_m), robot_.status().slave_p};
     const NextTouch nt = plan_next_touch(*latest_, region_, state, nto_);
     planning_s_ += since(p0);
     const StopDecision d = stop_.decide(elapsed(), latest_->curve_error_m, nt.max_gain_m2);

@@ -66,17 +66,21 @@ std::vector<const ContactSample*> thin_contacts(const std::vector<ContactSample>
   return kept;
 }
 
-geometry::PointSet Scene::scan_set(double spacing_mm) const {
-  const std::vector<const ContactSample*> kept = thin_contacts(out.contacts(), spacing_mm * 1e-3);
+geometry::PointSet Scene::contact_set(double spacing_m) const {
+  const std::vector<const ContactSample*> kept = thin_contacts(out.contacts(), spacing_m);
   geometry::PointSet s;
   s.points.resize(static_cast<Eigen::Index>(kept.size()), 3);
   s.normals.resize(s.points.rows(), 3);
   for (Eigen::Index i = 0; i < s.points.rows(); ++i) {
-    const ContactSample& k = *kept[static_cast<std::size_t>(i)];
-    s.points.row(i) = placement.to_file(k.point).transpose();
-    s.normals.row(i) = (placement.R.transpose() * k.normal).transpose();
+    s.points.row(i) = kept[static_cast<std::size_t>(i)]->point.transpose();
+    s.normals.row(i) = kept[static_cast<std::size_t>(i)]->normal.transpose();
   }
   return s;
+}
+
+geometry::PointSet Scene::scan_set(double spacing_mm) const {
+  const geometry::PointSet task = contact_set(spacing_mm * 1e-3);
+  return {placement.to_file(task.points), placement.normals_to_file(task.normals)};
 }
 
 namespace {

@@ -45,8 +45,9 @@ struct Scene {
   // depends on the machine, on either clock.
   template <class Done>
   bool await_external(double timeout_s, Done&& done);
-  // The contacts so far as the exploration set, in the tissue's own frame, mm; thinned to about
-  // spacing_mm (thin_contacts) where it is > 0.
+  // The contacts so far, task frame (m), thinned to about spacing_m (thin_contacts) where > 0.
+  geometry::PointSet contact_set(double spacing_m = 0.0) const;
+  // The same as the exploration set, in the tissue's own frame, mm (spacing in mm).
   geometry::PointSet scan_set(double spacing_mm = 0.0) const;
 };
 

@@ -104,7 +104,6 @@ void ServerLink::keep_provisional(client::FixtureData&& f) {
     return;
   }
   provisional_.fit_check = f.fit_check;
-  provisional_count_.fetch_add(1);
   spdlog::debug("provisional version {} of '{}' ({}): for the exploration, not rendered", version,
                 c_.model, api::to_string(f.fit_check.verdict));
 }

@@ -57,7 +57,6 @@ class ServerLink {
     api::FitCheck fit_check;
   };
   Provisional provisional() const;
-  int provisional_versions() const { return provisional_count_.load(); }
 
   int versions_seen() const { return versions_seen_.load(); }  // published from the server
   int latest_version() const { return latest_.load(); }
@@ -109,7 +108,7 @@ class ServerLink {
   std::atomic<Upload> upload_{Upload::none};
   std::atomic<double> update_seconds_{0.0};
   std::atomic<int> uploaded_version_{0}, versions_seen_{0}, latest_{-1}, disconnects_{0},
-      refused_{0}, suspect_count_{0}, provisional_count_{0};
+      refused_{0}, suspect_count_{0};
   Provisional provisional_;  // under publish_mutex_
   TurnedDown turned_down_;            // under publish_mutex_: each is counted and logged once
   mutable std::mutex publish_mutex_;  // the watch and the upload both publish

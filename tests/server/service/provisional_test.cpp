@@ -112,7 +112,7 @@ TEST(ProvisionalFixture, IsMarkedInTheStreamGetWatchAndTheStoreAcrossARestart) {
 // One registration thread, so that both models' sums run in one order. The final update after the
 // batches runs twice, from a cold start and from the last batch's pose (either alone lost on some
 // exploration, issue 29), every stage of a full update each time, and keeps the better
-// (fixture::better_final); on the whole phantom that lands where the twin model's cold update on
+// (fixture::warm_is_better); on the whole phantom that lands where the twin model's cold update on
 // the same scan does.
 TEST(ProvisionalFixture, TheFinalUpdateAfterBatchesRunsColdAndWarmAndKeepsTheBetter) {
   TestServer s([](ServerConfig& c) { c.threads = 1; });
